@@ -426,11 +426,19 @@ def main(argv=None):
                          peers.scipy_quaternions(curves["scipy"](u_check)))
     notes.add(f"scipy's default RotationSpline (MAX_ITER=10) and the MAX_ITER=100 one are "
               f"{np.degrees(gap10):.2g} deg apart on these 50 keys (20001 samples).")
-    for n in (int(s) for s in args.sizes):
-        for row in cases(n, curves, args.scalar_max, notes):
-            run_row(row, n, args.repeat, emit, records)
-    for row in once_rows(curves, notes):
-        run_row(row, None, args.repeat, emit, records, trace=not args.no_trace_calls)
+    # What is alive before the timed calls (modules, the curves, a test session's objects when
+    # main runs in-process) is frozen out of the collector, so that the gc.collect() before each
+    # timing scans only what the calls made: quick, and the same whatever imported us.
+    gc.collect()
+    gc.freeze()
+    try:
+        for n in (int(s) for s in args.sizes):
+            for row in cases(n, curves, args.scalar_max, notes):
+                run_row(row, n, args.repeat, emit, records)
+        for row in once_rows(curves, notes):
+            run_row(row, None, args.repeat, emit, records, trace=not args.no_trace_calls)
+    finally:
+        gc.unfreeze()
     if notes.lines:
         emit("")
         emit("Notes:")
