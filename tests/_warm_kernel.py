@@ -70,6 +70,11 @@ def _qp_warm_snapshot():
             if isinstance(reg, dict):
                 reg.clear()
         gc.collect()
+        # What survives is the modules' state, not a run's garbage: frozen out of the
+        # collector's way, so that the next reset's collections (ours and %reset's) scan only
+        # what the next run leaves (0.25 s a run instead of 0.55). It stays alive until the
+        # kernel ends, as imported modules do anyway.
+        gc.freeze()
 
     m.restore = restore
     sys.modules["_qp_warm"] = m

@@ -16,8 +16,8 @@ The parameters are injected by papermill (a cell tagged ``injected-parameters`` 
 and each notebook is checked for a few things it must print for the poses it was given (the
 number of keys and knots, whether the paper's example was recognised, which methods ran).
 
-Each notebook's runs share one warm kernel (tests/_warm_kernel.py, a papermill engine) that is
-reset between runs; ``test_warm_kernel_does_not_leak`` checks that a warm run gives the same
+The runs share one warm kernel per test process (tests/_warm_kernel.py, a papermill engine)
+that is reset between runs; ``test_warm_kernel_does_not_leak`` checks that a warm run gives the same
 outputs as a fresh kernel. The classes, one per notebook, are the unit that pytest-xdist hands
 to a worker (``--dist loadscope``). nbval separately checks that the committed outputs are
 reproduced exactly with the notebooks' own parameters.
@@ -234,9 +234,11 @@ def problems(nb, figures: Path | None = None, expected_files=(), plotly_twins=Fa
 
 # ---- the battery: one class per notebook -----------------------------------------------------
 
-@pytest.fixture(scope="class")
+@pytest.fixture(scope="session")
 def warm():
-    """One warm kernel per class (per notebook), reset before each run."""
+    """One warm kernel per test process, reset before each run: the classes (notebooks) that
+    pytest-xdist hands to a worker share it, so the kernel starts and the libraries are imported
+    once per worker, not once per notebook."""
     with WarmKernel(NOTEBOOKS) as kernel:
         yield kernel
 
@@ -461,9 +463,10 @@ def test_warm_kernel_does_not_leak(tmp_path):
     the state a notebook could leave behind (names, working directory, numpy's print options and
     random state, rcParams, plotly's renderer, open figures, warning filters and the record of
     warnings shown, the execution counter) after a notebook that changes all of it; then, in the
-    same kernel, notebook 05 on twelve poses, on a pose the package refuses (the failure names
-    the notebook and the cell), and on the paper's keys, which must equal a fresh kernel's run
-    output by output and figure file by figure file."""
+    same kernel (the battery's notebooks share one), notebook 04 on twelve poses, notebook 05 on
+    a pose the package refuses (the failure names the notebook and the cell) and on the paper's
+    keys, which must equal a fresh kernel's run output by output and figure file by figure
+    file."""
     probe = _probe_notebook(tmp_path, _PROBE)
     mutate = _probe_notebook(tmp_path, _PROBE, _MUTATE)
     fresh = papermill.execute_notebook(copy.deepcopy(probe), None, kernel_name="python3",
@@ -477,7 +480,8 @@ def test_warm_kernel_does_not_leak(tmp_path):
                                            warm=warm, kernel_name="python3", progress_bar=False)
         again = papermill.execute_notebook(copy.deepcopy(probe), None, engine_name=ENGINE,
                                            warm=warm, kernel_name="python3", progress_bar=False)
-        run(nb05, parameters(nb05, a, tmp_path / "a"), warm)
+        nb04 = "04-sphere-curves.ipynb"
+        run(nb04, parameters(nb04, a, tmp_path / "a"), warm)
         with pytest.raises(pytest.fail.Exception) as exc:
             run(nb05, bad, warm)
         warm_b = run(nb05, parameters(nb05, b, tmp_path / "b"), warm)
