@@ -1,10 +1,21 @@
 """Shared fixtures and helpers for the quatplan tests."""
 
+import os
+import sys
+
 import numpy as np
 import pytest
 from hypothesis import settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
+
+# The test session keeps compiled bytecode (__pycache__, ignored by git) even where the
+# environment sets PYTHONDONTWRITEBYTECODE, as this project's machine does: otherwise every
+# process (pytest and each xdist worker) compiles the package and re-rewrites the asserts of
+# every test module, 2 s each, a third of the inner loop's time; and every kernel and CLI
+# process the tests start (about a hundred) compiles the package again.
+sys.dont_write_bytecode = False
+os.environ.pop("PYTHONDONTWRITEBYTECODE", None)
 
 # Every random test is reproducible: hypothesis derandomised, numpy seeded explicitly.
 settings.register_profile("quatplan", derandomize=True, deadline=None, max_examples=60,
@@ -44,7 +55,6 @@ unit_quaternions = _raw4.filter(lambda v: np.linalg.norm(v) > 0.1).map(
 
 
 # ---- the built report, shared by the report and browser tests (built once per session) -----
-import os  # noqa: E402
 import shutil  # noqa: E402
 from pathlib import Path  # noqa: E402
 
@@ -55,11 +65,25 @@ CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader",
                  "--disable-sync"]
 
 
+#: The test files that take longest (measured: 20 to 115 s of test time each on 2 cores),
+#: longest first. They run first, so that pytest-xdist's workers end together: each worker
+#: takes the next whole file (or battery class) when it is free, and the many short files fill
+#: the gaps at the end instead of one long file running alone.
+LONGEST_FIRST = ("tests/test_notebooks_rerun.py", "tests/test_browser.py",
+                 "tests/test_report_build.py", "tests/test_jupyterlab.py",
+                 "tests/test_report_poses.py", "tests/test_timing.py",
+                 "tests/test_cli_check.py")
+
+
 def pytest_collection_modifyitems(config, items):
-    """nbval's notebook cells count as slow: ``-m "not slow"`` is the fast inner loop."""
+    """nbval's notebook cells and the tests of the exported report (a 2.5 s build) count as
+    slow: ``-m "not slow"`` is the fast inner loop. The longest files run first."""
     for item in items:
-        if type(item).__module__.startswith("nbval"):
+        if (type(item).__module__.startswith("nbval")
+                or "built_report" in getattr(item, "fixturenames", ())):
             item.add_marker(pytest.mark.slow)
+    rank = {name: j for j, name in enumerate(LONGEST_FIRST)}
+    items.sort(key=lambda item: rank.get(item.nodeid.split("::")[0], len(rank)))  # stable
 
 
 @pytest.fixture(scope="session")

@@ -48,6 +48,7 @@ def test_warnings_kinks_holds_rest_and_line_numbers():
     assert "not at rest" not in w["c2"]
 
 
+@pytest.mark.slow
 def test_corners_and_speed_jumps_agree_with_the_timing_stops():
     # with key times SQUAD's speed jumps at the knots but its path turns on smoothly: the
     # timed motion passes them; SLERP's direction jumps: it stops
@@ -101,6 +102,7 @@ def test_bad_input_shared_by_every_method_raises():
         cp.analyse_poses(SEAM, ["cubic"])
 
 
+@pytest.mark.slow
 def test_timing_is_compare_timings_with_bounded_samples():
     a = cp.analyse_poses(SEAM, ["slerp", "c2"], omega_max=1.0, alpha_max=2.0)
     ref = compare_timings(SEAM, ["slerp", "c2"], 1.0, 2.0)
@@ -164,6 +166,7 @@ def test_short_verdict_and_compact_knot_table(monkeypatch):
     assert len(full.splitlines()) == 2 + 38
 
 
+@pytest.mark.slow
 def test_page_is_standalone_with_every_section():
     a = cp.analyse_poses(HELD, lines=np.arange(len(HELD)) + 2)
     page = cp.build_check_page(a, "quatplan check: held.csv", source="held.csv")
@@ -205,6 +208,7 @@ def test_hopf_tangent_angle_undefined_in_the_table():
     assert "<td>undefined</td>" in html
 
 
+@pytest.mark.slow
 def test_camera_when_the_key_images_balance_out():
     keys = np.array([[1.0, 0, 0, 0], [0, 1.0, 0, 0]])      # Hopf images (0,0,1) and (0,0,-1)
     a = cp.analyse_poses(keys)
@@ -263,6 +267,7 @@ def test_samples_on_the_key_times(tmp_path):
     assert sorted(x.name for x in tmp_path.iterdir()) == ["s.csv"]
 
 
+@pytest.mark.slow
 def test_samples_of_the_time_optimal_motion(tmp_path):
     a = cp.analyse_poses(SEAM, ["spline"], omega_max=1.0, alpha_max=2.0)
     timing = a.methods["spline"].timing
@@ -297,6 +302,7 @@ def test_samples_too_many_rows_refused(monkeypatch, tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.slow
 def test_many_stops_are_counted_not_listed():
     rng = np.random.default_rng(5)
     keys = qp.normalize(np.cumsum(rng.normal(scale=0.1, size=(14, 4)), axis=0) + [1, 0, 0, 0])

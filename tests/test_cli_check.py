@@ -21,6 +21,7 @@ def write(tmp_path, text):
     return p
 
 
+@pytest.mark.slow
 def test_example_csv_runs_and_writes_a_page(tmp_path, capsys):
     out = tmp_path / "seam.html"
     assert cli.main(["check", str(EXAMPLE), "--out", str(out)]) == 0
@@ -101,6 +102,7 @@ def test_undecodable_or_bad_bytes_exit_2(tmp_path, capsys, data):
     assert sorted(x.name for x in tmp_path.iterdir()) == ["poses.csv"]
 
 
+@pytest.mark.slow
 def test_format_option(tmp_path, capsys):
     p = write(tmp_path, "x,y,z,rx,ry,rz\n0,0,0,0,0,0\n0,0,0,0,0,90\n0,0,0,0,90,90\n")
     assert cli.main(["check", str(p), "--method", "slerp"]) == 2
@@ -115,6 +117,7 @@ def test_format_option(tmp_path, capsys):
     assert r.returncode == 2 and "invalid choice: 'euler'" in r.stderr
 
 
+@pytest.mark.slow
 def test_every_example_format_file_runs(tmp_path, capsys):
     for f in sorted((ROOT / "examples" / "formats").glob("*.csv")):
         extra = ["--format", f.stem] if f.stem in ("rotvec", "staubli") else []
@@ -151,6 +154,7 @@ def test_input_named_like_a_page_is_never_overwritten(tmp_path, capsys):
     assert cli.default_check_output("poses").name == "poses.check.html"
 
 
+@pytest.mark.slow
 def test_missing_file_and_subprocess_exit_status(tmp_path):
     r = subprocess.run([sys.executable, "-m", "quatplan", "check", str(tmp_path / "nope.csv")],
                        capture_output=True, text=True)
@@ -173,6 +177,7 @@ def run(capsys, *argv):
     return status, captured.out, captured.err
 
 
+@pytest.mark.slow
 def test_text_has_knot_tables_metrics_and_warnings(tmp_path, capsys):
     p = write(tmp_path, HELD)
     status, out, err = run(capsys, p, "--out", tmp_path / "held.html")
@@ -192,6 +197,7 @@ def test_text_has_knot_tables_metrics_and_warnings(tmp_path, capsys):
     assert 'class="qp-warnings"' in page and "<script src=" not in page
 
 
+@pytest.mark.slow
 def test_limits_time_every_method(tmp_path, capsys):
     status, out, _ = run(capsys, EXAMPLE, "--method", "c2", "--out", tmp_path / "p.html",
                          "--omega-max", "1", "--alpha-max", "2")
@@ -248,6 +254,7 @@ def test_samples_with_key_times(tmp_path, capsys):
     np.testing.assert_allclose(data[:, 5:8], curve(data[:, 0], 1), atol=1e-11)
 
 
+@pytest.mark.slow
 def test_samples_time_optimal_and_seconds_per_segment(tmp_path, capsys):
     p = write(tmp_path, "axis_x,axis_y,axis_z,angle_deg\n1,0,0,45\n0,0,1,60\n1,2,3,15\n")
     s = tmp_path / "s.csv"
@@ -306,6 +313,7 @@ def test_outputs_that_are_refused(tmp_path, capsys, monkeypatch):
     assert list(folder.iterdir()) == []
 
 
+@pytest.mark.slow
 def test_library_errors_exit_2_with_the_message(tmp_path, capsys, monkeypatch):
     p = write(tmp_path, "w,x,y,z,time\n1,0,0,0,0\n0,1,0,0,1e300\n")
     status, _, err = run(capsys, p, "--out", tmp_path / "p.html")
@@ -331,6 +339,7 @@ def test_library_errors_exit_2_with_the_message(tmp_path, capsys, monkeypatch):
     assert sorted(x.name for x in tmp_path.iterdir()) == ["p.html", "poses.csv"]
 
 
+@pytest.mark.slow
 def test_spline_refused_is_a_warning(tmp_path, capsys, monkeypatch):
     import quatplan._spline as sp
 

@@ -617,6 +617,7 @@ def test_keys_from_format_batches_and_names_the_bad_row():
     assert qp.keys_from_format(np.zeros((0, 3)), "rotvec").shape == (0, 4)
 
 
+@pytest.mark.slow
 def test_twenty_thousand_poses_read_fast_in_little_memory(tmp_path, rng):
     n = 20_000
     angles = Rotation.random(n, rng=rng).as_euler("ZYX", degrees=True)
@@ -666,6 +667,7 @@ def fuzz_dir():
         yield d
 
 
+@pytest.mark.slow
 @settings(max_examples=400)
 @given(data=st.binary(max_size=600))
 def test_fuzz_random_bytes(fuzz_dir, data):
@@ -689,6 +691,7 @@ CELLS = st.one_of(
 )
 
 
+@pytest.mark.slow
 @settings(max_examples=300)
 @given(header=st.lists(st.sampled_from(NAMES), min_size=1, max_size=8),
        rows=st.lists(st.lists(CELLS, min_size=0, max_size=9), min_size=0, max_size=6),
@@ -746,6 +749,7 @@ def format_files(draw):
     return names, rows, given_format
 
 
+@pytest.mark.slow
 @settings(max_examples=300)
 @given(case=format_files(), normalize=st.booleans())
 def test_fuzz_files_that_nearly_fit_a_format(fuzz_dir, case, normalize):

@@ -98,6 +98,7 @@ def samples(curve, per=17):
     return i, hh, curve.knots[i] + hh * curve.dt[i]
 
 
+@pytest.mark.slow
 @PROFILE
 @given(key_families())
 def test_unit_and_through_the_keys(case):
@@ -123,6 +124,7 @@ def test_unit_and_through_the_keys(case):
             np.testing.assert_allclose(curve(np.array(curve.domain), 1), 0, atol=1e-12)
 
 
+@pytest.mark.slow
 @PROFILE
 @given(key_families(), st.integers(0, 2**31 - 1))
 def test_the_sign_of_a_key_does_not_matter(case, seed):
@@ -139,6 +141,7 @@ def test_the_sign_of_a_key_does_not_matter(case, seed):
         np.testing.assert_allclose(a(u, 1), b(u, 1), atol=1e-7 * (1 + np.abs(a(u, 1)).max()))
 
 
+@pytest.mark.slow
 @PROFILE
 @given(key_families())
 def test_rates_are_derivatives(case):
@@ -171,6 +174,7 @@ def test_rates_are_derivatives(case):
                                    err_msg=f"{method}, {family}")
 
 
+@pytest.mark.slow
 @PROFILE
 @given(key_families(), st.sampled_from([1e-3, 1e-1, 10.0, 1e3]))
 def test_verdicts_do_not_depend_on_the_unit_of_time(case, k):

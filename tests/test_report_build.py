@@ -261,6 +261,7 @@ def test_plotly_outputs_become_divs_in_page_order():
         assert "<script src=" not in data["text/html"]
 
 
+@pytest.mark.slow
 def test_streams_are_merged_so_committed_notebooks_do_not_churn(tmp_path):
     from quatplan.html_report import execute_notebook
 

@@ -40,6 +40,7 @@ def test_one_sided_values_at_knots_come_from_each_segment():
     np.testing.assert_allclose(curve(3.0, 2, side="right"), curve(3.0 + eps, 2), atol=1e-5)
 
 
+@pytest.mark.slow
 def test_scipy_default_iterations_are_often_too_few():
     # The finding behind SPLINE_MAX_ITER: on 200 sets of 6 random keys (half with random
     # times), scipy's 10 iterations leave an acceleration jump above 1e-6 of the scale on

@@ -94,6 +94,7 @@ def paper_squad():
 
 # ---------------------------------------------------------------- analytic: one axis ----
 
+@pytest.mark.slow
 @pytest.mark.parametrize("deg, W, A", [
     (90, 1.0, 2.0),    # trapezoid: cruises at W
     (10, 1.0, 2.0),    # triangle: W never reached
@@ -140,6 +141,7 @@ def test_two_key_slerp_per_axis_is_bang_bang():
     assert_rest_to_rest(motion, keys, W)
 
 
+@pytest.mark.slow
 def test_scalar_per_axis_limits_equal_a_box():
     keys = qp.paper_key_poses()
     curve = qp.Curve(keys, "squad")
@@ -187,6 +189,7 @@ def test_paper_slerp_stops_at_k_and_squad_does_not(paper_squad):
 
 # ------------------------------- a change of speed alone is not a kink: the path is timed ----
 
+@pytest.mark.slow
 def test_squad_with_uneven_times_is_timed_as_its_path():
     # the paper's SQUAD given key times: segment i is the same curve of its local parameter as
     # without times, so both curves are one geometric path; but its rate per second jumps at
@@ -230,6 +233,7 @@ def test_squad_with_uneven_times_is_timed_as_its_path():
     np.testing.assert_allclose(mt(t, 1), timed(s, 1) * sd[:, None], atol=1e-15)
 
 
+@pytest.mark.slow
 def test_compare_timings_stops_only_at_kinks():
     # the report of quatplan.metrics: with the seam's times SLERP still stops at every knot
     # (the direction of w_s jumps), plain SQUAD no longer does (only |w_s| jumps)
@@ -307,6 +311,7 @@ def test_uniform_scaling_duration_scales_the_curves_own_parameter():
     assert abs(ut / uu - 1) > 0.1  # measured 6.54 s against 5.18 s
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("per_axis", [False, True])
 def test_a_slow_segment_is_not_held_back(per_axis):
     # the middle segment lasts 1000 times longer than its neighbours: |w_s| there is 1000
@@ -344,6 +349,7 @@ def test_paper_c2_within_the_limits_inside_intervals(per_axis):
     assert ra > 0.999
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("method", list(qp.METHODS))
 def test_random_keys_within_the_limits_inside_intervals(method):
     # velocity-dominated limits (0.1 rad/s, 10 rad/s^2) were the worst of the measured
@@ -361,6 +367,7 @@ def test_random_keys_within_the_limits_inside_intervals(method):
 
 # ------------------------------------------------------------------ the stage solver ----
 
+@pytest.mark.slow
 def test_the_exact_stage_interval_matches_the_constraints(paper_squad):
     # with x given, the u that meet a stage's constraints form an interval, computed exactly:
     # at its ends the constraints hold, and a little beyond them one is violated
@@ -400,6 +407,7 @@ def test_the_exact_stage_interval_matches_the_constraints(paper_squad):
     assert checked > 20
 
 
+@pytest.mark.slow
 def test_the_stage_solver_does_not_need_ecos_to_converge(monkeypatch, paper_squad):
     # the forward pass and most controllable-set stages are solved exactly; a stage ECOS
     # cannot solve is bisected with the exact test: with ECOS failing everywhere, the same
@@ -474,6 +482,7 @@ def test_uniform_scaling_duration_of_a_slerp():
 
 # ------------------------------------------------------------- many random keys ----
 
+@pytest.mark.slow
 @pytest.mark.parametrize("method", ["squad", "slerp"])
 def test_fifty_random_keys(method):
     rng = np.random.default_rng(50)
@@ -492,6 +501,7 @@ def test_fifty_random_keys(method):
     assert rw <= W_TOL and ra <= A_TOL
 
 
+@pytest.mark.slow
 def test_timed_keys():
     # with key times the parameter is time: domain and knots are the key times
     keys = np.array([rot(a, d) for a, d in [((1, 0, 0), 0.0), ((1, 0, 0), 0.7),
@@ -628,6 +638,7 @@ def test_our_ecos_wrapper_agrees_with_seidel_on_linear_limits():
     np.testing.assert_allclose(ecos.grid_speed, seidel.grid_speed, atol=1e-5)
 
 
+@pytest.mark.slow
 def test_our_ecos_wrapper_agrees_with_toppras(monkeypatch, paper_squad):
     # toppra 0.6.10 ships an ECOS wrapper but reports it unavailable; forced on, it solves the
     # same conic problem (its sign slip on (u, x) in the cone does not matter here: our cones
@@ -651,6 +662,7 @@ def test_our_ecos_wrapper_agrees_with_toppras(monkeypatch, paper_squad):
     np.testing.assert_allclose(theirs.grid_speed, ours.grid_speed, atol=1e-5)
 
 
+@pytest.mark.slow
 def test_duration_converges_from_above():
     # TOPP-RA on a grid is conservative: the limits are enforced at the grid points and inside
     # the intervals, so a finer grid is faster; the error is first order in the grid step
@@ -796,6 +808,7 @@ def test_solver_failure_is_a_value_error(monkeypatch):
             qp.time_optimal(curve, 1.0, 2.0, per_axis=per_axis)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("method", ["slerp", "c2", "squad"])
 def test_a_held_pose_is_timed(method):
     # Found by the check page: after the path was reparametrised, a held segment (|w_s| of
