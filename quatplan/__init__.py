@@ -65,7 +65,14 @@ from ._squad import (
 )
 from ._timing import Motion, time_optimal, uniform_scaling_duration
 from ._validation import UNIT_NORM_TOL
-from .metrics import MethodComparison, PathMetrics, compare_methods, path_metrics, sample_rates
+from .metrics import (
+    MethodComparison,
+    PathMetrics,
+    build_curves,
+    compare_methods,
+    path_metrics,
+    sample_rates,
+)
 from .paper import is_paper_example, paper_key_poses
 from .poses_io import (
     POSE_FORMATS,
@@ -113,6 +120,7 @@ __all__ = [
     "axis_tangent_angles",
     "axis_velocities",
     "body_axes",
+    "build_curves",
     "compare_methods",
     "conjugate",
     "construction_curve",

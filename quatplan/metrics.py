@@ -10,7 +10,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ._curve import as_curve, blocks
-from ._validation import check_positive
+from ._validation import check_choice, check_positive
 from .smoothness import SmoothnessReport, knot_smoothness
 
 
@@ -141,6 +141,54 @@ def _curves(keys, methods, times, method_options, options):
         raise ValueError(f"Expected methods to be a list of method names, got {methods!r}")
     return {m: as_curve(keys, m, times, **options, **method_options.get(m, {}))
             for m in methods}
+
+
+def build_curves(keys, methods, *, times=None, method_options=None, **options):
+    """Each method's curve through ``keys``, and the methods that refuse these keys.
+
+    A method may refuse valid keys for a reason of its own: scipy's spline where its solver
+    misses a key, the log-quaternion B-spline at a key of -1. The others can still be compared:
+    pass ``list(curves)`` to :func:`compare_methods` or :func:`sample_rates`, and say why the
+    rest are missing. An input that every method refuses (keys that are not unit quaternions,
+    times that do not increase) raises the first method's error, and an unknown method name
+    is refused with the list of names.
+
+    Returns
+    -------
+    curves : dict of method -> Curve
+        In the order of ``methods``.
+    refused : dict of method -> str
+        The message of each refusal.
+
+    >>> import quatplan as qp
+    >>> keys = [[1, 0, 0, 0], [0, 1, 0, 0], [1, 0, 0, 0]]   # a half turn there and back
+    >>> curves, refused = build_curves(keys, ["slerp", "c2", "log_bspline"])
+    >>> list(curves), list(refused)
+    (['slerp', 'c2'], ['log_bspline'])
+    """
+    from ._registry import METHODS
+
+    if isinstance(methods, str):
+        raise ValueError(f"Expected methods to be a list of method names, got {methods!r}")
+    methods = list(methods)
+    if not methods:
+        raise ValueError("Expected methods to name at least one method, got none")
+    for m in methods:
+        check_choice(m, "method", METHODS)
+    method_options = method_options or {}
+    unknown = sorted(set(method_options) - set(methods))
+    if unknown:
+        raise ValueError(f"method_options names method(s) not compared: {', '.join(unknown)}")
+    curves, refused, first = {}, {}, None
+    for m in methods:
+        try:
+            curves[m] = as_curve(keys, m, times, **options, **method_options.get(m, {}))
+        except ValueError as exc:
+            refused[m] = str(exc)
+            first = first or exc
+    if not curves:
+        raise first
+    return curves, refused
 
 
 def compare_methods(keys, methods, per_segment: int = 201, *, times=None,

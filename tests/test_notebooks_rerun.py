@@ -4,7 +4,9 @@ Every parameterised notebook (03, 04, 05, 07, 08, 09) is run on each pose list o
 :data:`CASES`: two poses, a 179 deg step and a 360 deg pose, twelve poses, a held pose, poses
 all about the body y axis, half turns (given as quaternions, one of them negated),
 near-identical poses, key times whose neighbouring intervals differ 1000 times, and the paper's
-own poses given as quaternions (which must still be recognised as the paper's example).
+own poses given as quaternions (which must still be recognised as the paper's example), a
+half turn there and back (a method refuses the keys: it is named, the others compare), and
+distinct poses closer than the hold tolerance.
 The parameters are injected by papermill (a cell tagged ``injected-parameters`` after the
 ``parameters`` cell), with few samples so that the battery is fast. A run fails on
 
@@ -82,6 +84,13 @@ CASES = {
         "TIMES": [0.0, 1.0, 1.001, 2.001, 3.0]},
     # to 10 decimals, as a reader would paste them (and as examples/formats/kuka.csv gives them)
     "paper's keys as quaternions": {"KEYS": np.round(qp.paper_key_poses(), 10).tolist()},
+    # a half turn about x and back: either way round is as short, and the log-quaternion
+    # B-spline refuses the keys (the tie makes the last key -1); the other methods compare
+    "a half turn there and back": {"KEYS": [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0],
+                                            [1.0, 0.0, 0.0, 0.0]]},
+    # distinct keys closer than smoothness.HOLD_TOL (1e-9 rad): every segment counts as a hold
+    "poses 1e-9 deg apart": {"POSES": _aa(((1, 2, 3), 0), ((1, 2, 3), 1e-9), ((1, 2, 3), 2e-9),
+                                          ((1, 2, 3), 3e-9))},
 }
 
 
@@ -315,7 +324,7 @@ class TestSphereCurves(Battery):
             # the Hopf map forgets rotation about the body y axis: the image stands still
             assert text.count("Hopf tangent angle undefined") == 2 * len(knots_of(keys))
             assert one_point + "the motion turns by 2.97 rad, about the body y axis only" in text
-        elif case == "near-identical poses":
+        elif case in ("near-identical poses", "poses 1e-9 deg apart"):
             assert one_point + "the poses are the same to within" in text
         else:
             assert one_point not in text
@@ -359,10 +368,18 @@ class TestInterpolatorsCompared(Battery):
         second = ("paper example (as given)" if case == "paper's keys as quaternions"
                   else "your poses")
         assert f"{second}: {len(keys)} keys" in text
+        # a method refused for the second motion (and so for it with the hold) is named
+        refused = ["log_bspline"] if case == "a half turn there and back" else []
+        found = re.findall(r"^(your poses|with the hold): (\w+) is refused for these keys",
+                           text, re.M)
+        assert found == [(motion, m) for motion in ("your poses", "with the hold")
+                         for m in refused], found
         for m in ("slerp", "squad", "squad_timed", "spline", "c2", "log_bspline"):
-            assert len(re.findall(rf"^{m}\s", text, re.M)) >= 3, m  # paper, second, hold
+            # in the tables of the paper, the second motion and the hold
+            assert len(re.findall(rf"^{m}\s", text, re.M)) >= (1 if m in refused else 3), m
         # the frame-invariance claim is withheld where consecutive keys are a half turn apart
-        assert ("turn by half a turn" in text) == (case == "half turns as quaternions")
+        assert ("turn by half a turn" in text) == (case in ("half turns as quaternions",
+                                                           "a half turn there and back"))
 
 
 class TestTimeAwareKeys(Battery):
@@ -383,12 +400,16 @@ class TestTimeAwareKeys(Battery):
         assert ("no key times given: one second per segment" in text) == (case == "twelve poses")
 
 
+#: Poses that do not turn, for notebook 09: nothing to time.
+STILL = ("near-identical poses", "poses 1e-9 deg apart")
+
+
 class TestPathToMotion(Battery):
     notebook = "09-from-path-to-motion.ipynb"
     figures = ("fig9a-paper-timed-motions.png", "fig9b-seam-timed-motions.png")
     def expected_figures(self, case):
         # poses that do not turn: nothing to time, no figure of the second motion
-        return self.figures[:1] if case == "near-identical poses" else self.figures
+        return self.figures[:1] if case in STILL else self.figures
 
     def expect(self, text, case, keys, nb):
         assert "limits: |omega| <= 1 rad/s, |alpha| <= 2 rad/s^2" in text
@@ -398,10 +419,13 @@ class TestPathToMotion(Battery):
         methods = ["slerp", "squad", "squad_timed", "spline", "c2", "log_bspline"]
         rows = re.findall(rf"^({'|'.join(methods)})\s+\d", text, re.M)
         not_timed = re.findall(rf"^({'|'.join(methods)}): not timed: (.*)$", text, re.M)
-        if case == "near-identical poses":
+        if case in STILL:
             assert rows == methods                      # the paper's example only
             assert [m for m, _ in not_timed] == methods
             assert all("does not turn" in why for _, why in not_timed)
+        elif case == "a half turn there and back":     # the log spline refuses the keys
+            assert rows == methods + methods[:-1]
+            assert not_timed == [("log_bspline", not_timed[0][1])] and "-1" in not_timed[0][1]
         else:
             assert rows == methods + methods and not not_timed, not_timed
         assert "fastest path to execute" not in text

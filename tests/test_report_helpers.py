@@ -113,3 +113,34 @@ def test_sample_rates_and_figure(paper_keys):
     plt.close(fig)
     with pytest.raises(ValueError, match="unit to be 'u' or 't'"):
         plotting.speed_acceleration_figure(rates, "t", unit="s")
+
+
+# ---- build_curves: a method that refuses valid keys is named, the others compared ----------
+
+def test_build_curves_keeps_the_methods_that_build_and_names_the_rest():
+    keys = [[1.0, 0, 0, 0], [0, 1.0, 0, 0], [1.0, 0, 0, 0]]   # a half turn there and back
+    curves, refused = qp.build_curves(keys, list(qp.METHODS))
+    assert list(refused) == ["log_bspline"] and "-1" in refused["log_bspline"]
+    assert list(curves) == [m for m in qp.METHODS if m != "log_bspline"]
+    assert all(c.method == m for m, c in curves.items())
+    # the survivors are what compare_methods then compares
+    assert set(qp.compare_methods(keys, list(curves), 16)) == set(curves)
+
+
+def test_build_curves_passes_options_to_one_method():
+    curves, refused = qp.build_curves(qp.paper_key_poses(), ["c2", "slerp"],
+                                      method_options={"c2": {"ends": "natural"}})
+    assert refused == {} and curves["c2"].ends == "natural"
+    with pytest.raises(ValueError, match="not compared: squad"):
+        qp.build_curves(qp.paper_key_poses(), ["c2"], method_options={"squad": {}})
+
+
+def test_build_curves_refuses_what_no_method_could_take():
+    with pytest.raises(ValueError, match="method to be one of"):
+        qp.build_curves(qp.paper_key_poses(), ["slerp", "bezier"])
+    with pytest.raises(ValueError, match="norm 2"):
+        qp.build_curves([[1.0, 0, 0, 0], [0, 2.0, 0, 0]], ["slerp", "c2"])
+    with pytest.raises(ValueError, match="list of method names"):
+        qp.build_curves(qp.paper_key_poses(), "slerp")
+    with pytest.raises(ValueError, match="at least one"):
+        qp.build_curves(qp.paper_key_poses(), [])
