@@ -1011,7 +1011,10 @@ def write_samples(path, analysis: CheckAnalysis, method: str, rate: float,
             for s in range(0, t.size, block):
                 ts = t[s:s + block]
                 q, w, a = evaluate(ts)
-                np.savetxt(f, np.column_stack([ts, q, w, a]), fmt="%.12g", delimiter=",")
+                # times to the last bit (%.17g): key times may be clock readings, 1.7e9 s,
+                # where 12 digits would repeat samples 4 ms apart
+                np.savetxt(f, np.column_stack([ts, q, w, a]), fmt=["%.17g"] + ["%.12g"] * 10,
+                           delimiter=",")
         os.replace(tmp, path)
     finally:
         if tmp.exists():

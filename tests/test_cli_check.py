@@ -254,6 +254,20 @@ def test_samples_with_key_times(tmp_path, capsys):
     np.testing.assert_allclose(data[:, 5:8], curve(data[:, 0], 1), atol=1e-11)
 
 
+def test_samples_keep_clock_times_to_the_last_bit(tmp_path, capsys):
+    # key times as clock readings (Unix seconds): samples 4 ms apart must stay distinct
+    p = write(tmp_path, "axis_x,axis_y,axis_z,angle_deg,time\n1,0,0,0,1718000000.0\n"
+                        "1,0,0,30,1718000001.0\n0,1,0,30,1718000002.5\n")
+    s = tmp_path / "s.csv"
+    status, _, _ = run(capsys, p, "--method", "c2", "--out", tmp_path / "p.html",
+                       "--samples", s, "--rate", "250")
+    assert status == 0
+    t = np.loadtxt(s.read_text(encoding="utf-8").splitlines()[1:], delimiter=",")[:, 0]
+    assert t.size == 626 and t[0] == 1718000000.0 and t[-1] == 1718000002.5
+    # 4 ms apart to the resolution of a double at 1.7e9 s (2.4e-7 s)
+    np.testing.assert_allclose(np.diff(t), 0.004, rtol=0, atol=np.spacing(t[-1]))
+
+
 @pytest.mark.slow
 def test_samples_time_optimal_and_seconds_per_segment(tmp_path, capsys):
     p = write(tmp_path, "axis_x,axis_y,axis_z,angle_deg\n1,0,0,45\n0,0,1,60\n1,2,3,15\n")
