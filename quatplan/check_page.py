@@ -302,7 +302,7 @@ def _timed(check: MethodCheck, omega_max: float, alpha_max: float) -> None:
     """Time the method's path (as :func:`quatplan.metrics.compare_timings` does, with the
     sample counts bounded); sets ``check.timing`` and the grid facts, or ``timing_error``."""
     from ._timing import time_optimal, uniform_scaling_duration
-    from .metrics import TimedPath
+    from .metrics import TimedPath, rest_knots
 
     curve, met = check.curve, check.metrics
     try:
@@ -313,9 +313,7 @@ def _timed(check: MethodCheck, omega_max: float, alpha_max: float) -> None:
         t = np.linspace(0.0, motion.duration, n)
         w = np.linalg.norm(motion(t, 1), axis=-1)
         a = np.linalg.norm(motion(t, 2), axis=-1)
-        s_knots = np.interp(curve.knots[1:-1], motion.grid, motion.grid_speed)
-        stops = tuple(int(j + 1) for j in np.flatnonzero(
-            s_knots <= 1e-9 * max(float(motion.grid_speed.max()), 1e-300)))
+        stops = rest_knots(curve, motion, float(w.max()))
         samples = int(min(max(4001, 200 * (curve.n_keys - 1) + 1), 4 * METRIC_SAMPLES))
         uniform = uniform_scaling_duration(curve, omega_max, alpha_max, samples=samples)
     except ValueError as exc:

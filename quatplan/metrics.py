@@ -245,11 +245,25 @@ class TimedPath:
     uniform_duration: float   # s: the curve's own parametrisation, uniformly scaled to the limits
     peak_speed: float         # rad/s, sampled from the motion
     peak_acceleration: float  # rad/s^2, sampled from the motion
-    stops: tuple              # interior knots where the motion comes to rest (kinks)
+    stops: tuple              # interior knots where the motion is at rest (corners, holds)
     path_at_rest: bool        # the path itself starts and ends at rest: then the uniform
     #                           scaling is a rest-to-rest timing too, and bounds the optimum
     omega_max: float = float("nan")   # the norm limits used (NaN for per-axis limits)
     alpha_max: float = float("nan")
+
+
+def rest_knots(curve, motion, peak_speed: float) -> tuple:
+    """The interior knots (1 to n - 2) where ``motion``, a timing of ``curve``, is at rest.
+
+    There ``|w| = |w_s| s'`` is zero on both sides (to 1e-9 of ``peak_speed``): where the
+    timing stops the path (``s' = 0``, at a corner) or where the path itself stops
+    (``w_s = 0``: ``c2`` at a hold)."""
+    knots = curve.knots[1:-1]
+    s_knots = np.interp(knots, motion.grid, motion.grid_speed)
+    w_s = np.maximum(*(np.linalg.norm(curve(knots, 1, side=side), axis=-1)
+                       for side in ("left", "right")))
+    return tuple(int(j + 1) for j in np.flatnonzero(
+        w_s * s_knots <= 1e-9 * max(peak_speed, 1e-300)))
 
 
 def compare_timings(keys, methods, omega_max, alpha_max, *, times=None, per_axis=False,
@@ -275,9 +289,7 @@ def compare_timings(keys, methods, omega_max, alpha_max, *, times=None, per_axis
         w = np.linalg.norm(motion(t, 1), axis=-1)
         a = np.linalg.norm(motion(t, 2), axis=-1)
         metrics = path_metrics(c, per_segment=201)
-        s_knots = np.interp(c.knots[1:-1], motion.grid, motion.grid_speed)
-        stops = tuple(int(j + 1) for j in np.flatnonzero(
-            s_knots <= 1e-9 * max(float(motion.grid_speed.max()), 1e-300)))
+        stops = rest_knots(c, motion, float(w.max()))
         # the largest angular speed the limits allow: W, or |(W_x, W_y, W_z)| per axis
         w_top = float(np.linalg.norm(np.broadcast_to(np.asarray(omega_max, float), 3))
                       if per_axis else omega_max)

@@ -245,6 +245,24 @@ def test_compare_timings_stops_only_at_kinks():
     assert out["squad"].duration < 2.76
 
 
+@pytest.mark.slow
+def test_c2_is_at_rest_at_a_hold_and_says_so():
+    # c2 stops its own path at both keys of a hold (w_s = 0 there): the timed motion is at
+    # rest at those knots, though the timing's path speed s' is not 0 there; SLERP stops at
+    # both as corners; SQUAD passes through
+    keys = qp.keys_from_axis_angles([((1, 0, 0), 0), ((1, 0, 0), 30), ((1, 0, 0), 30),
+                                     ((0, 1, 0), 30)])
+    out = compare_timings(keys, ["slerp", "squad", "c2"], 1.0, 2.0, times=[0.0, 1.0, 2.0, 3.0])
+    assert out["slerp"].stops == (1, 2) and out["c2"].stops == (1, 2)
+    assert out["squad"].stops == ()
+    motion = out["c2"].motion
+    t = np.linspace(0.0, motion.duration, 20001)
+    w = np.linalg.norm(motion(t, 1), axis=-1)
+    at_rest = t[w <= 1e-9 * w.max()]
+    assert at_rest.size > 2 and at_rest[0] == 0.0 and at_rest[-1] == motion.duration
+    assert np.any((at_rest > 0) & (at_rest < motion.duration))     # at rest inside too
+
+
 def test_a_jump_of_speed_alone_is_not_a_kink():
     # three keys on one rotation about a fixed axis, the second half traversed 1000 times
     # faster: w_s keeps its direction at the knot and its magnitude jumps 1000 times. The path
