@@ -109,13 +109,13 @@ def run_report(args) -> int:
     try:
         index = build_report(root, out, write_back=not args.no_write_back and poses is None,
                              execute=not args.no_execute, jobs=args.jobs,
-                             progress=lambda line: print(line, flush=True), poses=poses)
+                             progress=lambda line: _say(line, flush=True), poses=poses)
     except ReportError as exc:
         print(f"quatplan report: failed: {exc}", file=sys.stderr)
         print("quatplan report: nothing was written; the committed notebooks and figures are "
               "untouched", file=sys.stderr)
         return 1
-    print(f"open {index}")
+    _say(f"open {index}")
     return 0
 
 
@@ -136,6 +136,18 @@ def _same_file(a: Path, b: Path) -> bool:
     except OSError:
         pass
     return os.path.abspath(a) == os.path.abspath(b)
+
+
+def _say(*parts, **kwargs) -> None:
+    """``print`` to stdout that survives a closed pipe (``quatplan check ... | head``): from
+    then on the output goes nowhere, and the command still writes its files and exits as it
+    would have."""
+    try:
+        print(*parts, **kwargs)
+    except BrokenPipeError:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
 
 
 def _check_error(message: str) -> int:
@@ -215,12 +227,12 @@ def run_check(args) -> int:
     header = (f"{len(keys)} key poses ({poses.format}{encoding}) from {args.poses}"
               + (f", at times {times[0]:g} to {times[-1]:g}"
                  if poses.times is not None else "") + spacing)
-    print(header, flush=True)
+    _say(header, flush=True)
     try:
         analysis = analyse_poses(keys, methods, times=times, lines=poses.lines,
                                  omega_max=None if limits is None else limits[0],
                                  alpha_max=None if limits is None else limits[1],
-                                 progress=lambda line: print(line, flush=True))
+                                 progress=lambda line: _say(line, flush=True))
     except ValueError as exc:
         return _check_error(f"{args.poses}: {exc}")
     if not analysis.usable:
@@ -242,22 +254,22 @@ def run_check(args) -> int:
             return _check_error(f"--samples: {rows:,} rows at {args.rate:g} Hz over "
                                 f"{base.end - base.start:g} s, more than {MAX_SAMPLE_ROWS:,}; "
                                 "lower --rate")
-    print()
-    print(format_check_text(analysis))
+    _say()
+    _say(format_check_text(analysis))
     page = build_check_page(analysis, f"quatplan check: {Path(args.poses).name}",
                             source=str(args.poses), description=header)
     try:
         write_atomically(out, page)
     except OSError as exc:
         return _check_error(f"cannot write {out}: {exc.strerror or exc}")
-    print(f"\nwrote {out}")
+    _say(f"\nwrote {out}")
     if args.samples is not None:
         try:
             rows = write_samples(args.samples, analysis, args.method, args.rate)
         except OSError as exc:
             return _check_error(f"cannot write {args.samples}: {exc.strerror or exc}")
-        print(f"wrote {args.samples}: {rows:,} samples of {args.method} at {args.rate:g} Hz "
-              f"from {base.what}: " + ",".join(SAMPLE_COLUMNS) + " (world frame)")
+        _say(f"wrote {args.samples}: {rows:,} samples of {args.method} at {args.rate:g} Hz "
+             f"from {base.what}: " + ",".join(SAMPLE_COLUMNS) + " (world frame)")
     return 0
 
 
@@ -336,7 +348,7 @@ def main(argv=None) -> int:
                           "in rad/s; a time base for --samples)")
     args = parser.parse_args(argv)
     if args.command == "example":
-        print(example_report())
+        _say(example_report())
         return 0
     if args.command == "report":
         return run_report(args)

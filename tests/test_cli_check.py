@@ -412,3 +412,20 @@ def test_many_poses_are_bounded(tmp_path, n, seconds, megabytes, page_mb):
     assert f"{knots:,} interior knots: " in page
     assert page.count(f"<summary>all {knots:,} knots of ") == len(qp.METHODS)
     assert len(r.stdout) < 100_000                       # the text stays short too
+
+
+@pytest.mark.slow
+def test_a_closed_pipe_still_writes_the_page(tmp_path):
+    # `quatplan check seam.csv | head -1`: the reader leaves after the first line; the command
+    # still writes its page and samples, quietly, with status 0 (it was a BrokenPipeError
+    # traceback, status 1, and no page)
+    page, samples = tmp_path / "p.html", tmp_path / "s.csv"
+    proc = subprocess.Popen([sys.executable, "-m", "quatplan", "check", str(EXAMPLE), "--method",
+                             "c2", "--out", str(page), "--samples", str(samples), "--rate", "50"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=tmp_path)
+    first = proc.stdout.readline()
+    proc.stdout.close()                     # as head does
+    err = proc.stderr.read()
+    assert proc.wait(120) == 0, err
+    assert first.startswith(b"7 key poses (axis-angle)") and err == b""
+    assert page.stat().st_size > 10_000 and len(samples.read_text().splitlines()) == 362
