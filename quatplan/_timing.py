@@ -164,6 +164,12 @@ def _check_curve(curve):
     return lo, hi, knots
 
 
+#: The limits time_optimal accepts (rad/s and rad/s^2): tested at both ends on every method,
+#: norm and per-axis limits; beyond them the squared path speeds overflow or underflow
+#: (1e300 gave an infinite acceleration, 1e-300 a division by zero).
+LIMIT_RANGE = (1e-12, 1e12)
+
+
 def _check_limit(value, name: str, per_axis: bool) -> np.ndarray:
     """A positive finite limit: a scalar, or (per-axis) a scalar or length-3 array -> shape (3,)
     for per-axis, shape () otherwise."""
@@ -178,6 +184,11 @@ def _check_limit(value, name: str, per_axis: bool) -> np.ndarray:
                          f"per_axis=True for per-axis limits), got shape {arr.shape}")
     if np.any(arr <= 0):
         raise ValueError(f"Expected {name} > 0, got {value!r}")
+    if np.any(arr < LIMIT_RANGE[0]) or np.any(arr > LIMIT_RANGE[1]):
+        raise ValueError(f"Expected {name} between {LIMIT_RANGE[0]:g} and {LIMIT_RANGE[1]:g} "
+                         f"(rad/s or rad/s^2), got {value!r}: quatplan times paths within these "
+                         "limits, far beyond any arm's, where the squared speeds of the "
+                         "timing stay well inside double precision")
     return arr
 
 

@@ -44,6 +44,7 @@ from pathlib import Path
 import numpy as np
 
 from ._registry import METHODS
+from .tables import _cell
 
 #: A path longer than this times SLERP's (the shortest path through the keys) is warned about.
 LONG_PATH_RATIO = 1.5
@@ -378,7 +379,6 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
     """
     from ._algebra import _rotation_angle
     from ._curve import Curve
-    from ._validation import check_positive
     from .metrics import path_metrics
     from .smoothness import knot_smoothness
 
@@ -392,8 +392,10 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
         raise ValueError("Expected omega_max and alpha_max together (both or neither)")
     limits = None
     if omega_max is not None:
-        limits = (float(check_positive(omega_max, "omega_max")),
-                  float(check_positive(alpha_max, "alpha_max")))
+        from ._timing import _check_limit
+
+        limits = (float(_check_limit(omega_max, "omega_max", False)),
+                  float(_check_limit(alpha_max, "alpha_max", False)))
     # SLERP: the shortest path through the keys, and the check of the keys and times
     reference = Curve(keys, "slerp", times)
     k = reference.keys
@@ -663,12 +665,16 @@ def _timing_table(analysis: CheckAnalysis) -> str:
             rows.append([_esc(m), f'<td class="qp-text" colspan="8">not timed: '
                                   f"{_esc(c.timing_error)}</td>"])
             continue
-        half = "-" if c.timing_half is None else f"{c.timing_half[1]:.3f} ({c.timing_half[0]:,})"
+        def num(v, decimals):
+            return _cell(v, 9, decimals).strip()     # as in the text table
+
+        half = ("-" if c.timing_half is None
+                else f"{num(c.timing_half[1], 3)} ({c.timing_half[0]:,})")
         stops = _listed(x.stops) if x.stops else "none"
-        rows.append([_esc(m), f"<strong>{x.duration:.3f}</strong>", half,
-                     f"{c.timing_grid:,}", f"{x.lower_bound:.3f}",
-                     f"{x.uniform_duration:.3f}" + ("*" if x.path_at_rest else ""),
-                     f"{x.peak_speed:.4f}", f"{x.peak_acceleration:.4f}",
+        rows.append([_esc(m), f"<strong>{num(x.duration, 3)}</strong>", half,
+                     f"{c.timing_grid:,}", num(x.lower_bound, 3),
+                     num(x.uniform_duration, 3) + ("*" if x.path_at_rest else ""),
+                     num(x.peak_speed, 4), num(x.peak_acceleration, 4),
                      f'<td class="qp-text">{_esc(stops)}</td>'])
     return _table(head, rows)
 

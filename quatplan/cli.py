@@ -78,10 +78,24 @@ def _report_folder_problem(out: Path, root: Path, poses=None) -> str | None:
     return None
 
 
+def project_root(root=None) -> Path:
+    """The project folder of ``report``: ``root`` if given; else the current folder if it holds
+    ``notebooks/``, else the checkout this package was installed from (``pip install -e``), so
+    that ``report --poses`` works from the folder of one's own poses file too."""
+    if root is not None:
+        return Path(root).resolve()
+    here = Path.cwd()
+    checkout = Path(__file__).resolve().parent.parent
+    for candidate in (here, checkout):
+        if (candidate / "notebooks").is_dir():
+            return candidate.resolve()
+    return here.resolve()
+
+
 def run_report(args) -> int:
     from .html_report import PosesRun, ReportError, build_report
 
-    root = Path(args.root).resolve()
+    root = project_root(args.root)
     poses = None
     if args.poses is not None:
         from .poses_io import PosesError, read_poses
@@ -268,8 +282,10 @@ def run_check(args) -> int:
             rows = write_samples(args.samples, analysis, args.method, args.rate)
         except OSError as exc:
             return _check_error(f"cannot write {args.samples}: {exc.strerror or exc}")
+        what = (f"keys {args.seconds_per_segment:g} s apart (--seconds-per-segment)"
+                if base.kind == "times" and args.seconds_per_segment is not None else base.what)
         _say(f"wrote {args.samples}: {rows:,} samples of {args.method} at {args.rate:g} Hz "
-             f"from {base.what}: " + ",".join(SAMPLE_COLUMNS) + " (world frame)")
+             f"from {what}: " + ",".join(SAMPLE_COLUMNS) + " (world frame)")
     return 0
 
 
@@ -300,7 +316,8 @@ def main(argv=None) -> int:
     rep = sub.add_parser("report", help="execute every notebook and build the offline HTML report")
     rep.add_argument("--out", help="folder for the HTML report (default: build/report; with "
                                    "--poses, build/report-<file stem>)")
-    rep.add_argument("--root", default=".", help="the project folder (default: .)")
+    rep.add_argument("--root", help="the project folder (default: the current folder if it "
+                                    "holds notebooks/, else this quatplan checkout)")
     rep.add_argument("--no-write-back", action="store_true",
                      help="do not rewrite notebooks/ and figures/ (only build the HTML)")
     rep.add_argument("--no-execute", action="store_true",

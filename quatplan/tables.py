@@ -97,6 +97,16 @@ def format_method_comparison(results: dict) -> str:
     return "\n".join(lines)
 
 
+def _cell(x: float, width: int, decimals: int) -> str:
+    """``x`` right-aligned in ``width`` characters with ``decimals`` decimals, or in three
+    significant digits where fixed-point would not fit or would show a value that is not zero
+    as 0 (durations of a microsecond, peaks of a million)."""
+    text = f"{x:{width}.{decimals}f}"
+    if len(text) > width or (x != 0 and abs(x) < 0.5 * 10.0 ** -decimals):
+        text = f"{x:{width}.3g}"
+    return text
+
+
 def format_timings(timings: dict) -> str:
     """A table, one row per method: the time-optimal duration of its path under the limits,
     the bounds it must respect, the peaks of the timed motion and the knots where it stops.
@@ -106,17 +116,17 @@ def format_timings(timings: dict) -> str:
     timings : dict
         As :func:`quatplan.metrics.compare_timings` returns.
     """
-    head = (f"{'method':12s} {'duration':>9s} {'>= L/W':>7s} {'uniform':>8s} {'path':>7s} "
+    head = (f"{'method':12s} {'duration':>9s} {'>= L/W':>7s} {'uniform':>8s}  {'path':>7s} "
             f"{'peak |w|':>8s} {'peak |a|':>8s}  stops at knots")
-    units = (f"{'':12s} {'s':>9s} {'s':>7s} {'s':>8s} {'rad':>7s} {'rad/s':>8s} "
+    units = (f"{'':12s} {'s':>9s} {'s':>7s} {'s':>8s}  {'rad':>7s} {'rad/s':>8s} "
              f"{'rad/s^2':>8s}")
     lines = [head, units]
     for m, x in timings.items():
-        uniform = f"{x.uniform_duration:8.3f}" + ("*" if x.path_at_rest else " ")
+        mark = "*" if x.path_at_rest else " "
         stops = ", ".join(str(k) for k in x.stops) if x.stops else "none"
-        lines.append(f"{m:12s} {x.duration:9.3f} {x.lower_bound:7.3f} {uniform:>9s}"
-                     f"{x.path_length:7.4f} {x.peak_speed:8.4f} {x.peak_acceleration:8.4f}  "
-                     f"{stops}")
+        lines.append(f"{m:12s} {_cell(x.duration, 9, 3)} {_cell(x.lower_bound, 7, 3)} "
+                     f"{_cell(x.uniform_duration, 8, 3)}{mark} {_cell(x.path_length, 7, 4)} "
+                     f"{_cell(x.peak_speed, 8, 4)} {_cell(x.peak_acceleration, 8, 4)}  {stops}")
     lines.append("* the path starts and ends at rest, so its uniform scaling is itself a "
                  "rest-to-rest timing and bounds the optimum from above")
     return "\n".join(lines)

@@ -31,3 +31,15 @@ def test_unknown_command_exits_2(capsys):
         cli.main(["frobnicate"])
     assert exc.value.code == 2
     assert "invalid choice" in capsys.readouterr().err
+
+
+def test_report_finds_its_project_from_any_folder(tmp_path, monkeypatch):
+    from conftest import ROOT
+
+    from quatplan.cli import project_root
+
+    monkeypatch.chdir(tmp_path)                      # no notebooks/ here: this checkout
+    assert project_root() == ROOT
+    (tmp_path / "notebooks").mkdir()                 # a project of one's own: it
+    assert project_root() == tmp_path.resolve()
+    assert project_root(str(ROOT / "notebooks")) == ROOT / "notebooks"   # as given

@@ -279,6 +279,7 @@ def test_samples_time_optimal_and_seconds_per_segment(tmp_path, capsys):
     status, out, _ = run(capsys, p, "--method", "squad", "--samples", s, "--rate", "100",
                          "--seconds-per-segment", "2")
     assert status == 0 and "3 key poses (axis-angle) from" in out and ", 2 s per segment" in out
+    assert "samples of squad at 100 Hz from keys 2 s apart (--seconds-per-segment)" in out
     data = np.loadtxt(s.read_text().splitlines()[1:], delimiter=",")
     assert data[-1, 0] == 4.0 and data.shape[0] == 401
     keys = read_poses(p).keys

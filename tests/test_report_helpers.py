@@ -144,3 +144,24 @@ def test_build_curves_refuses_what_no_method_could_take():
         qp.build_curves(qp.paper_key_poses(), "slerp")
     with pytest.raises(ValueError, match="at least one"):
         qp.build_curves(qp.paper_key_poses(), [])
+
+
+@pytest.mark.slow
+def test_timing_table_shows_every_magnitude_in_its_column():
+    from dataclasses import replace
+
+    from quatplan.metrics import compare_timings
+    from quatplan.tables import _cell
+
+    assert _cell(3.1372, 9, 3) == "    3.137" and _cell(0.0, 7, 3) == "  0.000"
+    assert _cell(1.9e-5, 9, 3).strip() == "1.9e-05"       # not 0.000
+    assert _cell(123.277, 7, 4).strip() == "123"          # 123.2770 would not fit in 7
+    x = compare_timings(qp.paper_key_poses(), ["c2"], 1.0, 2.0)["c2"]
+    rows = {"small": replace(x, duration=1.9e-5, lower_bound=1.7e-9, uniform_duration=2.7e-9),
+            "large": replace(x, duration=7064.3, uniform_duration=14130.0, path_length=70.63,
+                             peak_speed=2.4e5, peak_acceleration=1e11)}
+    lines = report.format_timings(rows).splitlines()
+    assert lines[2].split() == ["small", "1.9e-05", "1.7e-09", "2.7e-09*", "2.1924", "1.0000",
+                                "2.0000", "none"]
+    assert lines[3].split() == ["large", "7064.300", "2.192", "1.41e+04*", "70.6300",
+                                "2.4e+05", "1e+11", "none"]

@@ -844,3 +844,27 @@ def test_a_held_pose_is_timed(method):
         inside = (s > 3.0) & (s < 4.0)
         q = motion(t[inside])
         assert qp.rotation_angle(q, held[3]).max() < 1e-12
+
+
+@pytest.mark.slow
+def test_limits_far_beyond_any_arm_are_timed_and_beyond_those_refused():
+    # 1e300 gave an infinite acceleration, 1e-300 a division by zero: LIMIT_RANGE bounds them
+    import warnings
+
+    from quatplan._timing import LIMIT_RANGE
+
+    lo, hi = LIMIT_RANGE
+    curve = qp.Curve(qp.paper_key_poses(), "c2")
+    for W, A in ((hi, hi), (lo, lo), (hi, lo), (lo, hi)):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")                 # no overflow or division warning
+            motion = qp.time_optimal(curve, W, A)
+        t = np.linspace(0.0, motion.duration, 2001)
+        assert np.linalg.norm(motion(t, 1), axis=-1).max() <= W * 1.005
+        assert np.linalg.norm(motion(t, 2), axis=-1).max() <= A * 1.05
+    for W, A, name in ((10 * hi, 1.0, "omega_max"), (1.0, lo / 10, "alpha_max"),
+                       (1e300, 1e300, "omega_max")):
+        with pytest.raises(ValueError, match=f"Expected {name} between 1e-12 and 1e\\+12"):
+            qp.time_optimal(curve, W, A)
+    with pytest.raises(ValueError, match="between"):
+        qp.time_optimal(curve, [1.0, 1.0, 1e13], 2.0, per_axis=True)
