@@ -22,7 +22,8 @@ What the method is and is not (tested in ``tests/test_log_bspline.py``, shown in
 - The logarithm wraps at :math:`q = -1` (a turn of 360 degrees): two nearly equal poses on either
   side of it have logarithms about :math:`2\pi` apart, so a sequence of keys that turns past a
   full turn in total makes the spline take a detour (its path length jumps), and a key exactly at
-  ``-1`` has no logarithm at all (refused).
+  ``-1`` has no logarithm at all (refused). Where the step to a key is a half turn, both signs
+  of the key are as short, and quatplan takes the one that is not -1.
 - It is not invariant under a change of world frame: rotating every key by the same :math:`R`
   moves the points :math:`\ln(R Q_k)` non-linearly, and the curve changes shape (not only its
   orientation). SLERP, SQUAD and ``"c2"`` are invariant.
@@ -36,6 +37,30 @@ from ._algebra import _canonical_sign, _hemisphere_consistent, _log_vec, _rotate
 from ._curve import Curve
 from ._so3 import body_rates, rotvec_to_quaternion
 from ._spline import cubic_pieces
+
+#: |w| of a step's relative rotation below which the step is a half turn (a tie: both signs of
+#: the next key are as short a way).
+TIE = 1e-12
+
+
+def _minus_one(k: np.ndarray) -> np.ndarray:
+    return (k[..., 0] < 0) & (np.linalg.norm(k[..., 1:], axis=-1) <= 1e-12)
+
+
+def _away_from_minus_one_at_ties(k: np.ndarray) -> np.ndarray:
+    """Hemisphere-consistent keys where a key is -1 only if the way to it demands it.
+
+    Where the step to a key is a half turn, either sign of that key is as short a way, and the
+    tie-break of :func:`quatplan.hemisphere_consistent` may give -1, which has no logarithm.
+    Then the key and all after it are negated: +1 there, and every later step keeps its sign.
+    A key of -1 reached by steps shorter than a half turn (a full turn in three 120 deg steps)
+    stays, and is refused. One pass over the keys (not over samples)."""
+    k = k.copy()
+    for j in range(1, len(k)):
+        step_w = float(np.dot(k[j - 1], k[j]))
+        if _minus_one(k[j]) and abs(step_w) <= TIE:
+            k[j:] *= -1.0
+    return k
 
 
 class LogBSplineCurve(Curve):
@@ -55,7 +80,7 @@ class LogBSplineCurve(Curve):
                          **options)
         if shortest_path:
             k = self.keys * _canonical_sign(self.keys[:1])[:, None]
-            self.keys = _hemisphere_consistent(k)
+            self.keys = _away_from_minus_one_at_ties(_hemisphere_consistent(k))
             self.shortest_path = True
         self._build()
 
@@ -63,7 +88,7 @@ class LogBSplineCurve(Curve):
         from scipy.interpolate import make_interp_spline
 
         k = self.keys
-        minus_one = (k[:, 0] < 0) & (np.linalg.norm(k[:, 1:], axis=1) <= 1e-12)
+        minus_one = _minus_one(k)
         if minus_one.any():
             j = int(np.argmax(minus_one))
             raise ValueError(f"keys[{j}] is (numerically) -1, a turn of 360 degrees: its "

@@ -147,11 +147,11 @@ def build_curves(keys, methods, *, times=None, method_options=None, **options):
     """Each method's curve through ``keys``, and the methods that refuse these keys.
 
     A method may refuse valid keys for a reason of its own: scipy's spline where its solver
-    misses a key, the log-quaternion B-spline at a key of -1. The others can still be compared:
-    pass ``list(curves)`` to :func:`compare_methods` or :func:`sample_rates`, and say why the
-    rest are missing. An input that every method refuses (keys that are not unit quaternions,
-    times that do not increase) raises the first method's error, and an unknown method name
-    is refused with the list of names.
+    misses a key, the log-quaternion B-spline where the keys turn through -1 (a full turn).
+    The others can still be compared: pass ``list(curves)`` to :func:`compare_methods` or
+    :func:`sample_rates`, and say why the rest are missing. An input that every method
+    refuses (keys that are not unit quaternions, times that do not increase) raises the first
+    method's error, and an unknown method name is refused with the list of names.
 
     Returns
     -------
@@ -160,8 +160,8 @@ def build_curves(keys, methods, *, times=None, method_options=None, **options):
     refused : dict of method -> str
         The message of each refusal.
 
-    >>> import quatplan as qp
-    >>> keys = [[1, 0, 0, 0], [0, 1, 0, 0], [1, 0, 0, 0]]   # a half turn there and back
+    >>> import numpy as np, quatplan as qp
+    >>> keys = qp.from_axis_angle([0, 0, 1], np.radians([0, 120, 240, 360]))   # a full turn
     >>> curves, refused = build_curves(keys, ["slerp", "c2", "log_bspline"])
     >>> list(curves), list(refused)
     (['slerp', 'c2'], ['log_bspline'])

@@ -80,3 +80,18 @@ def test_minus_one_has_no_logarithm():
     keys = np.array([[1.0, 0, 0, 0], [0.0, 1, 0, 0], [-1.0, 0, 0, 0]])
     with pytest.raises(ValueError, match=r"keys\[2\] is \(numerically\) -1"):
         qp.Curve(keys, "log_bspline", shortest_path=False)
+
+
+def test_a_half_turn_step_takes_the_sign_that_has_a_logarithm():
+    # there and back by a half turn: the tie-break of hemisphere_consistent gives the last key
+    # -1 (no logarithm); both signs are as short a way, so the log spline takes +1
+    keys = np.array([[1.0, 0, 0, 0], [0, 1.0, 0, 0], [1.0, 0, 0, 0]])
+    curve = qp.Curve(keys, "log_bspline")
+    np.testing.assert_array_equal(curve.keys[2], [1.0, 0, 0, 0])
+    u = np.linspace(0.0, 2.0, 41)
+    assert qp.rotation_angle(curve(u), qp.Curve(-keys, "log_bspline")(u)).max() < 1e-12
+    assert qp.rotation_angle(curve(np.arange(3.0)), keys).max() < 1e-12
+    # a full turn in steps shorter than a half turn still reaches -1: refused, named
+    z = qp.from_axis_angle([0.0, 0.0, 1.0], np.radians([120.0, 240.0, 360.0]))
+    with pytest.raises(ValueError, match=r"keys\[5\] is \(numerically\) -1"):
+        qp.Curve(np.concatenate((keys, z)), "log_bspline")

@@ -84,10 +84,13 @@ CASES = {
         "TIMES": [0.0, 1.0, 1.001, 2.001, 3.0]},
     # to 10 decimals, as a reader would paste them (and as examples/formats/kuka.csv gives them)
     "paper's keys as quaternions": {"KEYS": np.round(qp.paper_key_poses(), 10).tolist()},
-    # a half turn about x and back: either way round is as short, and the log-quaternion
-    # B-spline refuses the keys (the tie makes the last key -1); the other methods compare
+    # a half turn about x and back (either way round is as short: at that tie the log spline
+    # takes the sign of the key that has a logarithm), then a full turn about z in 120 deg
+    # steps, which reaches -1: the log-quaternion B-spline refuses the keys, the others compare
     "a half turn there and back": {"KEYS": [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0],
-                                            [1.0, 0.0, 0.0, 0.0]]},
+                                            [1.0, 0.0, 0.0, 0.0], [0.5, 0.0, 0.0, 0.75 ** 0.5],
+                                            [-0.5, 0.0, 0.0, 0.75 ** 0.5],
+                                            [-1.0, 0.0, 0.0, 0.0]]},
     # distinct keys closer than smoothness.HOLD_TOL (1e-9 rad): every segment counts as a hold
     "poses 1e-9 deg apart": {"POSES": _aa(((1, 2, 3), 0), ((1, 2, 3), 1e-9), ((1, 2, 3), 2e-9),
                                           ((1, 2, 3), 3e-9))},
@@ -370,6 +373,8 @@ class TestInterpolatorsCompared(Battery):
         assert f"{second}: {len(keys)} keys" in text
         # a method refused for the second motion (and so for it with the hold) is named
         refused = ["log_bspline"] if case == "a half turn there and back" else []
+        if refused:     # at the full turn's end, not at the half turn's tie (keys[2])
+            assert "your poses: log_bspline is refused for these keys: keys[5] is" in text
         found = re.findall(r"^(your poses|with the hold): (\w+) is refused for these keys",
                            text, re.M)
         assert found == [(motion, m) for motion in ("your poses", "with the hold")

@@ -118,8 +118,8 @@ def test_sample_rates_and_figure(paper_keys):
 # ---- build_curves: a method that refuses valid keys is named, the others compared ----------
 
 def test_build_curves_keeps_the_methods_that_build_and_names_the_rest():
-    keys = [[1.0, 0, 0, 0], [0, 1.0, 0, 0], [1.0, 0, 0, 0]]   # a half turn there and back
-    curves, refused = qp.build_curves(keys, list(qp.METHODS))
+    keys = qp.from_axis_angle([0.0, 0.0, 1.0], np.radians([0.0, 120.0, 240.0, 360.0]))
+    curves, refused = qp.build_curves(keys, list(qp.METHODS))      # a full turn: through -1
     assert list(refused) == ["log_bspline"] and "-1" in refused["log_bspline"]
     assert list(curves) == [m for m in qp.METHODS if m != "log_bspline"]
     assert all(c.method == m for m, c in curves.items())
