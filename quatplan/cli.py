@@ -239,7 +239,7 @@ def run_check(args) -> int:
     encoding = ("" if poses.encoding in ("utf-8", "utf-8-sig")
                 else f", text decoded as {poses.encoding}")
     header = (f"{len(keys)} key poses ({poses.format}{encoding}) from {args.poses}"
-              + (f", at times {times[0]:g} to {times[-1]:g}"
+              + (f", at times {times[0]:.15g} to {times[-1]:.15g}"
                  if poses.times is not None else "") + spacing)
     _say(header, flush=True)
     try:

@@ -259,9 +259,9 @@ def test_samples_keep_clock_times_to_the_last_bit(tmp_path, capsys):
     p = write(tmp_path, "axis_x,axis_y,axis_z,angle_deg,time\n1,0,0,0,1718000000.0\n"
                         "1,0,0,30,1718000001.0\n0,1,0,30,1718000002.5\n")
     s = tmp_path / "s.csv"
-    status, _, _ = run(capsys, p, "--method", "c2", "--out", tmp_path / "p.html",
-                       "--samples", s, "--rate", "250")
-    assert status == 0
+    status, out, _ = run(capsys, p, "--method", "c2", "--out", tmp_path / "p.html",
+                         "--samples", s, "--rate", "250")
+    assert status == 0 and "at times 1718000000 to 1718000002.5" in out
     t = np.loadtxt(s.read_text(encoding="utf-8").splitlines()[1:], delimiter=",")[:, 0]
     assert t.size == 626 and t[0] == 1718000000.0 and t[-1] == 1718000002.5
     # 4 ms apart to the resolution of a double at 1.7e9 s (2.4e-7 s)
