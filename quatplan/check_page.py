@@ -244,23 +244,22 @@ def _warnings(check: MethodCheck, analysis_lines, slerp_length: float) -> list:
     p, t = check.curve.param, _per(check.curve.param)
     out = []
     corners, speed = kink_kinds(rep)
+
+    def jumps(what, kinks, consequence):
+        worst = max(kinks, key=lambda k: k.omega_jump)
+        out.append(f"{what} at {len(kinks):,} knot(s): {_listed(k.knot for k in kinks)}; the "
+                   f"largest, {worst.omega_jump:.4g} rad/{t} at knot {worst.knot}"
+                   f"{_knot_line(analysis_lines, worst.knot)}. {consequence}")
+
     if corners:
-        worst = max(corners, key=lambda k: k.omega_jump)
-        out.append(f"kinks (angular velocity jumps) at {len(corners):,} knot(s): "
-                   f"{_listed(k.knot for k in corners)}; the largest, "
-                   f"{worst.omega_jump:.4g} rad/{t} at knot {worst.knot}"
-                   f"{_knot_line(analysis_lines, worst.knot)}. The direction of the angular "
-                   "velocity jumps there: the arm must stop there, or its angular velocity "
-                   "jumps (an impulse of acceleration).")
+        jumps("kinks (angular velocity jumps)", corners,
+              "The direction of the angular velocity jumps there: the arm must stop there, or "
+              "its angular velocity jumps (an impulse of acceleration).")
     if speed:
-        worst = max(speed, key=lambda k: k.omega_jump)
-        out.append(f"the angular speed jumps at {len(speed):,} knot(s): "
-                   f"{_listed(k.knot for k in speed)}; the largest, "
-                   f"{worst.omega_jump:.4g} rad/{t} at knot {worst.knot}"
-                   f"{_knot_line(analysis_lines, worst.knot)}. The direction of the angular "
-                   "velocity is continuous there: the path turns on smoothly and the key times "
-                   "make the jump, so a motion timed along the path (--omega-max and "
-                   "--alpha-max) passes these knots without stopping.")
+        jumps("the angular speed jumps", speed,
+              "The direction of the angular velocity is continuous there: the path turns on "
+              "smoothly and the key times make the jump, so a motion timed along the path "
+              "(--omega-max and --alpha-max) passes these knots without stopping.")
     moving = [h for h in rep.holds if h.max_angle_deg > HOLD_WARN_DEG]
     for h in moving[:LISTED]:
         out.append(f"the hold on segment {h.segment} (keys {h.segment} and {h.segment + 1}"
