@@ -94,13 +94,10 @@ def scipy_rot(q):
 
 
 def rotation_gap(a, b):
-    """Largest rotation angle (rad) between two (N, 4) quaternion arrays, sign-tolerant.
-
-    From the vector part of ``a* b`` (``2 atan2(|v|, |w|)``), which is exact for small angles;
-    ``2 arccos |a . b|`` cannot resolve angles below ~4e-8 rad.
-    """
-    r = qp.multiply(qp.conjugate(a), b)
-    return float(np.max(2.0 * np.arctan2(np.linalg.norm(r[:, 1:], axis=1), np.abs(r[:, 0]))))
+    """Largest rotation angle (rad) between two (N, 4) quaternion arrays, sign-blind:
+    :func:`quatplan.rotation_angle`, which resolves small angles (``2 arccos |a . b|`` cannot
+    below ~4e-8 rad)."""
+    return float(qp.rotation_angle(a, b).max())
 
 
 class Row:
