@@ -301,32 +301,21 @@ def _timing_grid(curve):
 def _timed(check: MethodCheck, omega_max: float, alpha_max: float) -> None:
     """Time the method's path (as :func:`quatplan.metrics.compare_timings` does, with the
     sample counts bounded); sets ``check.timing`` and the grid facts, or ``timing_error``."""
-    from ._timing import time_optimal, uniform_scaling_duration
-    from .metrics import TimedPath, rest_knots
+    from ._timing import time_optimal
+    from .metrics import time_path
 
     curve, met = check.curve, check.metrics
     try:
-        grid = _timing_grid(curve)
-        motion = time_optimal(curve, omega_max, alpha_max, grid=grid)
-        points = len(motion.grid)
-        n = int(min(TIMED_SAMPLES, max(4001, 4 * (curve.n_keys - 1) + 1)))
-        t = np.linspace(0.0, motion.duration, n)
-        w = np.linalg.norm(motion(t, 1), axis=-1)
-        a = np.linalg.norm(motion(t, 2), axis=-1)
-        stops = rest_knots(curve, motion, float(w.max()))
-        samples = int(min(max(4001, 200 * (curve.n_keys - 1) + 1), 4 * METRIC_SAMPLES))
-        uniform = uniform_scaling_duration(curve, omega_max, alpha_max, samples=samples)
+        timing = time_path(curve, omega_max, alpha_max, grid=_timing_grid(curve),
+                           samples=int(min(TIMED_SAMPLES, max(4001, 4 * (curve.n_keys - 1) + 1))),
+                           uniform_samples=int(min(max(4001, 200 * (curve.n_keys - 1) + 1),
+                                                   4 * METRIC_SAMPLES)), metrics=met)
     except ValueError as exc:
         check.timing_error = str(exc)
         check.warnings.append(f"its path could not be timed: {exc}")
         return
-    check.timing = TimedPath(method=check.method, motion=motion, duration=motion.duration,
-                             path_length=met.path_length,
-                             lower_bound=met.path_length / omega_max,
-                             uniform_duration=float(uniform), peak_speed=float(w.max()),
-                             peak_acceleration=float(a.max()), stops=stops,
-                             path_at_rest=met.starts_and_ends_at_rest,
-                             omega_max=float(omega_max), alpha_max=float(alpha_max))
+    check.timing = timing
+    points = len(timing.motion.grid)
     check.timing_grid = points
     # about half the grid, if that is materially coarser (time_optimal keeps at least 2
     # intervals per segment): how far from converged the duration is
@@ -336,8 +325,9 @@ def _timed(check: MethodCheck, omega_max: float, alpha_max: float) -> None:
             check.timing_half = (len(half.grid), half.duration)
         except ValueError:   # toppra fails on some coarse grids: then there is no comparison
             check.timing_half = None
-    for name, peak, limit, unit in (("angular speed", w.max(), omega_max, "rad/s"),
-                                    ("angular acceleration", a.max(), alpha_max, "rad/s^2")):
+    for name, peak, limit, unit in (("angular speed", timing.peak_speed, omega_max, "rad/s"),
+                                    ("angular acceleration", timing.peak_acceleration, alpha_max,
+                                     "rad/s^2")):
         if peak > 1.01 * limit:
             check.warnings.append(
                 f"the timed motion's {name} reaches {peak:.4g} {unit}, "

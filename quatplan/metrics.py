@@ -132,13 +132,20 @@ class MethodComparison(NamedTuple):
     metrics: PathMetrics
 
 
-def _curves(keys, methods, times, method_options, options):
+def _check_methods(methods, method_options):
+    """``(methods, method_options)`` as a list and a dict, checked against each other."""
+    if isinstance(methods, str):
+        raise ValueError(f"Expected methods to be a list of method names, got {methods!r}")
+    methods = list(methods)
     method_options = method_options or {}
     unknown = sorted(set(method_options) - set(methods))
     if unknown:
         raise ValueError(f"method_options names method(s) not compared: {', '.join(unknown)}")
-    if isinstance(methods, str):
-        raise ValueError(f"Expected methods to be a list of method names, got {methods!r}")
+    return methods, method_options
+
+
+def _curves(keys, methods, times, method_options, options):
+    methods, method_options = _check_methods(methods, method_options)
     return {m: as_curve(keys, m, times, **options, **method_options.get(m, {}))
             for m in methods}
 
@@ -168,17 +175,11 @@ def build_curves(keys, methods, *, times=None, method_options=None, **options):
     """
     from ._registry import METHODS
 
-    if isinstance(methods, str):
-        raise ValueError(f"Expected methods to be a list of method names, got {methods!r}")
-    methods = list(methods)
+    methods, method_options = _check_methods(methods, method_options)
     if not methods:
         raise ValueError("Expected methods to name at least one method, got none")
     for m in methods:
         check_choice(m, "method", METHODS)
-    method_options = method_options or {}
-    unknown = sorted(set(method_options) - set(methods))
-    if unknown:
-        raise ValueError(f"method_options names method(s) not compared: {', '.join(unknown)}")
     curves, refused, first = {}, {}, None
     for m in methods:
         try:
@@ -266,6 +267,37 @@ def rest_knots(curve, motion, peak_speed: float) -> tuple:
         w_s * s_knots <= 1e-9 * max(peak_speed, 1e-300)))
 
 
+def time_path(curve, omega_max, alpha_max, *, per_axis=False, grid=None, samples: int = 4001,
+              uniform_samples=None, metrics=None) -> TimedPath:
+    """One curve's path timed by :func:`quatplan.time_optimal`, with what
+    :func:`compare_timings` reports of it: the motion sampled at ``samples`` points for its
+    peaks, the knots where it is at rest, the bounds (path length / omega_max, the uniform
+    scaling of the curve's own parameter over ``uniform_samples``, default the function's own).
+    ``metrics``: the curve's :func:`path_metrics`, if already computed (else at 201 samples
+    per segment)."""
+    from ._timing import time_optimal, uniform_scaling_duration
+
+    motion = time_optimal(curve, omega_max, alpha_max, per_axis=per_axis, grid=grid)
+    t = np.linspace(0.0, motion.duration, samples)
+    w = np.linalg.norm(motion(t, 1), axis=-1)
+    a = np.linalg.norm(motion(t, 2), axis=-1)
+    metrics = path_metrics(curve, per_segment=201) if metrics is None else metrics
+    # the largest angular speed the limits allow: W, or |(W_x, W_y, W_z)| per axis
+    w_top = float(np.linalg.norm(np.broadcast_to(np.asarray(omega_max, float), 3))
+                  if per_axis else omega_max)
+    uniform = uniform_scaling_duration(curve, omega_max, alpha_max, per_axis=per_axis,
+                                       samples=uniform_samples)
+    return TimedPath(method=curve.method, motion=motion, duration=motion.duration,
+                     path_length=metrics.path_length,
+                     lower_bound=metrics.path_length / w_top,
+                     uniform_duration=float(uniform), peak_speed=float(w.max()),
+                     peak_acceleration=float(a.max()),
+                     stops=rest_knots(curve, motion, float(w.max())),
+                     path_at_rest=metrics.starts_and_ends_at_rest,
+                     omega_max=float("nan") if per_axis else float(omega_max),
+                     alpha_max=float("nan") if per_axis else float(alpha_max))
+
+
 def compare_timings(keys, methods, omega_max, alpha_max, *, times=None, per_axis=False,
                     grid=None, samples: int = 4001, method_options=None,
                     **options) -> dict:
@@ -278,31 +310,10 @@ def compare_timings(keys, methods, omega_max, alpha_max, *, times=None, per_axis
     -------
     dict of method -> TimedPath
     """
-    from ._timing import time_optimal, uniform_scaling_duration
-
     n = check_positive(samples, "samples", integer=True, minimum=3)
     curves = _curves(keys, methods, times, method_options, options)
-    out = {}
-    for m, c in curves.items():
-        motion = time_optimal(c, omega_max, alpha_max, per_axis=per_axis, grid=grid)
-        t = np.linspace(0.0, motion.duration, n)
-        w = np.linalg.norm(motion(t, 1), axis=-1)
-        a = np.linalg.norm(motion(t, 2), axis=-1)
-        metrics = path_metrics(c, per_segment=201)
-        stops = rest_knots(c, motion, float(w.max()))
-        # the largest angular speed the limits allow: W, or |(W_x, W_y, W_z)| per axis
-        w_top = float(np.linalg.norm(np.broadcast_to(np.asarray(omega_max, float), 3))
-                      if per_axis else omega_max)
-        uniform = uniform_scaling_duration(c, omega_max, alpha_max, per_axis=per_axis)
-        out[m] = TimedPath(method=m, motion=motion, duration=motion.duration,
-                           path_length=metrics.path_length,
-                           lower_bound=metrics.path_length / w_top,
-                           uniform_duration=float(uniform), peak_speed=float(w.max()),
-                           peak_acceleration=float(a.max()), stops=stops,
-                           path_at_rest=metrics.starts_and_ends_at_rest,
-                           omega_max=float("nan") if per_axis else float(omega_max),
-                           alpha_max=float("nan") if per_axis else float(alpha_max))
-    return out
+    return {m: time_path(c, omega_max, alpha_max, per_axis=per_axis, grid=grid, samples=n)
+            for m, c in curves.items()}
 
 
 def frame_dependence(keys, method=None, rotation=None, *, frame: str = "world",
