@@ -122,6 +122,12 @@ def _canonical_sign(q: np.ndarray) -> np.ndarray:
     return np.where(lead < 0, -1.0, 1.0)
 
 
+def _is_minus_one(q: np.ndarray) -> np.ndarray:
+    """Where a unit quaternion is (numerically) -1: a turn of 360 degrees, whose logarithm
+    ``(0, pi n)`` has no unique axis ``n``. No validation."""
+    return (q[..., 0] < 0) & (np.linalg.norm(q[..., 1:], axis=-1) <= 1e-12)
+
+
 def _flips(keys: np.ndarray) -> np.ndarray:
     """The signs (n,) that :func:`_hemisphere_consistent` applies. No validation."""
     rel = _multiply(_conjugate(keys[:-1]), keys[1:])
@@ -291,7 +297,7 @@ def log(q) -> np.ndarray:
     (:math:`\theta \to \pi - \theta`, axis reversed).
     """
     arr = check_quaternion(q, "q")
-    near_minus_one = (arr[..., 0] < 0) & (np.linalg.norm(arr[..., 1:], axis=-1) < 1e-12)
+    near_minus_one = _is_minus_one(arr)
     if near_minus_one.any():
         raise ValueError(
             f"q{first_bad_index(near_minus_one)} is (numerically) -1: its logarithm (0, pi n) "

@@ -33,7 +33,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._algebra import _canonical_sign, _hemisphere_consistent, _log_vec, _rotate
+from ._algebra import (
+    _canonical_sign,
+    _hemisphere_consistent,
+    _is_minus_one,
+    _log_vec,
+    _rotate,
+)
 from ._curve import Curve
 from ._so3 import body_rates, rotvec_to_quaternion
 from ._spline import cubic_pieces
@@ -41,10 +47,6 @@ from ._spline import cubic_pieces
 #: |w| of a step's relative rotation below which the step is a half turn (a tie: both signs of
 #: the next key are as short a way).
 TIE = 1e-12
-
-
-def _minus_one(k: np.ndarray) -> np.ndarray:
-    return (k[..., 0] < 0) & (np.linalg.norm(k[..., 1:], axis=-1) <= 1e-12)
 
 
 def _away_from_minus_one_at_ties(k: np.ndarray) -> np.ndarray:
@@ -58,7 +60,7 @@ def _away_from_minus_one_at_ties(k: np.ndarray) -> np.ndarray:
     k = k.copy()
     for j in range(1, len(k)):
         step_w = float(np.dot(k[j - 1], k[j]))
-        if _minus_one(k[j]) and abs(step_w) <= TIE:
+        if _is_minus_one(k[j]) and abs(step_w) <= TIE:
             k[j:] *= -1.0
     return k
 
@@ -88,7 +90,7 @@ class LogBSplineCurve(Curve):
         from scipy.interpolate import make_interp_spline
 
         k = self.keys
-        minus_one = _minus_one(k)
+        minus_one = _is_minus_one(k)
         if minus_one.any():
             j = int(np.argmax(minus_one))
             raise ValueError(f"keys[{j}] is (numerically) -1, a turn of 360 degrees: its "
