@@ -101,25 +101,20 @@ def run_report(args) -> int:
         from .poses_io import PosesError, read_poses
 
         if args.no_execute:
-            print("quatplan report: error: --poses runs the notebooks on the poses; it cannot be "
-                  "combined with --no-execute", file=sys.stderr)
-            return 2
+            return _error("report", "--poses runs the notebooks on the poses; it cannot be "
+                          "combined with --no-execute")
         try:
             poses = PosesRun.from_poses(read_poses(args.poses, format=args.format,
                                                    normalize=args.normalize))
         except PosesError as exc:
-            print(f"quatplan report: error: {exc}", file=sys.stderr)
-            return 2
+            return _error("report", str(exc))
     elif args.format is not None or args.normalize:
-        print("quatplan report: error: --format and --normalize describe the file of --poses",
-              file=sys.stderr)
-        return 2
+        return _error("report", "--format and --normalize describe the file of --poses")
     out = Path(args.out) if args.out else default_report_output(root, args.poses)
     problem = _report_folder_problem(out, root, args.poses)
     if problem:
-        print(f"quatplan report: error: {problem} (the report replaces its folder as a whole); "
-              "pass another --out", file=sys.stderr)
-        return 2
+        return _error("report", f"{problem} (the report replaces its folder as a whole); "
+                      "pass another --out")
     try:
         index = build_report(root, out, write_back=not args.no_write_back and poses is None,
                              execute=not args.no_execute, jobs=args.jobs,
@@ -164,9 +159,14 @@ def _say(*parts, **kwargs) -> None:
         os.close(devnull)
 
 
-def _check_error(message: str) -> int:
-    print(f"quatplan check: error: {message}", file=sys.stderr)
+def _error(command: str, message: str) -> int:
+    """Bad input: the message on stderr, exit status 2."""
+    print(f"quatplan {command}: error: {message}", file=sys.stderr)
     return 2
+
+
+def _check_error(message: str) -> int:
+    return _error("check", message)
 
 
 def _output_problem(path: Path, what: str, inputs) -> str | None:
