@@ -472,7 +472,7 @@ class PosesRun:
 
         n = len(self.keys)
         times = ("without key times" if self.times is None else
-                 f"with key times from {self.times[0]:g} to {self.times[-1]:g} s")
+                 f"with key times from {self.times[0]:.15g} to {self.times[-1]:.15g} s")
         fmt = POSE_FORMATS.get(self.format, "")
         return (f"<b>{html.escape(self.name)}</b>: {n} pose{'s' if n != 1 else ''}, read as "
                 f"<code>{html.escape(self.format)}</code> ({html.escape(fmt)}), {times}")
@@ -742,6 +742,11 @@ def build_report(root: Path, out: Path, write_back: bool = True, progress=print,
                          takes_times=params[j] is not None and "TIMES" in params[j])
             return body, files, entry
 
+        def as_committed(j):
+            nb = nbformat.read(paths[j], as_version=4)
+            _check_executed(paths[j], nb)
+            return nb, export(j, nb)
+
         if poses is not None:
             run = [j for j in range(len(paths)) if params[j] is not None]
             if not run:
@@ -762,11 +767,7 @@ def build_report(root: Path, out: Path, write_back: bool = True, progress=print,
             exported = [None] * len(paths)
             for j, result in zip(run, ran, strict=True):
                 exported[j] = result
-            for j, path in enumerate(paths):
-                if exported[j] is None:
-                    nb = nbformat.read(path, as_version=4)
-                    _check_executed(path, nb)
-                    exported[j] = (nb, export(j, nb))
+            exported = [as_committed(j) if e is None else e for j, e in enumerate(exported)]
         elif execute:
             # each page is exported as soon as its notebook has run, while others still run
             (Path(tmp) / "k").mkdir()
@@ -774,11 +775,7 @@ def build_report(root: Path, out: Path, write_back: bool = True, progress=print,
                                          work / "notebooks", jobs=jobs, progress=progress,
                                          sockets=Path(tmp) / "k", then=export)
         else:
-            exported = []
-            for j, path in enumerate(paths):
-                nb = nbformat.read(path, as_version=4)
-                _check_executed(path, nb)
-                exported.append((nb, export(j, nb)))
+            exported = [as_committed(j) for j in range(len(paths))]
         # Everything ran: write the report next to its final place, then swap it in; on any
         # failure here the staging folder goes too, so nothing is left half-written.
         staging = out.with_name(out.name + ".tmp")
