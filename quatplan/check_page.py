@@ -35,6 +35,7 @@ Bounded on large files
 
 from __future__ import annotations
 
+import contextlib
 import html
 import math
 import os
@@ -996,32 +997,34 @@ def write_samples(path, analysis: CheckAnalysis, method: str, rate: float,
         def evaluate(ts):
             return curve(ts), curve(ts, 1), curve(ts, 2)
 
+    with _atomic_text(path) as f:
+        f.write(",".join(SAMPLE_COLUMNS) + "\n")
+        for s in range(0, t.size, block):
+            ts = t[s:s + block]
+            q, w, a = evaluate(ts)
+            # times to the last bit (%.17g): key times may be clock readings, 1.7e9 s,
+            # where 12 digits would repeat samples 4 ms apart
+            np.savetxt(f, np.column_stack([ts, q, w, a]), fmt=["%.17g"] + ["%.12g"] * 10,
+                       delimiter=",")
+    return int(t.size)
+
+
+@contextlib.contextmanager
+def _atomic_text(path):
+    """A text file opened for writing beside ``path`` (UTF-8, LF), moved onto ``path`` when the
+    block ends without an error and removed otherwise: no half-written file remains."""
     path = Path(path)
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
     try:
         with open(tmp, "w", encoding="utf-8", newline="\n") as f:
-            f.write(",".join(SAMPLE_COLUMNS) + "\n")
-            for s in range(0, t.size, block):
-                ts = t[s:s + block]
-                q, w, a = evaluate(ts)
-                # times to the last bit (%.17g): key times may be clock readings, 1.7e9 s,
-                # where 12 digits would repeat samples 4 ms apart
-                np.savetxt(f, np.column_stack([ts, q, w, a]), fmt=["%.17g"] + ["%.12g"] * 10,
-                           delimiter=",")
+            yield f
         os.replace(tmp, path)
     finally:
         if tmp.exists():
             tmp.unlink()
-    return int(t.size)
 
 
 def write_atomically(path, text: str) -> None:
     """Write ``text`` to ``path`` through a temporary file, so no half-written file remains."""
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    try:
-        tmp.write_text(text, encoding="utf-8")
-        os.replace(tmp, path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
+    with _atomic_text(path) as f:
+        f.write(text)
