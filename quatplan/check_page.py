@@ -35,15 +35,13 @@ Bounded on large files
 
 from __future__ import annotations
 
-import contextlib
 import html
 import math
-import os
 from dataclasses import dataclass, field, replace
-from pathlib import Path
 
 import numpy as np
 
+from ._files import atomic_file
 from ._registry import METHODS
 from .tables import _cell
 
@@ -997,7 +995,7 @@ def write_samples(path, analysis: CheckAnalysis, method: str, rate: float,
         def evaluate(ts):
             return curve(ts), curve(ts, 1), curve(ts, 2)
 
-    with _atomic_text(path) as f:
+    with atomic_file(path) as f:
         f.write(",".join(SAMPLE_COLUMNS) + "\n")
         for s in range(0, t.size, block):
             ts = t[s:s + block]
@@ -1009,22 +1007,7 @@ def write_samples(path, analysis: CheckAnalysis, method: str, rate: float,
     return int(t.size)
 
 
-@contextlib.contextmanager
-def _atomic_text(path):
-    """A text file opened for writing beside ``path`` (UTF-8, LF), moved onto ``path`` when the
-    block ends without an error and removed otherwise: no half-written file remains."""
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    try:
-        with open(tmp, "w", encoding="utf-8", newline="\n") as f:
-            yield f
-        os.replace(tmp, path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
-
-
 def write_atomically(path, text: str) -> None:
     """Write ``text`` to ``path`` through a temporary file, so no half-written file remains."""
-    with _atomic_text(path) as f:
+    with atomic_file(path) as f:
         f.write(text)

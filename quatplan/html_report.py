@@ -51,6 +51,7 @@ import numpy as np
 from nbconvert.preprocessors import CoalesceStreamsPreprocessor
 
 from . import html_page
+from ._files import atomic_file, temporary_name
 from .claims import CLAIMS
 
 TEMPLATE_DIR = Path(__file__).resolve().parent / "templates"
@@ -778,17 +779,17 @@ def build_report(root: Path, out: Path, write_back: bool = True, progress=print,
             exported = [as_committed(j) for j in range(len(paths))]
         # Everything ran: write the report next to its final place, then swap it in; on any
         # failure here the staging folder goes too, so nothing is left half-written.
-        staging = out.with_name(out.name + ".tmp")
-        if staging.exists():
-            shutil.rmtree(staging)
+        staging = temporary_name(out)
         try:
             _write_pages(staging, paths, exported, poses)
         except BaseException:
             shutil.rmtree(staging, ignore_errors=True)
             raise
         if execute and write_back:
+            # each file replaced whole: tests and readers may be reading them meanwhile
             for path, (nb, _) in zip(paths, exported, strict=True):
-                nbformat.write(nb, path)
+                with atomic_file(path) as f:
+                    nbformat.write(nb, f)
             figures = root / "figures"
             figures.mkdir(exist_ok=True)
             made = {p.name for p in (work / "figures").iterdir()}
@@ -796,7 +797,8 @@ def build_report(root: Path, out: Path, write_back: bool = True, progress=print,
                 if old.name not in made:
                     old.unlink()
             for name in sorted(made):
-                shutil.copy2(work / "figures" / name, figures / name)
+                with atomic_file(figures / name, "wb") as f:
+                    f.write((work / "figures" / name).read_bytes())
         if out.exists():
             shutil.rmtree(out)
         staging.replace(out)

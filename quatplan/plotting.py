@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ._files import atomic_file
 from ._validation import as_float_array
 
 #: Colours of the report, one per curve, in order (colour-blind safe, Okabe-Ito).
@@ -479,9 +480,8 @@ def save_figure(fig, name: str, folder="figures", dpi: int = 120) -> Path:
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / f"{name}.png"
-    tmp = path.with_suffix(".png.tmp")
-    fig.savefig(tmp, dpi=dpi, format="png", metadata={"Software": None})
-    tmp.replace(path)
+    with atomic_file(path, "wb") as f:      # other processes may write the same figure
+        fig.savefig(f, dpi=dpi, format="png", metadata={"Software": None})
     return path
 
 

@@ -15,6 +15,7 @@ from conftest import ROOT
 from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook
 
 from quatplan import cli, html_page
+from quatplan._files import is_temporary
 from quatplan.claims import CLAIMS
 from quatplan.html_report import (
     ReportError,
@@ -384,7 +385,8 @@ def test_export_failure_leaves_nothing_behind(tmp_path, monkeypatch):
     out = tmp_path / "report"
     with pytest.raises(ReportError, match="remote"):
         build_report(root, out, progress=lambda line: None)
-    assert not out.exists() and not (tmp_path / "report.tmp").exists()
+    assert not out.exists()
+    assert not [p for p in tmp_path.iterdir() if is_temporary(p)]     # nor its staging folder
     assert snapshot(root) == before
 
 

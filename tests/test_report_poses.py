@@ -14,14 +14,17 @@ from conftest import ROOT
 from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook, new_output
 
 from quatplan import cli
+from quatplan._files import is_temporary
 from quatplan.html_report import PosesRun, ReportError, build_report, notebook_paths
 
 
 def committed_files():
-    """Every file of the committed notebooks and figures, by content."""
+    """Every file of the committed notebooks and figures, by content. Other test workers may
+    be writing the same figures meanwhile (nbval, the real build), with identical bytes: their
+    temporary files in flight are not the report's."""
     return {str(p.relative_to(ROOT)): hashlib.sha256(p.read_bytes()).hexdigest()
             for folder in ("notebooks", "figures") for p in sorted((ROOT / folder).rglob("*"))
-            if p.is_file()}
+            if p.is_file() and not is_temporary(p)}
 
 
 def plain(page) -> str:
