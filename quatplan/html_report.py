@@ -117,7 +117,11 @@ def _error_output(nb, cell):
     return next(o for o in nb.cells[cell].outputs if o.get("output_type") == "error")
 
 
-async def _execute_async(path: Path, workdir: Path, km) -> nbformat.NotebookNode:
+async def _execute_async(path: Path, workdir: Path, km, log: Path) -> nbformat.NotebookNode:
+    """Run one notebook in a new kernel of ``km``. The kernel process's own output (not the
+    notebook's, which comes over its channels) goes to the file ``log``: ipykernel can log a
+    harmless traceback as it shuts down (a socket closed under a last status message), which
+    must not reach the report's quiet output. A kernel that dies has its log's end quoted."""
     from nbclient import NotebookClient
     from nbclient.exceptions import CellExecutionError
 
@@ -127,7 +131,8 @@ async def _execute_async(path: Path, workdir: Path, km) -> nbformat.NotebookNode
     client = NotebookClient(nb, km=km, timeout=CELL_TIMEOUT, kernel_name=KERNEL,
                             record_timing=False, resources={"metadata": {"path": str(workdir)}})
     try:
-        await client.async_execute(cleanup_kc=True)
+        with open(log, "w", encoding="utf-8") as out:
+            await client.async_execute(cleanup_kc=True, stdout=out, stderr=out)
     except CellExecutionError as exc:
         cell = _failed_cell(nb)
         error = _error_output(nb, cell)
@@ -135,7 +140,10 @@ async def _execute_async(path: Path, workdir: Path, km) -> nbformat.NotebookNode
                    else _ANSI.sub("", str(exc)).strip().splitlines()[-1])
         raise ReportError(path.name, cell, message) from None
     except Exception as exc:  # a kernel that dies or times out
-        raise ReportError(path.name, _failed_cell(nb), f"{type(exc).__name__}: {exc}") from None
+        said = Path(log).read_text(encoding="utf-8", errors="replace").strip()
+        tail = f"; the kernel's last output: {said[-500:]}" if said else ""
+        raise ReportError(path.name, _failed_cell(nb),
+                          f"{type(exc).__name__}: {exc}{tail}") from None
     # How printed text is split into stream outputs depends on flush timing: merge consecutive
     # streams so that the committed notebook is the same on every run (nbval merges them too).
     CoalesceStreamsPreprocessor().preprocess(nb, {})
@@ -165,7 +173,8 @@ def execute_notebook(path: Path, workdir: Path) -> nbformat.NotebookNode:
     """
     with tempfile.TemporaryDirectory(prefix="qp-kernel-") as sockets:
         return _run(lambda: _execute_async(Path(path), Path(workdir),
-                                           _kernel_manager(Path(sockets), 0)))
+                                           _kernel_manager(Path(sockets), 0),
+                                           Path(sockets) / "k0.log"))
 
 
 def execute_notebooks(paths, workdir: Path, jobs: int = JOBS, progress=print, sockets=None,
@@ -213,7 +222,8 @@ def execute_notebooks(paths, workdir: Path, jobs: int = JOBS, progress=print, so
         async def one(j, path):
             async with gate:
                 t0 = time.perf_counter()
-                nb = await _execute_async(path, workdir, _kernel_manager(sock, j))
+                nb = await _execute_async(path, workdir, _kernel_manager(sock, j),
+                                          sock / f"k{j}.log")
                 finished[0] += 1
                 progress(f"[{finished[0]}/{len(paths)}] {path.name} ran in "
                          f"{time.perf_counter() - t0:.1f} s")

@@ -331,8 +331,10 @@ def test_cli_report_exit_status_and_message(tmp_path, capsys):
 @pytest.mark.slow
 def test_report_command_is_quiet_and_writes_back(tmp_path):
     """The real command in a subprocess: progress lines on stdout, nothing at all on stderr
-    (no "Kernel is running over TCP without encryption"), and the executed notebooks back."""
-    root = make_project(tmp_path, "print('fixed')")
+    (no "Kernel is running over TCP without encryption", nor what a kernel process writes to
+    its own stderr, as ipykernel can as it shuts down), and the executed notebooks back."""
+    root = make_project(tmp_path, "import sys\nsys.__stderr__.write('kernel process noise\\n')\n"
+                                  "sys.__stderr__.flush()\nprint('fixed')")
     proc = subprocess.run([sys.executable, "-m", "quatplan", "report", "--root", str(root),
                            "--out", str(tmp_path / "r")], capture_output=True, text=True,
                           timeout=120)
@@ -354,6 +356,17 @@ def test_report_command_is_quiet_and_writes_back(tmp_path):
     page = (tmp_path / "r" / "02-broken.html").read_text()
     assert [a["href"] for a in parse(page).find("a") if a["href"].startswith("#A")] == [
         "#A-section", "#A-section"]           # the contents list, and the heading's anchor
+
+
+@pytest.mark.slow
+def test_a_kernel_that_dies_is_named_with_its_last_words(tmp_path):
+    root = make_project(tmp_path, "import os, sys\nsys.__stderr__.write('out of memory\\n')\n"
+                                  "sys.__stderr__.flush()\nos._exit(3)")
+    with pytest.raises(ReportError) as exc:
+        build_report(root, tmp_path / "report", progress=lambda line: None)
+    assert exc.value.notebook == "02-broken.ipynb"
+    assert "DeadKernelError" in str(exc.value)
+    assert "the kernel's last output: out of memory" in str(exc.value)
 
 
 @pytest.mark.slow
