@@ -20,6 +20,10 @@ from ._validation import as_float_array
 COLOURS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000")
 
 _FIG_NAME = re.compile(r"^fig[0-9]+[a-z]?(-[a-z0-9]+)+$")
+#: Resolution of the matplotlib figures shown in the notebooks (inline, and ``save_figure(...,
+#: show=True)``): 80 dpi keeps every label legible and the committed notebooks and the report
+#: small (the PNGs written to figures/ by save_figure keep their own, higher dpi).
+INLINE_DPI = 80
 
 
 def _points(p, name):
@@ -218,7 +222,8 @@ def angular_velocity_axes(u, omega=None, title: str = "", knots=None, ax=None,
         if uj.ndim != 1 or wj.shape != uj.shape + (3,):
             raise ValueError(f"Expected u (N,) and omega (N, 3), got {uj.shape} and {wj.shape}")
         checked.append((uj, wj))
-    if ax is None:
+    own = ax is None
+    if own:
         fig, ax = plt.subplots(figsize=(6.4, 3.6))
     else:
         fig = ax.figure
@@ -234,13 +239,15 @@ def angular_velocity_axes(u, omega=None, title: str = "", knots=None, ax=None,
     ax.set_ylabel(ylabel)
     ax.set_title(title)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, ncol=4, loc="best")
-    fig.tight_layout()
+    _legend_outside(ax)
+    if own:
+        fig.tight_layout()
     return fig
 
 
 def magnitude_axes(series: dict, title: str = "", knots=None, ax=None,
-                   ylabel: str = r"$|\omega|$ (rad per unit of $u$)", xlabel: str = r"$u$"):
+                   ylabel: str = r"$|\omega|$ (rad per unit of $u$)", xlabel: str = r"$u$",
+                   legend: bool = True):
     """Magnitudes of several methods' vector curves on one axes.
 
     Parameters
@@ -255,7 +262,8 @@ def magnitude_axes(series: dict, title: str = "", knots=None, ax=None,
     """
     import matplotlib.pyplot as plt
 
-    if ax is None:
+    own = ax is None
+    if own:
         fig, ax = plt.subplots(figsize=(6.4, 3.6))
     else:
         fig = ax.figure
@@ -271,9 +279,18 @@ def magnitude_axes(series: dict, title: str = "", knots=None, ax=None,
     ax.set_ylabel(ylabel)
     ax.set_title(title)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
+    if legend:
+        _legend_outside(ax)
+    if own:
+        fig.tight_layout()
     return fig
+
+
+def _legend_outside(ax, handles=None, labels=None):
+    """The legend to the right of ``ax``, outside it: it never hides a curve, and placing it
+    costs nothing (``loc="best"`` searches for a place, a quarter of a figure's drawing)."""
+    kw = {"fontsize": 8, "loc": "upper left", "bbox_to_anchor": (1.01, 1.0), "borderaxespad": 0}
+    return ax.legend(**kw) if handles is None else ax.legend(handles, labels, **kw)
 
 
 def speed_acceleration_figure(rates: dict, title: str, knots=(), unit: str = "u"):
@@ -301,7 +318,7 @@ def speed_acceleration_figure(rates: dict, title: str, knots=(), unit: str = "u"
     rate_unit, xlabel = per[unit]
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 3.8))
     magnitude_axes(rates["omega"], f"{title}: angular speed", list(knots), ax=ax1,
-                   ylabel=rf"$|\omega|$ ({rate_unit})", xlabel=xlabel)
+                   ylabel=rf"$|\omega|$ ({rate_unit})", xlabel=xlabel, legend=False)
     acc_unit = "rad per unit of $u$ squared" if unit == "u" else "rad/s$^2$"
     magnitude_axes(rates["alpha"], f"{title}: angular acceleration", list(knots), ax=ax2,
                    ylabel=rf"$|\alpha|$ ({acc_unit})", xlabel=xlabel)
@@ -467,21 +484,44 @@ def use_report_renderer() -> str:
     return pio.renderers.default
 
 
-def save_figure(fig, name: str, folder="figures", dpi: int = 120) -> Path:
+def save_figure(fig, name: str, folder="figures", dpi: int = 120, show: bool = False) -> Path:
     """Write a matplotlib figure as ``folder/name.png`` and return the path.
 
     ``name`` must look like ``fig2a-slerp-sphere`` (``fig``, a number, an optional letter, then
     lower-case words joined by hyphens), so that every file in ``figures/`` has a deterministic,
     readable name. The PNG carries no timestamp, so rewriting it with the same content gives
     the same bytes.
+
+    With ``show=True`` the notebook shows that same picture, resampled to the size of an inline
+    figure (:data:`INLINE_DPI`, so that notebooks and the report stay small), and the figure is
+    closed: it is drawn once, not a second time by the inline backend (drawing is most of a
+    figure's cost).
     """
+    import io
+
     if not _FIG_NAME.match(name):
         raise ValueError(f"Figure name {name!r} must look like 'fig2a-slerp-sphere'")
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / f"{name}.png"
+    buf = io.BytesIO()
+    fig.savefig(buf, dpi=dpi, format="png", metadata={"Software": None})
+    png = buf.getvalue()
     with atomic_file(path, "wb") as f:      # other processes may write the same figure
-        fig.savefig(f, dpi=dpi, format="png", metadata={"Software": None})
+        f.write(png)
+    if show:
+        import matplotlib.pyplot as plt
+        from IPython.display import Image, display
+        from PIL import Image as PILImage
+
+        im = PILImage.open(io.BytesIO(png)).convert("RGB")     # the figures are opaque
+        size = tuple(max(1, round(n * INLINE_DPI / dpi)) for n in im.size)
+        small = io.BytesIO()
+        # area averaging: as sharp as a native 80-dpi drawing here, and it compresses better
+        # than LANCZOS's (a third smaller), which keeps the notebooks and the report small
+        im.resize(size, PILImage.Resampling.BOX).save(small, format="png")
+        display(Image(data=small.getvalue(), format="png"))
+        plt.close(fig)
     return path
 
 
@@ -521,7 +561,7 @@ def motion_figure(timings: dict, title: str, samples: int = 1201):
         ax.grid(alpha=0.3)
     ax1.set_title(f"{title}: angular speed")
     ax2.set_title(f"{title}: angular acceleration")
-    ax1.legend(fontsize=8)
+    _legend_outside(ax2, *ax1.get_legend_handles_labels())    # the durations, once
     fig.tight_layout()
     return fig
 
@@ -619,12 +659,6 @@ def rates_figure(speed: dict, acceleration: dict, *, knots=(), title: str = "",
                       margin={"l": 60, "r": 20, "t": 60, "b": 50},
                       legend={"orientation": "h", "y": -0.2})
     return fig
-
-
-#: Resolution of the matplotlib figures shown in the notebooks (inline): 80 dpi keeps every
-#: label legible and the committed notebooks and the report small (the PNGs written to figures/
-#: by save_figure keep their own, higher dpi).
-INLINE_DPI = 80
 
 
 def use_report_style() -> None:

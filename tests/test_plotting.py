@@ -174,3 +174,52 @@ def test_report_renderer_is_plotly_json():
 
     assert plotting.use_report_renderer() == "plotly_mimetype"
     assert pio.renderers.default == "plotly_mimetype"
+
+
+def test_save_figure_shows_the_file_it_wrote(monkeypatch, tmp_path, paper_keys):
+    """show=True: the notebook shows the written picture at the inline size (80 of 120 dpi),
+    and the figure is closed, so the inline backend does not draw it a second time."""
+    import io
+
+    import IPython.display
+    from PIL import Image
+
+    shown = []
+    monkeypatch.setattr(IPython.display, "display", shown.append)
+    fig = plotting.angular_velocity_axes(qp.angular_velocity_segments(paper_keys, 11, "squad"))
+    path = plotting.save_figure(fig, "fig3b-test-shown", tmp_path, show=True)
+    assert not plt.fignum_exists(fig.number)
+    assert len(shown) == 1 and shown[0].format == "png"
+    written = Image.open(path)
+    inline = Image.open(io.BytesIO(shown[0].data))
+    assert written.size == (768, 432)                       # 6.4 x 3.6 in at 120 dpi
+    assert inline.size == (512, 288) and inline.mode == "RGB"   # at plotting.INLINE_DPI
+    # the same picture: the file, averaged down, is what is shown
+    small = written.convert("RGB").resize(inline.size, Image.Resampling.BOX)
+    assert np.array_equal(np.asarray(small), np.asarray(inline))
+
+
+@pytest.mark.parametrize("make", ["angular_velocity_axes", "speed_acceleration_figure",
+                                  "motion_figure"])
+def test_legends_are_outside_the_curves(make, paper_keys):
+    """One legend per figure, right of the (last) axes: it never hides a curve, and it is not
+    placed by loc="best" (a search that cost a quarter of each drawing)."""
+    from quatplan.metrics import compare_timings, sample_rates
+
+    if make == "angular_velocity_axes":
+        fig = plotting.angular_velocity_axes(qp.angular_velocity_segments(paper_keys, 11, "squad"))
+    elif make == "speed_acceleration_figure":
+        fig = plotting.speed_acceleration_figure(
+            sample_rates(paper_keys, ["slerp", "squad"], per_segment=11), "x", knots=[1.0])
+    else:
+        fig = plotting.motion_figure(compare_timings(paper_keys, ["slerp"], 1.0, 2.0, grid=60),
+                                     "x", samples=51)
+    legends = [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None]
+    assert len(legends) == 1
+    fig.canvas.draw()
+    box = legends[0].get_window_extent()
+    for ax in fig.axes:
+        assert not box.overlaps(ax.get_window_extent()), make
+    assert box.x0 >= fig.axes[-1].get_window_extent().x1
+    assert box.x1 <= fig.bbox.x1 + 1                         # and inside the figure
+    plt.close(fig)
