@@ -15,9 +15,11 @@ back into the state of a fresh kernel as far as a notebook can tell:
 - the warning filters, and every module's record of warnings already shown (so that a warning
   is shown again, as it would be in a fresh kernel).
 
-Imported modules stay imported: that is the point. A notebook that changes the state of a module
-in another way would leak into the next run; ``test_warm_kernel_does_not_leak`` compares warm
-runs with fresh-kernel runs output by output to catch that.
+The kernel's client (its channels) is kept from run to run too: starting one waits 0.2 s for the
+kernel's IOPub to go quiet, on every run. Imported modules stay imported: that is the point. A
+notebook that changes the state of a module in another way would leak into the next run;
+``test_warm_kernel_does_not_leak`` compares warm runs with fresh-kernel runs output by output to
+catch that.
 
 Usage::
 
@@ -108,6 +110,7 @@ class WarmKernel:
         # IPC sockets, as the report build uses (no TCP ports, no warning about them)
         self.km = AsyncKernelManager(kernel_name=kernel_name, transport="ipc",
                                      ip=str(Path(self._sockets.name) / "k"))
+        self.kc = None          # one client for every run: see WarmEngine
         self.runs = 0           # notebooks run so far
         self.starts = 0         # kernel starts (1 unless a run killed the kernel)
 
@@ -120,6 +123,9 @@ class WarmKernel:
     def shutdown(self) -> None:
         from jupyter_core.utils import run_sync
 
+        if self.kc is not None:
+            self.kc.stop_channels()
+            self.kc = None
         if self.km.has_kernel:
             run_sync(self.km.shutdown_kernel)(now=True)
         self._sockets.cleanup()
@@ -156,21 +162,32 @@ class WarmEngine(NBClientEngine):
         final = merge_kwargs(kwargs, timeout=execution_timeout, startup_timeout=start_timeout,
                              kernel_name=kernel_name, log_output=log_output,
                              stdout_file=stdout_file, stderr_file=stderr_file)
+        from jupyter_core.utils import run_sync
+
         started = warm.km.has_kernel
         client = _WarmClient(nb_man, km=warm.km, **final)
         client.warm = warm
+        # The kernel's client is kept from run to run, as JupyterLab keeps one for many
+        # executions (replies and outputs are matched to their request by message id): a new
+        # client would wait for the kernel and then 0.2 s more for IOPub to go quiet
+        # (jupyter_client's wait_for_ready), on every run.
+        client.kc = warm.kc if started else None
+        ok = False
         try:
             with client.setup_kernel(cleanup_kc=False):
                 if not started:
                     warm.starts += 1
                     client._run_hidden(_SNAPSHOT)
+                warm.kc = client.kc
                 client.papermill_execute_cells()
                 info = client.wait_for_reply(client.kc.kernel_info())
                 nb_man.nb.metadata["language_info"] = info["content"]["language_info"]
+            ok = True
         finally:
-            if client.kc is not None:
-                client.kc.stop_channels()
             warm.runs += 1
+            if not ok and client.kc is not None and not run_sync(warm.km.is_alive)():
+                client.kc.stop_channels()        # the kernel died: a new one, a new client
+                warm.kc = None
         return nb_man.nb
 
 
