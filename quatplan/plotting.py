@@ -24,6 +24,8 @@ _FIG_NAME = re.compile(r"^fig[0-9]+[a-z]?(-[a-z0-9]+)+$")
 #: show=True)``): 80 dpi keeps every label legible and the committed notebooks and the report
 #: small (the PNGs written to figures/ by save_figure keep their own, higher dpi).
 INLINE_DPI = 80
+#: Resolution of the PNG files that :func:`save_figure` writes to figures/.
+FIGURE_DPI = 120
 
 
 def _points(p, name):
@@ -394,7 +396,7 @@ def plotly_json(fig) -> dict:
     return out
 
 
-def figure_bundle(fig, static=None, dpi: int = 90) -> dict:
+def figure_bundle(fig, static=None, dpi: int = 90, png: bytes | None = None) -> dict:
     """One mime bundle for an interactive figure and its static rendering.
 
     - ``application/vnd.plotly.v1+json`` (:func:`plotly_json`): JupyterLab's plotly extension
@@ -409,6 +411,8 @@ def figure_bundle(fig, static=None, dpi: int = 90) -> dict:
     static : matplotlib.figure.Figure, optional
     dpi : int
         Resolution of the PNG.
+    png : bytes, optional
+        The static rendering already drawn (instead of ``static``).
 
     Returns
     -------
@@ -419,32 +423,44 @@ def figure_bundle(fig, static=None, dpi: int = 90) -> dict:
 
     data = plotly_json(fig)
     bundle = {PLOTLY_MIME: data}
-    if static is not None:
+    if png is None and static is not None:
         buf = io.BytesIO()
         static.savefig(buf, format="png", dpi=dpi, bbox_inches="tight",
                        metadata={"Software": None})
-        bundle["image/png"] = base64.b64encode(buf.getvalue()).decode("ascii")
+        png = buf.getvalue()
+    if png is not None:
+        bundle["image/png"] = base64.b64encode(png).decode("ascii")
     title = data.get("layout", {}).get("title", {})
     title = title.get("text", "") if isinstance(title, dict) else str(title or "")
     bundle["text/plain"] = f"<interactive figure{': ' + title if title else ''}>"
     return bundle
 
 
-def show_figure(fig, static=None, dpi: int = 90) -> None:
+def show_figure(fig, static=None, dpi: int = 90, save_as: str | None = None,
+                folder="figures") -> Path | None:
     """Display an interactive figure with its static rendering as one output (see
     :func:`figure_bundle`).
 
-    The output is the same on every run (nbval compares the plotly JSON and the text strictly;
-    it skips PNGs). ``static`` is closed afterwards, so that matplotlib's inline backend does not
-    show it a second time; it can still be saved with :func:`save_figure`.
+    The output is the same on every run (nbval compares the plotly JSON and the text strictly).
+    ``static`` is closed afterwards, so that matplotlib's inline backend does not show it a
+    second time. With ``save_as`` (a :func:`save_figure` name) the static rendering is also
+    written to ``folder``, drawn once: the file at :func:`save_figure`'s resolution, the shown
+    PNG resampled from it to ``dpi``; the file's path is returned.
     """
     from IPython.display import display
 
-    display(figure_bundle(fig, static, dpi=dpi), raw=True)
+    path = png = None
+    if save_as is not None:
+        if static is None:
+            raise ValueError("save_as needs the static rendering (static=...) to write")
+        path, drawn = _write_png(static, save_as, folder, FIGURE_DPI)
+        png = _resampled(drawn, dpi / FIGURE_DPI)
+    display(figure_bundle(fig, static, dpi=dpi, png=png), raw=True)
     if static is not None:
         import matplotlib.pyplot as plt
 
         plt.close(static)
+    return path
 
 
 def figure_html(fig_json: dict, div_id: str) -> str:
@@ -484,7 +500,8 @@ def use_report_renderer() -> str:
     return pio.renderers.default
 
 
-def save_figure(fig, name: str, folder="figures", dpi: int = 120, show: bool = False) -> Path:
+def save_figure(fig, name: str, folder="figures", dpi: int = FIGURE_DPI,
+                show: bool = False) -> Path:
     """Write a matplotlib figure as ``folder/name.png`` and return the path.
 
     ``name`` must look like ``fig2a-slerp-sphere`` (``fig``, a number, an optional letter, then
@@ -497,6 +514,18 @@ def save_figure(fig, name: str, folder="figures", dpi: int = 120, show: bool = F
     closed: it is drawn once, not a second time by the inline backend (drawing is most of a
     figure's cost).
     """
+    path, png = _write_png(fig, name, folder, dpi)
+    if show:
+        import matplotlib.pyplot as plt
+        from IPython.display import Image, display
+
+        display(Image(data=_resampled(png, INLINE_DPI / dpi), format="png"))
+        plt.close(fig)
+    return path
+
+
+def _write_png(fig, name: str, folder, dpi: int) -> tuple[Path, bytes]:
+    """:func:`save_figure`'s file: its path and its bytes."""
     import io
 
     if not _FIG_NAME.match(name):
@@ -509,20 +538,22 @@ def save_figure(fig, name: str, folder="figures", dpi: int = 120, show: bool = F
     png = buf.getvalue()
     with atomic_file(path, "wb") as f:      # other processes may write the same figure
         f.write(png)
-    if show:
-        import matplotlib.pyplot as plt
-        from IPython.display import Image, display
-        from PIL import Image as PILImage
+    return path, png
 
-        im = PILImage.open(io.BytesIO(png)).convert("RGB")     # the figures are opaque
-        size = tuple(max(1, round(n * INLINE_DPI / dpi)) for n in im.size)
-        small = io.BytesIO()
-        # area averaging: as sharp as a native 80-dpi drawing here, and it compresses better
-        # than LANCZOS's (a third smaller), which keeps the notebooks and the report small
-        im.resize(size, PILImage.Resampling.BOX).save(small, format="png")
-        display(Image(data=small.getvalue(), format="png"))
-        plt.close(fig)
-    return path
+
+def _resampled(png: bytes, scale: float) -> bytes:
+    """A PNG scaled by ``scale`` (< 1), opaque RGB. Area averaging: as sharp as a native drawing
+    at the lower resolution here, and it compresses a third better than LANCZOS's, which keeps
+    the notebooks and the report small."""
+    import io
+
+    from PIL import Image
+
+    im = Image.open(io.BytesIO(png)).convert("RGB")     # the figures are opaque
+    size = tuple(max(1, round(n * scale)) for n in im.size)
+    out = io.BytesIO()
+    im.resize(size, Image.Resampling.BOX).save(out, format="png")
+    return out.getvalue()
 
 
 def motion_figure(timings: dict, title: str, samples: int = 1201):

@@ -223,3 +223,28 @@ def test_legends_are_outside_the_curves(make, paper_keys):
     assert box.x0 >= fig.axes[-1].get_window_extent().x1
     assert box.x1 <= fig.bbox.x1 + 1                         # and inside the figure
     plt.close(fig)
+
+
+def test_show_figure_can_write_the_static_rendering_drawn_once(monkeypatch, tmp_path,
+                                                               paper_keys):
+    import base64
+    import io
+
+    import IPython.display
+    from PIL import Image
+
+    shown = []
+    monkeypatch.setattr(IPython.display, "display", lambda obj, raw=False: shown.append(obj))
+    fig = plotting.sphere_figure({"a": qp.hopf(paper_keys)})
+    static = plotting.sphere_axes({"a": qp.hopf(paper_keys)})
+    path = plotting.show_figure(fig, static, save_as="fig2a-test-sphere", folder=tmp_path)
+    assert path == tmp_path / "fig2a-test-sphere.png" and not plt.fignum_exists(static.number)
+    written = Image.open(path)
+    bundled = Image.open(io.BytesIO(base64.b64decode(shown[0]["image/png"])))
+    assert written.size == (660, 660)                          # 5.5 in at 120 dpi
+    assert bundled.size == (495, 495)                          # resampled to 90 dpi
+    # the file, averaged down, is the bundle's picture: one drawing for both
+    small = written.convert("RGB").resize(bundled.size, Image.Resampling.BOX)
+    assert np.array_equal(np.asarray(small), np.asarray(bundled))
+    with pytest.raises(ValueError, match="save_as needs the static rendering"):
+        plotting.show_figure(fig, save_as="fig2a-test-sphere", folder=tmp_path)
