@@ -38,6 +38,7 @@ import numpy as np
 import papermill
 import pytest
 from _warm_kernel import ENGINE, WarmKernel
+from nbconvert.preprocessors import CoalesceStreamsPreprocessor
 
 import quatplan as qp
 
@@ -144,11 +145,16 @@ def run(notebook: str, params: dict, warm: WarmKernel | None = None):
     nb = nbformat.read(NOTEBOOKS / notebook, as_version=4)
     engine = {"engine_name": ENGINE, "warm": warm} if warm is not None else {"cwd": str(NOTEBOOKS)}
     try:
-        return papermill.execute_notebook(nb, None, parameters=params, kernel_name="python3",
-                                          progress_bar=False, execution_timeout=120, **engine)
+        out = papermill.execute_notebook(nb, None, parameters=params, kernel_name="python3",
+                                         progress_bar=False, execution_timeout=120, **engine)
     except papermill.PapermillExecutionError as exc:
         pytest.fail(f"{notebook}, cell {exc.cell_index}: {exc.ename}: {exc.evalue}",
                     pytrace=False)
+    # How printed text is split into stream outputs depends on when the kernel flushed it
+    # ("...values:" and " False" can come as two): merge consecutive streams, as the report
+    # build and nbval do, so that a line is judged whole
+    CoalesceStreamsPreprocessor().preprocess(out, {})
+    return out
 
 
 def _text(out) -> str:
@@ -481,8 +487,6 @@ def _outputs(nb):
     """The outputs of each code cell, comparable between kernels: streams merged (their split
     depends on flush timing), the kernel's process id out of warning locations, the line of
     unseeded random numbers (a fresh kernel seeds from the OS) out."""
-    from nbconvert.preprocessors import CoalesceStreamsPreprocessor
-
     nb, _ = CoalesceStreamsPreprocessor().preprocess(copy.deepcopy(nb), {})
     cells = []
     for c in nb.cells:
