@@ -455,14 +455,15 @@ def knot_table_text(report, full: bool | None = None, short: bool = False) -> st
     :data:`WORST_KNOTS` knots with the largest relative jumps, and the holds."""
     if full is None:
         full = len(report) <= FULL_TABLE_KNOTS
-    lines = repr(report).splitlines()
     head = (f"Knot smoothness of {report.method} (rtol {report.rtol:g}; w in rad/{report.param},"
             f" a in rad/{report.param}^2, Hopf tangent angle in deg): {short_verdict(report)}")
     if full:
+        lines = report.table_lines()
         return "\n".join([head] + lines[1:]) if short else "\n".join(lines)
-    n = len(report)
-    rows = [lines[2 + j] for j in _worst_knots(report)]
-    holds = lines[2 + n:]
+    worst = _worst_knots(report)
+    lines = report.table_lines(worst)             # only the lines shown are formatted
+    rows = lines[2:2 + len(worst)]
+    holds = lines[2 + len(worst):]
     shown = holds[:LISTED] + ([f"... and {len(holds) - LISTED:,} more holds"]
                               if len(holds) > LISTED else [])
     return "\n".join([head, knot_summary(report) + f"; the {len(rows)} with the largest "

@@ -159,6 +159,8 @@ def test_short_verdict_and_compact_knot_table(monkeypatch):
     assert len(rows) == 5
     worst = sorted(sorted(rep, key=lambda k: -k.omega_jump_rel)[:5], key=lambda k: k.knot)
     assert [int(r.split()[0]) for r in rows] == [k.knot for k in worst]
+    whole = repr(rep).splitlines()                      # the rows are the full table's lines
+    assert rows == [whole[1 + k.knot] for k in worst] and lines[2] == whole[1]
     page = cp.knot_table_html(rep)
     assert page.count("<tr") == 6                         # header + the 5 worst
     assert '<details class="qp-full"><summary>all 38 knots of slerp</summary>' in page
