@@ -115,10 +115,11 @@ def case_keys(case):
 
 #: Fewer samples than the notebooks' defaults, for speed.
 FAST = {"SAMPLES_PER_SEGMENT": 16}
-#: 09: time_optimal's grid, 120 intervals instead of at least 400 (half the time). The limits
-#: that 09 checks (0.5% on |omega|, 5% on |alpha|) hold on every case with grids of 60 to 120
-#: intervals as with the default.
-FAST_09 = {"GRID": 120}
+#: 09: time_optimal's grid, 60 intervals instead of at least 400 (the eleven runs take 16 s,
+#: 21 s at 120). The limits that 09 checks (0.5% on |omega|, 5% on |alpha|, by dense
+#: sampling) hold on every case with grids of 60 to 120 intervals as with the default: the
+#: battery checks them at 60.
+FAST_09 = {"GRID": 60}
 
 
 def parameters(notebook: str, case: str, figures: Path) -> dict:
