@@ -12,7 +12,8 @@ What the build does to the notebooks it writes back, beyond executing them:
 
 - consecutive stream outputs are merged (their split depends on flush timing);
 - PNG outputs are stored as 256-colour palette PNGs when that is smaller (about 2.5 times
-  smaller for the report's line plots, with no visible change; nbval does not compare PNGs).
+  smaller for the report's line plots, with no visible change). The package's figures come out
+  of the kernel that way already, so nbval compares them byte for byte (tests/conftest.py).
 
 The pages load everything from the report's ``static/`` folder (:mod:`quatplan.html_page`):
 plotly.js once, MathJax, the styles (JupyterLab's, pruned to the rules the pages can use). A
@@ -38,7 +39,6 @@ import asyncio
 import base64
 import copy
 import html
-import io
 import re
 import shutil
 import tempfile
@@ -260,13 +260,11 @@ def _check_executed(path: Path, nb) -> None:
 # ---- what the build does to outputs ----------------------------------------------------------
 
 def compact_images(nb) -> int:
-    """Store PNG outputs as 256-colour palette PNGs where that is smaller; return how many.
-
-    Only opaque RGB(A) images are converted (matplotlib's on a white figure), with median-cut
-    colours and no dithering, which keeps lines and text crisp. An image that is already a
-    palette PNG is left as it is, so the step can be repeated without loss.
-    """
-    from PIL import Image
+    """Store PNG outputs as 256-colour palette PNGs where that is smaller
+    (:func:`quatplan.plotting.compact_png`); return how many. The package's own figures come
+    out of the kernel compact already, so that nbval can compare them byte for byte; this step
+    catches any other PNG (a figure shown with ``plt.show()``)."""
+    from .plotting import compact_png
 
     changed = 0
     for cell in nb.cells:
@@ -275,18 +273,9 @@ def compact_images(nb) -> int:
             if "image/png" not in data:
                 continue
             raw = base64.b64decode("".join(data["image/png"]))
-            img = Image.open(io.BytesIO(raw))
-            if img.mode not in ("RGB", "RGBA"):
-                continue
-            if img.mode == "RGBA":
-                if img.getchannel("A").getextrema() != (255, 255):
-                    continue
-                img = img.convert("RGB")
-            buf = io.BytesIO()
-            img.quantize(256, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE).save(
-                buf, format="PNG", optimize=True)
-            if buf.tell() < len(raw):
-                data["image/png"] = base64.b64encode(buf.getvalue()).decode("ascii")
+            small = compact_png(raw)
+            if small is not raw:
+                data["image/png"] = base64.b64encode(small).decode("ascii")
                 changed += 1
     return changed
 

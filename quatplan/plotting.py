@@ -427,7 +427,7 @@ def figure_bundle(fig, static=None, dpi: int = 90, png: bytes | None = None) -> 
         buf = io.BytesIO()
         static.savefig(buf, format="png", dpi=dpi, bbox_inches="tight",
                        metadata={"Software": None})
-        png = buf.getvalue()
+        png = compact_png(buf.getvalue())
     if png is not None:
         bundle["image/png"] = base64.b64encode(png).decode("ascii")
     title = data.get("layout", {}).get("title", {})
@@ -553,7 +553,33 @@ def _resampled(png: bytes, scale: float) -> bytes:
     size = tuple(max(1, round(n * scale)) for n in im.size)
     out = io.BytesIO()
     im.resize(size, Image.Resampling.BOX).save(out, format="png")
-    return out.getvalue()
+    return compact_png(out.getvalue())
+
+
+def compact_png(png: bytes) -> bytes:
+    """The PNG as a 256-colour palette PNG where that is smaller (about 2.5 times for a
+    figure), else ``png`` itself.
+
+    Only opaque RGB(A) images are converted (matplotlib's on a white figure), with median-cut
+    colours and no dithering, which keeps lines and text crisp. A palette PNG is returned as it
+    is, so compacting twice changes nothing. The PNGs the notebooks show go through this in the
+    kernel (the report build applies it to any other), so a run gives the committed bytes.
+    """
+    import io
+
+    from PIL import Image
+
+    img = Image.open(io.BytesIO(png))
+    if img.mode not in ("RGB", "RGBA"):
+        return png
+    if img.mode == "RGBA":
+        if img.getchannel("A").getextrema() != (255, 255):
+            return png
+        img = img.convert("RGB")
+    buf = io.BytesIO()
+    img.quantize(256, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE).save(
+        buf, format="PNG", optimize=True)
+    return buf.getvalue() if buf.tell() < len(png) else png
 
 
 def motion_figure(timings: dict, title: str, samples: int = 1201):

@@ -77,8 +77,19 @@ LONGEST_FIRST = ("tests/test_notebooks_rerun.py", "tests/test_browser.py",
 
 def pytest_collection_modifyitems(config, items):
     """nbval's notebook cells and the tests of the exported report (a 2.5 s build) count as
-    slow: ``-m "not slow"`` is the fast inner loop. The longest files run first."""
+    slow: ``-m "not slow"`` is the fast inner loop. The longest files run first.
+
+    nbval compares PNG outputs too, byte for byte. By default it skips them, because
+    matplotlib's bytes can differ between machines; here the notebooks' PNGs are deterministic
+    (drawn without a timestamp, compacted to palette PNGs in the kernel by quatplan.plotting)
+    and the reference is made on the machine that checks it (``python -m quatplan report``).
+    So a run that would change a committed figure fails: nbval checks every output that the
+    report build's write-back would change. (This file applies when pytest collects tests/,
+    as the README's test command does.)"""
     for item in items:
+        if type(item).__module__.startswith("nbval"):
+            notebook = item.parent
+            notebook.skip_compare = tuple(k for k in notebook.skip_compare if k != "image/png")
         if (type(item).__module__.startswith("nbval")
                 or "built_report" in getattr(item, "fixturenames", ())):
             item.add_marker(pytest.mark.slow)

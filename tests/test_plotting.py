@@ -193,10 +193,9 @@ def test_save_figure_shows_the_file_it_wrote(monkeypatch, tmp_path, paper_keys):
     written = Image.open(path)
     inline = Image.open(io.BytesIO(shown[0].data))
     assert written.size == (768, 432)                       # 6.4 x 3.6 in at 120 dpi
-    assert inline.size == (512, 288) and inline.mode == "RGB"   # at plotting.INLINE_DPI
-    # the same picture: the file, averaged down, is what is shown
-    small = written.convert("RGB").resize(inline.size, Image.Resampling.BOX)
-    assert np.array_equal(np.asarray(small), np.asarray(inline))
+    assert inline.size == (512, 288) and inline.mode == "P"     # at plotting.INLINE_DPI, compact
+    # the same picture: the file, averaged down and compacted, is what is shown
+    assert shown[0].data == _averaged_down(path, inline.size)
 
 
 @pytest.mark.parametrize("make", ["angular_velocity_axes", "speed_acceleration_figure",
@@ -243,8 +242,41 @@ def test_show_figure_can_write_the_static_rendering_drawn_once(monkeypatch, tmp_
     bundled = Image.open(io.BytesIO(base64.b64decode(shown[0]["image/png"])))
     assert written.size == (660, 660)                          # 5.5 in at 120 dpi
     assert bundled.size == (495, 495)                          # resampled to 90 dpi
-    # the file, averaged down, is the bundle's picture: one drawing for both
-    small = written.convert("RGB").resize(bundled.size, Image.Resampling.BOX)
-    assert np.array_equal(np.asarray(small), np.asarray(bundled))
+    # the file, averaged down and compacted, is the bundle's picture: one drawing for both
+    assert base64.b64decode(shown[0]["image/png"]) == _averaged_down(path, bundled.size)
     with pytest.raises(ValueError, match="save_as needs the static rendering"):
         plotting.show_figure(fig, save_as="fig2a-test-sphere", folder=tmp_path)
+
+
+def _averaged_down(path, size) -> bytes:
+    """What the notebook shows of a written figure: area-averaged to ``size``, compacted."""
+    import io
+
+    from PIL import Image
+
+    buf = io.BytesIO()
+    Image.open(path).convert("RGB").resize(size, Image.Resampling.BOX).save(buf, format="png")
+    return plotting.compact_png(buf.getvalue())
+
+
+def test_compact_png():
+    """A figure's PNG becomes a smaller palette PNG; a palette PNG, a transparent one, or one
+    that would grow are returned as they are (the same object)."""
+    import io
+
+    from PIL import Image
+
+    fig = plotting.angular_velocity_axes(qp.angular_velocity_segments(qp.paper_key_poses(), 11))
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=60)
+    plt.close(fig)
+    raw = buf.getvalue()
+    small = plotting.compact_png(raw)
+    assert Image.open(io.BytesIO(small)).mode == "P" and len(small) < len(raw)
+    assert plotting.compact_png(small) is small
+    clear = io.BytesIO()
+    Image.new("RGBA", (8, 8), (0, 0, 0, 0)).save(clear, format="png")
+    assert plotting.compact_png(clear.getvalue()) == clear.getvalue()
+    tiny = io.BytesIO()
+    Image.new("RGB", (1, 1), (1, 2, 3)).save(tiny, format="png")
+    assert plotting.compact_png(tiny.getvalue()) == tiny.getvalue()
