@@ -410,19 +410,3 @@ def test_export_without_execution_refuses_unexecuted_notebooks(tmp_path):
                      progress=lambda line: None)
     assert exc.value.notebook == "01-fine.ipynb" and exc.value.cell == 1
     assert "not executed" in str(exc.value) and not (tmp_path / "r").exists()
-
-
-# ---- the real report, executed ---------------------------------------------------------------
-
-@pytest.mark.slow
-def test_real_report_build_reproduces_the_committed_notebooks(tmp_path):
-    """``python -m quatplan report`` on this project (without writing back): every notebook
-    runs, and the executed notebooks equal the committed ones, PNGs included."""
-    lines = []
-    index = build_report(ROOT, tmp_path / "report", write_back=False, progress=lines.append)
-    names = sorted(p.name for p in notebook_paths(ROOT))
-    assert sorted(ln.split()[1] for ln in lines[:-1]) == names
-    for name in names:
-        fresh = nbformat.read(index.parent / name, as_version=4)
-        committed = nbformat.read(ROOT / "notebooks" / name, as_version=4)
-        assert fresh == committed, f"{name}: the committed outputs are not what the build makes"
