@@ -36,10 +36,11 @@ def atomic_file(path, mode: str = "w"):
     path = Path(path)
     tmp = temporary_name(path)
     text = {"encoding": "utf-8", "newline": "\n"} if mode == "w" else {}
+    f = open(tmp, mode.replace("w", "x"), **text)  # noqa: SIM115 -- closed below, before the move
     try:
-        with open(tmp, mode.replace("w", "x"), **text) as f:
+        with f:
             yield f
         os.replace(tmp, path)
     finally:
-        if tmp.exists():
+        if tmp.exists():        # ours: open(..., "x") above fails rather than take one over
             tmp.unlink()

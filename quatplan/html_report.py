@@ -121,7 +121,8 @@ async def _execute_async(path: Path, workdir: Path, km, log: Path) -> nbformat.N
     """Run one notebook in a new kernel of ``km``. The kernel process's own output (not the
     notebook's, which comes over its channels) goes to the file ``log``: ipykernel can log a
     harmless traceback as it shuts down (a socket closed under a last status message), which
-    must not reach the report's quiet output. A kernel that dies has its log's end quoted."""
+    must not reach the report's quiet output. A kernel that dies or times out has its log's end
+    quoted."""
     from nbclient import NotebookClient
     from nbclient.exceptions import CellExecutionError
 
@@ -262,8 +263,10 @@ def _check_executed(path: Path, nb) -> None:
 def compact_images(nb) -> int:
     """Store PNG outputs as 256-colour palette PNGs where that is smaller
     (:func:`quatplan.plotting.compact_png`); return how many. The package's own figures come
-    out of the kernel compact already, so that nbval can compare them byte for byte; this step
-    catches any other PNG (a figure shown with ``plt.show()``)."""
+    out of the kernel compact already, so that nbval can compare them byte for byte. Any other
+    PNG (a figure shown with ``plt.show()``) is compacted here, so the committed bytes differ
+    from a run's and nbval fails on it: the report's notebooks show figures through
+    ``plotting.save_figure(..., show=True)`` and ``plotting.show_figure`` only (tested)."""
     from .plotting import compact_png
 
     changed = 0

@@ -209,6 +209,8 @@ def angular_velocity_axes(u, omega=None, title: str = "", knots=None, ax=None,
         With a single ``u``.
     knots : sequence of float, optional
         Parameters of the interior knots, drawn as dotted vertical lines.
+    ax : matplotlib.axes.Axes, optional
+        Draw into these axes (the caller lays out its figure); default a new figure, laid out.
 
     Returns
     -------
@@ -257,6 +259,11 @@ def magnitude_axes(series: dict, title: str = "", knots=None, ax=None,
     series : dict of name -> list of (u, values)
         As :func:`quatplan.angular_velocity_segments` returns; each segment is drawn separately
         so that jumps show.
+    ax : matplotlib.axes.Axes, optional
+        Draw into these axes (the caller lays out its figure); default a new figure, laid out.
+    legend : bool
+        A legend right of the axes (:func:`speed_acceleration_figure` draws one for its two
+        panels).
 
     Returns
     -------
@@ -441,7 +448,8 @@ def show_figure(fig, static=None, dpi: int = 90, save_as: str | None = None,
     """Display an interactive figure with its static rendering as one output (see
     :func:`figure_bundle`).
 
-    The output is the same on every run (nbval compares the plotly JSON and the text strictly).
+    The output is the same on every run (nbval compares the plotly JSON, the PNG and the text
+    strictly).
     ``static`` is closed afterwards, so that matplotlib's inline backend does not show it a
     second time. With ``save_as`` (a :func:`save_figure` name) the static rendering is also
     written to ``folder``, drawn once: the file at :func:`save_figure`'s resolution, the shown
@@ -542,14 +550,18 @@ def _write_png(fig, name: str, folder, dpi: int) -> tuple[Path, bytes]:
 
 
 def _resampled(png: bytes, scale: float) -> bytes:
-    """A PNG scaled by ``scale`` (< 1), opaque RGB. Area averaging: as sharp as a native drawing
-    at the lower resolution here, and it compresses a third better than LANCZOS's, which keeps
-    the notebooks and the report small."""
+    """A PNG scaled by ``scale`` (at most 1), opaque RGB on white. Area averaging: as sharp as
+    a native drawing at the lower resolution here, and it compresses a third better than
+    LANCZOS's, which keeps the notebooks and the report small."""
     import io
 
     from PIL import Image
 
-    im = Image.open(io.BytesIO(png)).convert("RGB")     # the figures are opaque
+    if not 0 < scale <= 1:
+        raise ValueError(f"Expected a scale in (0, 1] (a smaller picture), got {scale!r}")
+    im = Image.open(io.BytesIO(png)).convert("RGBA")
+    white = Image.new("RGBA", im.size, (255, 255, 255, 255))
+    im = Image.alpha_composite(white, im).convert("RGB")   # a transparent figure on white
     size = tuple(max(1, round(n * scale)) for n in im.size)
     out = io.BytesIO()
     im.resize(size, Image.Resampling.BOX).save(out, format="png")

@@ -83,9 +83,10 @@ def pytest_collection_modifyitems(config, items):
     matplotlib's bytes can differ between machines; here the notebooks' PNGs are deterministic
     (drawn without a timestamp, compacted to palette PNGs in the kernel by quatplan.plotting)
     and the reference is made on the machine that checks it (``python -m quatplan report``).
-    So a run that would change a committed figure fails: nbval checks every output that the
-    report build's write-back would change. (This file applies when pytest collects tests/,
-    as the README's test command does.)"""
+    So a run that would change a figure shown in a notebook fails. (nbval does not see the
+    notebooks' metadata or the 120-dpi files in figures/: CI checks those by running the report
+    and comparing. This file applies when pytest collects tests/, as the README's test command
+    does.)"""
     for item in items:
         if type(item).__module__.startswith("nbval"):
             notebook = item.parent

@@ -68,3 +68,14 @@ def test_mode_is_checked(tmp_path):
     with pytest.raises(ValueError, match="mode must be 'w' or 'wb', not 'a'"), \
             atomic_file(tmp_path / "x", "a"):
         pass
+
+
+def test_a_second_writer_in_the_same_thread_is_refused_and_leaves_the_first_alone(tmp_path):
+    path = tmp_path / "fig.png"
+    with atomic_file(path, "wb") as f:
+        f.write(b"first")
+        with pytest.raises(FileExistsError), atomic_file(path, "wb"):
+            pass
+        f.write(b", whole")
+    assert path.read_bytes() == b"first, whole"
+    assert [p.name for p in tmp_path.iterdir()] == ["fig.png"]

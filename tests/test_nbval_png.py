@@ -48,7 +48,8 @@ def _check(nb, folder):
     # with a test of tests/ collected, so that tests/conftest.py applies (as in the README's
     # test command)
     r = subprocess.run([sys.executable, "-m", "pytest", "-q", "-n", "0", "-o", "addopts=",
-                        "--nbval", "--nbval-current-env", f"--rootdir={ROOT}",
+                        "-p", "no:cacheprovider", "--nbval", "--nbval-current-env",
+                        f"--rootdir={ROOT}",
                         "tests/test_files.py::test_mode_is_checked",
                         str(folder / "same.ipynb"), str(folder / "changed.ipynb")],
                        cwd=ROOT, capture_output=True, text=True, timeout=120)

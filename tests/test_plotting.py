@@ -260,8 +260,8 @@ def _averaged_down(path, size) -> bytes:
 
 
 def test_compact_png():
-    """A figure's PNG becomes a smaller palette PNG; a palette PNG, a transparent one, or one
-    that would grow are returned as they are (the same object)."""
+    """A figure's PNG becomes a smaller palette PNG; a palette PNG is returned as the same
+    object, and a transparent one or one that would grow comes back unchanged."""
     import io
 
     from PIL import Image
@@ -280,3 +280,31 @@ def test_compact_png():
     tiny = io.BytesIO()
     Image.new("RGB", (1, 1), (1, 2, 3)).save(tiny, format="png")
     assert plotting.compact_png(tiny.getvalue()) == tiny.getvalue()
+
+
+def test_resampling_shrinks_only_and_puts_transparency_on_white():
+    import io
+
+    from PIL import Image
+
+    buf = io.BytesIO()
+    Image.new("RGBA", (40, 20), (0, 0, 0, 0)).save(buf, format="png")
+    small = Image.open(io.BytesIO(plotting._resampled(buf.getvalue(), 0.5)))
+    assert small.size == (20, 10)
+    assert small.convert("RGB").getextrema() == ((255, 255),) * 3      # white, not black
+    for scale in (0, 1.5):
+        with pytest.raises(ValueError, match=r"scale in \(0, 1\]"):
+            plotting._resampled(buf.getvalue(), scale)
+
+
+def test_the_notebooks_show_figures_through_the_package_only():
+    """A figure shown with plt.show() would be compacted by the build only, so a run would
+    differ from the committed bytes and nbval would fail: the notebooks show figures through
+    save_figure(..., show=True) and show_figure, which compact them in the kernel."""
+    import nbformat
+    from conftest import ROOT
+
+    for path in sorted((ROOT / "notebooks").glob("[0-9][0-9]-*.ipynb")):
+        nb = nbformat.read(path, as_version=4)
+        code = "\n".join(c.source for c in nb.cells if c.cell_type == "code")
+        assert "plt.show(" not in code and "display(fig" not in code, path.name

@@ -19,9 +19,9 @@ from quatplan.html_report import PosesRun, ReportError, build_report, notebook_p
 
 
 def committed_files():
-    """Every file of the committed notebooks and figures, by content. Other test workers may
-    be writing the same figures meanwhile (nbval, the real build), with identical bytes: their
-    temporary files in flight are not the report's."""
+    """Every file of the committed notebooks and figures, by content. Another test worker may
+    be writing the same figures meanwhile (nbval runs the notebooks in place), with identical
+    bytes: its temporary files in flight are not the report's."""
     return {str(p.relative_to(ROOT)): hashlib.sha256(p.read_bytes()).hexdigest()
             for folder in ("notebooks", "figures") for p in sorted((ROOT / folder).rglob("*"))
             if p.is_file() and not is_temporary(p)}
