@@ -103,16 +103,22 @@ class WarmKernel:
     """
 
     def __init__(self, cwd, kernel_name: str = "python3"):
-        from jupyter_client.manager import AsyncKernelManager
-
         self.cwd = str(Path(cwd).resolve())
+        self.kernel_name = kernel_name
         self._sockets = tempfile.TemporaryDirectory(prefix="qp-warm-")
-        # IPC sockets, as the report build uses (no TCP ports, no warning about them)
-        self.km = AsyncKernelManager(kernel_name=kernel_name, transport="ipc",
-                                     ip=str(Path(self._sockets.name) / "k"))
         self.kc = None          # one client for every run: see WarmEngine
+        self.ready = False      # a kernel started and its snapshot taken
         self.runs = 0           # notebooks run so far
         self.starts = 0         # kernel starts (1 unless a run killed the kernel)
+        self.km = self._manager()
+
+    def _manager(self):
+        from jupyter_client.manager import AsyncKernelManager
+
+        # IPC sockets, as the report build uses (no TCP ports, no warning about them); one
+        # prefix per manager, since a new one follows a kernel that died
+        return AsyncKernelManager(kernel_name=self.kernel_name, transport="ipc",
+                                  ip=str(Path(self._sockets.name) / f"k{self.starts}"))
 
     def __enter__(self):
         return self
@@ -120,7 +126,7 @@ class WarmKernel:
     def __exit__(self, *exc):
         self.shutdown()
 
-    def shutdown(self) -> None:
+    def _stop(self) -> None:
         from jupyter_core.utils import run_sync
 
         if self.kc is not None:
@@ -128,6 +134,17 @@ class WarmKernel:
             self.kc = None
         if self.km.has_kernel:
             run_sync(self.km.shutdown_kernel)(now=True)
+
+    def replace_kernel(self) -> None:
+        """After a run that killed the kernel (or failed to take the snapshot): a new manager,
+        so that the next run starts a new kernel. The old manager still holds the dead kernel
+        and cannot start another."""
+        self._stop()
+        self.ready = False
+        self.km = self._manager()
+
+    def shutdown(self) -> None:
+        self._stop()
         self._sockets.cleanup()
 
 
@@ -164,7 +181,7 @@ class WarmEngine(NBClientEngine):
                              stdout_file=stdout_file, stderr_file=stderr_file)
         from jupyter_core.utils import run_sync
 
-        started = warm.km.has_kernel
+        started = warm.ready
         client = _WarmClient(nb_man, km=warm.km, **final)
         client.warm = warm
         # The kernel's client is kept from run to run, as JupyterLab keeps one for many
@@ -175,19 +192,20 @@ class WarmEngine(NBClientEngine):
         ok = False
         try:
             with client.setup_kernel(cleanup_kc=False):
+                warm.kc = client.kc
                 if not started:
                     warm.starts += 1
                     client._run_hidden(_SNAPSHOT)
-                warm.kc = client.kc
+                    warm.ready = True
                 client.papermill_execute_cells()
                 info = client.wait_for_reply(client.kc.kernel_info())
                 nb_man.nb.metadata["language_info"] = info["content"]["language_info"]
             ok = True
         finally:
             warm.runs += 1
-            if not ok and client.kc is not None and not run_sync(warm.km.is_alive)():
-                client.kc.stop_channels()        # the kernel died: a new one, a new client
-                warm.kc = None
+            if not ok and not (warm.ready and run_sync(warm.km.is_alive)()):
+                warm.kc = client.kc
+                warm.replace_kernel()            # the next run starts a new kernel
         return nb_man.nb
 
 

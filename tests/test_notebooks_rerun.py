@@ -504,6 +504,23 @@ def _outputs(nb):
     return cells
 
 
+def test_warm_kernel_replaces_a_kernel_that_died(tmp_path):
+    """A run that kills the kernel fails, named; the next run gets a new kernel (snapshot
+    taken) instead of failing on the dead one, as every later run of the worker would."""
+    def warm_run(nb, warm):
+        return papermill.execute_notebook(copy.deepcopy(nb), None, engine_name=ENGINE, warm=warm,
+                                          kernel_name="python3", progress_bar=False)
+
+    alive = _probe_notebook(tmp_path, "import numpy\nprint('alive', numpy.get_printoptions()"
+                                      "['precision'])")
+    with WarmKernel(NOTEBOOKS) as warm:
+        assert "alive 8" in printed(warm_run(alive, warm))
+        with pytest.raises(Exception, match="(?i)dead|died"):
+            warm_run(_probe_notebook(tmp_path, "import os\nos._exit(3)"), warm)
+        assert "alive 8" in printed(warm_run(alive, warm))
+        assert warm.starts == 2 and warm.runs == 3
+
+
 def test_warm_kernel_does_not_leak(tmp_path):
     """A run in a warm kernel after others gives what a fresh kernel gives: first a probe of
     the state a notebook could leave behind (names, working directory, numpy's print options and
