@@ -462,7 +462,7 @@ def show_figure(fig, static=None, dpi: int = 90, save_as: str | None = None,
         if static is None:
             raise ValueError("save_as needs the static rendering (static=...) to write")
         path, drawn = _write_png(static, save_as, folder, FIGURE_DPI)
-        png = _resampled(drawn, dpi / FIGURE_DPI)
+        png = _resampled(drawn, min(1.0, dpi / FIGURE_DPI))
     display(figure_bundle(fig, static, dpi=dpi, png=png), raw=True)
     if static is not None:
         import matplotlib.pyplot as plt
@@ -527,7 +527,8 @@ def save_figure(fig, name: str, folder="figures", dpi: int = FIGURE_DPI,
         import matplotlib.pyplot as plt
         from IPython.display import Image, display
 
-        display(Image(data=_resampled(png, INLINE_DPI / dpi), format="png"))
+        # at most the inline size: a file drawn at a lower dpi is shown as it is
+        display(Image(data=_resampled(png, min(1.0, INLINE_DPI / dpi)), format="png"))
         plt.close(fig)
     return path
 

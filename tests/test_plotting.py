@@ -308,3 +308,17 @@ def test_the_notebooks_show_figures_through_the_package_only():
         nb = nbformat.read(path, as_version=4)
         code = "\n".join(c.source for c in nb.cells if c.cell_type == "code")
         assert "plt.show(" not in code and "display(fig" not in code, path.name
+
+
+def test_a_figure_saved_below_the_inline_resolution_is_shown_as_drawn(monkeypatch, tmp_path,
+                                                                        paper_keys):
+    import io
+
+    import IPython.display
+    from PIL import Image
+
+    shown = []
+    monkeypatch.setattr(IPython.display, "display", shown.append)
+    fig = plotting.angular_velocity_axes(qp.angular_velocity_segments(paper_keys, 11, "squad"))
+    path = plotting.save_figure(fig, "fig3b-test-low", tmp_path, dpi=40, show=True)
+    assert Image.open(io.BytesIO(shown[0].data)).size == Image.open(path).size == (256, 144)
