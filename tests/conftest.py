@@ -65,14 +65,14 @@ CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader",
                  "--disable-sync"]
 
 
-#: The test files that take longest (measured: 20 to 115 s of test time each on 2 cores),
-#: longest first. They run first, so that pytest-xdist's workers end together: each worker
-#: takes the next whole file (or battery class) when it is free, and the many short files fill
-#: the gaps at the end instead of one long file running alone.
+#: The test files that take longest (measured: 18 to 100 s of test time each on 2 cores, once
+#: the real-build test was gone), longest first. They run first, so that pytest-xdist's workers
+#: end together: each worker takes the next whole file (or battery class) when it is free, and
+#: the many short files fill the gaps at the end instead of one long file running alone.
 LONGEST_FIRST = ("tests/test_notebooks_rerun.py", "tests/test_browser.py",
-                 "tests/test_report_build.py", "tests/test_jupyterlab.py",
-                 "tests/test_report_poses.py", "tests/test_timing.py",
-                 "tests/test_cli_check.py")
+                 "tests/test_jupyterlab.py", "tests/test_report_poses.py",
+                 "tests/test_cli_check.py", "tests/test_timing.py",
+                 "tests/test_report_build.py")
 
 
 def pytest_collection_modifyitems(config, items):
