@@ -345,6 +345,32 @@ def test_within_the_limits_when_sampled_densely(method, per_axis):
         assert rw <= 1 + WITHIN and ra <= 1 + WITHIN, (rw, ra)
 
 
+#: x 0, x 40, y 40, z 50 and (1, 1, 0) 70 degrees at 0, 1 ms, 1.001 s, 1.002 s and 1000 s: the
+#: smooth methods detour (log_bspline by 4.3e5 rad) through turns far sharper than their keys'
+UNEVEN = qp.from_scipy(Rotation.from_rotvec(np.radians(
+    [[0, 0, 0], [40, 0, 0], [0, 40, 0], [0, 0, 50], [70 / np.sqrt(2), 70 / np.sqrt(2), 0]])))
+UNEVEN_TIMES = [0.0, 0.001, 1.001, 1.002, 1000.0]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("method", [
+    pytest.param(m, marks=pytest.mark.xfail(
+        strict=True, reason="a turn sharper than the grid resolves: squad_timed's path turns "
+        "within 1e-13 of its arc of the knot at 1.002 s (curvature 8e12 /rad), where the "
+        "intervals are too short to halve and the acceleration exceeds its limit by 0.36% "
+        "for 1e-7 s")) if m == "squad_timed" else m
+    for m in METHODS])
+def test_within_the_limits_in_every_grid_interval_on_uneven_times(method):
+    # sampled interval by interval (33 points each, however short the interval), so that a
+    # sharp turn the motion crosses in microseconds is not stepped over; log_bspline's peak
+    # was 8725 rad/s^2 before its s(sigma) was solved on the path's speed across a minimum
+    # of that speed inside an interval
+    motion = qp.time_optimal(qp.Curve(UNEVEN, method, times=UNEVEN_TIMES), 1.0, 2.0)
+    _, w, a = motion.sampled(32)
+    assert np.linalg.norm(w, axis=1).max() <= 1 + WITHIN
+    assert np.linalg.norm(a, axis=1).max() <= 2 * (1 + WITHIN)
+
+
 @pytest.mark.slow
 def test_limits_far_beyond_any_arm_are_timed_and_beyond_those_refused():
     lo, hi = LIMIT_RANGE

@@ -87,8 +87,9 @@ def _conditions():
 _QUINTIC = _conditions()
 #: Gauss-Legendre nodes and weights (8 points, on [-1, 1]).
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(8)
-#: An interval with an end where the path's speed is below this fraction of its speed at the
-#: middle has its s(sigma) solved on the path's speed.
+#: An interval where the path's speed at one of its ends or its middle is below this fraction
+#: of the highest of the three (beside a rest, or across a sharp turn where the speed has a
+#: minimum) has its s(sigma) solved on the path's speed.
 EXACT_SPEED = 0.5
 
 
@@ -213,9 +214,12 @@ class Motion:
         self._smap = _s_map(*speeds, self._delta, np.diff(self.grid))
         # beside a point where the path's speed vanishes (a rest end, a hold, a cusp) the arc
         # length grows as a power of the parameter that no polynomial in it follows (as s^3
-        # for c2 at rest): there s(sigma) is solved on the path's own speed (_exact_s)
-        ends_a, mid, ends_b = speeds[0], speeds[1], speeds[2]
-        self._exact = (np.minimum(ends_a, ends_b) <= EXACT_SPEED * mid) & (self._delta > 0)
+        # for c2 at rest), and across a sharp minimum of the speed inside an interval (a
+        # near-kink) a quintic's second derivative is far off: there s(sigma) is solved on the
+        # path's own speed (_exact_s)
+        lowest = np.minimum(np.minimum(speeds[0], speeds[1]), speeds[2])
+        highest = np.maximum(np.maximum(speeds[0], speeds[1]), speeds[2])
+        self._exact = (lowest <= EXACT_SPEED * highest) & (self._delta > 0)
         self.stops = np.asarray(stops, float)
         self.scale = float(scale)
         self.accuracy = float("nan")
