@@ -4,12 +4,32 @@ PU Ya-song et al., "C2-Continuous Orientation Planning for Robot End-Effector wi
 Based on Logarithmic Quaternion", Mathematical Problems in Engineering 2020, article 2543824:
 take the logarithm of each key quaternion to a point of :math:`\mathbb{R}^3`, interpolate the
 points with a cubic B-spline with zero curvature at the end points, and take the exponential
-back: :math:`q(t) = \exp(p(t))`, :math:`p(t) \in \mathbb{R}^3` the interpolating natural cubic
-B-spline through :math:`p_k = \ln Q_k` (at the key times, or at ``u = k``). The interpolating
-natural cubic B-spline is the natural cubic spline (the interpolant is unique); quatplan builds
-it with scipy's ``make_interp_spline(k=3, bc_type="natural")``, takes its per-segment
-polynomials, and evaluates each segment on its own, so a value at a knot is the
-one-sided value of the segment asked for.
+back: :math:`q(t) = \exp(p(t))`, :math:`p(t) \in \mathbb{R}^3` an interpolating cubic
+B-spline through :math:`p_k = \ln Q_k` (at the key times, or at ``u = k``).
+
+Two end conditions (option ``ends``); both give a C2 cubic spline through the logarithms, and
+both have zero curvature of the :math:`\mathbb{R}^3` curve at its ends:
+
+- ``ends="natural"`` (the default): :math:`\ddot p = 0` at the first and last key, the natural
+  cubic spline (the interpolant is unique). quatplan builds it with scipy's
+  ``make_interp_spline(k=3, bc_type="natural")``. This is how the paper's *text* reads ("zero
+  curvature at endpoints") and what InterpolatePy's ``LogQuaternionInterpolation`` does.
+- ``ends="repeated"``: the end control points of the uniform cubic B-spline repeated,
+  :math:`d_0 = d_1` and :math:`d_{n+1} = d_n`, which is what the paper's *worked example*
+  computed (its Table 2 prints :math:`d_0 = d_1` and :math:`d_5 = d_4`; its Tables 4-5 are
+  reproduced by this curve and by no natural spline: notebook 10, :mod:`quatplan.c2paper`).
+  For unit knots it is :math:`\ddot p = 2\dot p` at the first key and
+  :math:`\ddot p = -2\dot p` at the last: :math:`\ddot p \parallel \dot p`, so the curvature
+  :math:`|\dot p\times\ddot p|/|\dot p|^3` is zero there too, but :math:`\ddot p \ne 0`. With
+  key times quatplan uses the same relation over the end interval,
+  :math:`\ddot p = 2\dot p/\Delta t_0` at the start and :math:`\ddot p = -2\dot p/\Delta
+  t_{n-2}` at the end (equally spaced times give the uniform curve, retimed); the paper
+  itself has no key times. quatplan solves the tridiagonal system for the slopes at the keys
+  itself (the ends' rows :math:`3m_0 + m_1 = 3s_0` and :math:`m_{n-2} + 3m_{n-1} = 3s_{n-2}`,
+  :math:`s` the chords' slopes; the natural spline has :math:`2m_0 + m_1 = 3s_0`).
+
+quatplan takes each segment's cubic and evaluates each segment on its own, so a value at a knot
+is the one-sided value of the segment asked for.
 
 What the method is and is not (tested in ``tests/test_log_bspline.py``, shown in notebook 07):
 
@@ -43,10 +63,16 @@ from ._algebra import (
 from ._curve import Curve
 from ._so3 import body_rates, rotvec_to_quaternion
 from ._spline import cubic_pieces
+from ._validation import check_choice
 
 #: |w| of a step's relative rotation below which the step is a half turn (a tie: both signs of
 #: the next key are as short a way).
 TIE = 1e-12
+
+#: The end conditions of option ``ends``: zero second derivative of the logarithms' spline
+#: (``"natural"``), or the uniform B-spline's end control points repeated (``"repeated"``,
+#: the paper's worked example).
+ENDS = ("natural", "repeated")
 
 
 def _away_from_minus_one_at_ties(k: np.ndarray) -> np.ndarray:
@@ -65,15 +91,62 @@ def _away_from_minus_one_at_ties(k: np.ndarray) -> np.ndarray:
     return k
 
 
+def _repeated_end_pieces(p: np.ndarray, dt: np.ndarray) -> np.ndarray:
+    r"""Per-segment cubics (powers ``tau^3 .. tau^0``, ``tau`` in the parameter since the
+    segment's first key) of the C2 cubic spline through ``p`` (n, 3) at knot intervals ``dt``
+    with :math:`\ddot p = 2\dot p/\Delta t_0` at the first knot and
+    :math:`\ddot p = -2\dot p/\Delta t_{n-2}` at the last: for unit intervals the uniform
+    cubic B-spline whose end control points are repeated. One banded solve for the slopes
+    :math:`m` at the knots; then each segment's Hermite cubic."""
+    from scipy.linalg import solve_banded
+
+    n = len(p)
+    s = np.diff(p, axis=0) / dt[:, None]                     # chord slopes (n - 1, 3)
+    ab = np.zeros((3, n))                                     # upper, main, lower diagonals
+    rhs = np.empty((n, 3))
+    # the ends: 3 m0 + m1 = 3 s0 and m_{n-2} + 3 m_{n-1} = 3 s_{n-2}
+    ab[1, 0], ab[0, 1], rhs[0] = 3.0, 1.0, 3.0 * s[0]
+    ab[1, -1], ab[2, -2], rhs[-1] = 3.0, 1.0, 3.0 * s[-1]
+    if n > 2:
+        # continuity of the second derivative at the interior knots
+        j = np.arange(1, n - 1)
+        ab[2, j - 1] = dt[j]                                  # m_{j-1}
+        ab[1, j] = 2.0 * (dt[j - 1] + dt[j])                  # m_j
+        ab[0, j + 1] = dt[j - 1]                              # m_{j+1}
+        rhs[j] = 3.0 * (dt[j, None] * s[j - 1] + dt[j - 1, None] * s[j])
+    m = solve_banded((1, 1), ab, rhs)
+    d = dt[:, None]
+    c3 = (m[:-1] + m[1:] - 2.0 * s) / d**2
+    c2 = (3.0 * s - 2.0 * m[:-1] - m[1:]) / d
+    return np.ascontiguousarray(np.stack((c3, c2, m[:-1], p[:-1]), axis=1))  # (n - 1, 4, 3)
+
+
 class LogBSplineCurve(Curve):
-    r"""Pu et al. (2020): a natural cubic B-spline through the keys' logarithms, exponentiated.
+    r"""Pu et al. (2020): a cubic B-spline through the keys' logarithms, exponentiated.
 
     See :mod:`quatplan._log_bspline`: C2 wherever defined, but it depends on the keys' signs,
     detours where the logarithm wraps past a full turn, and changes shape under a change of
     world frame. Rates and accelerations in closed form.
+
+    Options
+    -------
+    ends : {"natural", "repeated"}, default "natural"
+        ``"natural"``: zero second derivative of the logarithms' spline at the first and last
+        key (the natural cubic spline; how the paper's text reads). ``"repeated"``: the uniform
+        B-spline's end control points repeated, :math:`d_0 = d_1`, :math:`d_{n+1} = d_n`
+        (what the paper's worked example computed: its Tables 2, 4 and 5); for unit knots
+        :math:`\ddot p = 2\dot p` at the start and :math:`-2\dot p` at the end, with key
+        times the same over the end interval.
+
+    Attributes
+    ----------
+    ends : str
+    logs : ndarray, shape (n, 3)
+        The keys' logarithms :math:`\ln Q_k` (half the rotation vectors).
     """
 
     method = "log_bspline"
+    options = ("ends",)
     analytic_acceleration = True
 
     def __init__(self, keys, method=None, times=None, *, shortest_path=True, normalize=False,
@@ -85,6 +158,9 @@ class LogBSplineCurve(Curve):
             self.keys = _away_from_minus_one_at_ties(_hemisphere_consistent(k))
             self.shortest_path = True
         self._build()
+
+    def _setup(self, ends="natural"):
+        self.ends = check_choice(ends, "ends", ENDS)
 
     def _build(self):
         from scipy.interpolate import make_interp_spline
@@ -98,6 +174,9 @@ class LogBSplineCurve(Curve):
                              "cannot pass through it")
         logs = _log_vec(k)
         self.logs = logs
+        if self.ends == "repeated":
+            self._coef = _repeated_end_pieces(logs, self.dt)
+            return
         bspline = make_interp_spline(self.knots, logs, k=3, bc_type="natural")
         # Each segment's cubic, from the derivatives at its first key (a B-spline evaluated at
         # a knot takes the piece that starts there): powers tau^3 .. tau^0.
@@ -105,6 +184,22 @@ class LogBSplineCurve(Curve):
         d = [bspline(start, nu) for nu in (3, 2, 1, 0)]
         self._coef = np.ascontiguousarray(
             np.stack((d[0] / 6.0, d[1] / 2.0, d[2], d[3]), axis=1))  # (n - 1, 4, 3)
+
+    def rotation_vectors(self, u, order: int = 0, side: str = "right") -> np.ndarray:
+        r"""The spline in :math:`\mathbb{R}^3` itself: the rotation vector :math:`2p(u)`
+        (the paper's "logarithm point", angle times axis) or its ``order``-th derivative in the
+        curve parameter (1 or 2), one-sided at a knot by ``side``.
+
+        Returns
+        -------
+        ndarray, shape u.shape + (3,)
+        """
+        if order not in (0, 1, 2) or isinstance(order, bool):
+            raise ValueError(f"Expected order to be 0, 1 or 2, got {order!r}")
+        check_choice(side, "side", ("right", "left"))
+        u = self.check_parameter(u)
+        i, h = self.locate(u.ravel(), side)
+        return self._phi(i, h)[order].reshape(u.shape + (3,))
 
     def _phi(self, i, h):
         """Rotation vector ``2 p`` and its first two derivatives on segments ``i`` at ``h``."""

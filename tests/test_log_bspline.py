@@ -6,6 +6,7 @@ from conftest import assert_same_rotation, random_unit_quaternions
 from scipy.interpolate import CubicSpline
 
 import quatplan as qp
+from quatplan import c2paper
 
 SEAM = qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES)
 
@@ -95,3 +96,143 @@ def test_a_half_turn_step_takes_the_sign_that_has_a_logarithm():
     z = qp.from_axis_angle([0.0, 0.0, 1.0], np.radians([120.0, 240.0, 360.0]))
     with pytest.raises(ValueError, match=r"keys\[5\] is \(numerically\) -1"):
         qp.Curve(np.concatenate((keys, z)), "log_bspline")
+
+
+# ---- ends="repeated": the end condition of the paper's worked example (notebook 10) ---------
+
+PU_KEYS = c2paper.key_poses()          # the four keys of Pu et al.'s example
+
+
+def test_ends_default_is_natural_and_unchanged():
+    u = np.linspace(0.0, 6.0, 121)
+    default = qp.Curve(SEAM, "log_bspline")
+    assert default.ends == "natural"
+    np.testing.assert_array_equal(default(u), qp.Curve(SEAM, "log_bspline", ends="natural")(u))
+    # the natural spline: zero second derivative of the logarithms' spline at both ends
+    np.testing.assert_allclose(default.rotation_vectors([0.0, 6.0], 2), 0.0, atol=1e-12)
+
+
+@pytest.mark.parametrize("bad", ["rest", "Repeated", "", None, 1])
+def test_ends_refuses_other_values_by_name(bad):
+    with pytest.raises(ValueError, match=r"Expected ends to be one of \['natural', 'repeated'\]"):
+        qp.Curve(SEAM, "log_bspline", ends=bad)
+
+
+def test_repeated_interpolates_the_keys_and_is_c2(rng):
+    for keys, times in ((SEAM, None), (SEAM, np.array(qp.examples.WELD_SEAM_TIMES)),
+                        (qp.hemisphere_consistent(random_unit_quaternions(rng, 6)), None)):
+        curve = qp.Curve(keys, "log_bspline", times=times, ends="repeated")
+        assert_same_rotation(curve(curve.knots), curve.keys, atol=1e-13)
+        assert qp.knot_smoothness(curve).c2
+        # the spline in R^3 itself: value, slope and second derivative continuous at the knots
+        inner = curve.knots[1:-1]
+        for order in (0, 1, 2):
+            left = curve.rotation_vectors(inner, order, side="left")
+            right = curve.rotation_vectors(inner, order, side="right")
+            scale = np.abs(curve.rotation_vectors(curve.knots, order)).max()
+            np.testing.assert_allclose(left, right, atol=1e-12 * max(scale, 1.0))
+        # and its angular velocity and acceleration too, one-sided at each knot
+        for order in (1, 2):
+            np.testing.assert_allclose(curve(inner, order, side="left"),
+                                       curve(inner, order, side="right"), atol=1e-10)
+
+
+def test_repeated_end_condition_unit_knots():
+    # d0 = d1 makes p''(0) = d2 - d1 = 2 p'(0); d5 = d4 makes p''(3) = -2 p'(3)
+    curve = qp.Curve(PU_KEYS, "log_bspline", ends="repeated")
+    dp = curve.rotation_vectors([0.0, 3.0], 1)
+    ddp = curve.rotation_vectors([0.0, 3.0], 2)
+    np.testing.assert_allclose(ddp[0], 2.0 * dp[0], atol=1e-13)
+    np.testing.assert_allclose(ddp[1], -2.0 * dp[1], atol=1e-13)
+    # so the curvature of the R^3 curve is zero at both ends, but its second derivative is not
+    np.testing.assert_allclose(c2paper.curvature(dp, ddp), 0.0, atol=1e-14)
+    assert np.linalg.norm(ddp, axis=1).min() > 1.0
+
+
+def test_repeated_end_condition_with_times():
+    # with key times: p'' = 2 p' / dt0 at the first key and -2 p' / dt_last at the last
+    times = np.array([0.0, 0.5, 2.0, 2.4, 4.0, 5.5, 7.0])
+    curve = qp.Curve(SEAM, "log_bspline", times=times, ends="repeated")
+    dp = curve.rotation_vectors(times[[0, -1]], 1)
+    ddp = curve.rotation_vectors(times[[0, -1]], 2)
+    np.testing.assert_allclose(ddp[0], 2.0 * dp[0] / (times[1] - times[0]), atol=1e-12)
+    np.testing.assert_allclose(ddp[1], -2.0 * dp[1] / (times[-1] - times[-2]), atol=1e-12)
+    # a C2 cubic spline through the logarithms is fixed by its end slopes: scipy's spline with
+    # the same end slopes is the same curve
+    from scipy.interpolate import make_interp_spline
+
+    ref = make_interp_spline(times, 2.0 * curve.logs, k=3, bc_type=([(1, dp[0])], [(1, dp[1])]))
+    t = np.linspace(times[0], times[-1], 301)
+    np.testing.assert_allclose(curve.rotation_vectors(t), ref(t), atol=1e-12)
+    # equally spaced times: the uniform curve, retimed
+    uniform = qp.Curve(SEAM, "log_bspline", ends="repeated")
+    timed = qp.Curve(SEAM, "log_bspline", times=2.0 * np.arange(7.0), ends="repeated")
+    u = np.linspace(0.0, 6.0, 61)
+    np.testing.assert_allclose(timed.rotation_vectors(2.0 * u), uniform.rotation_vectors(u),
+                               atol=1e-13)
+    np.testing.assert_allclose(timed(2.0 * u, 1), uniform(u, 1) / 2.0, atol=1e-12)
+
+
+def test_repeated_is_the_uniform_bspline_with_repeated_end_control_points():
+    curve = qp.Curve(PU_KEYS, "log_bspline", ends="repeated")
+    points = c2paper.logarithm_points(PU_KEYS)
+    d = c2paper.control_points(points, "repeated")
+    assert d.shape == (6, 3)
+    np.testing.assert_allclose(d[0], d[1], atol=1e-15)          # one solve: to rounding
+    np.testing.assert_allclose(d[-1], d[-2], atol=1e-15)
+    u = np.linspace(0.0, 1.0, 21)
+    for seg in range(3):
+        for order in (0, 1, 2):
+            np.testing.assert_allclose(curve.rotation_vectors(seg + u, order, side="left"),
+                                       c2paper.bspline_points(d, seg, u, order), atol=1e-13)
+    # the print's control points (Table 2), within its rounding, but for d0 and d1's z
+    # (printed 0.307 for 1.307: notebook 10)
+    diff = np.abs(d - c2paper.PRINTED_CONTROL_POINTS)
+    assert diff[2:].max() <= 0.0005 and diff[:2, :2].max() <= 0.0005
+    np.testing.assert_allclose(d[:2, 2], 1.307, atol=0.0005)
+    # the natural end condition is the default curve
+    natural = c2paper.control_points(points, "natural")
+    for seg in range(3):
+        np.testing.assert_allclose(qp.Curve(PU_KEYS, "log_bspline").rotation_vectors(seg + u),
+                                   c2paper.bspline_points(natural, seg, u), atol=1e-13)
+
+
+def test_repeated_through_two_keys():
+    keys = SEAM[:2]
+    curve = qp.Curve(keys, "log_bspline", ends="repeated")
+    assert_same_rotation(curve(curve.knots), curve.keys, atol=1e-13)
+    dp, ddp = curve.rotation_vectors([0.0, 1.0], 1), curve.rotation_vectors([0.0, 1.0], 2)
+    np.testing.assert_allclose(ddp, np.array([[2.0], [-2.0]]) * dp, atol=1e-13)
+
+
+def test_ends_reaches_every_function_that_takes_a_method():
+    u = np.linspace(0.0, 3.0, 31)
+    curve = qp.Curve(PU_KEYS, "log_bspline", ends="repeated")
+    natural = qp.Curve(PU_KEYS, "log_bspline")
+    assert np.abs(curve(u) - natural(u)).max() > 1e-3              # a different curve
+    np.testing.assert_array_equal(qp.interpolate(PU_KEYS, u, "log_bspline", ends="repeated"),
+                                  curve(u))
+    np.testing.assert_array_equal(
+        qp.angular_velocity(PU_KEYS, u, "log_bspline", ends="repeated"), curve(u, 1))
+    np.testing.assert_array_equal(
+        qp.angular_acceleration(PU_KEYS, u, "log_bspline", ends="repeated"), curve(u, 2))
+    assert qp.knot_smoothness(PU_KEYS, "log_bspline", ends="repeated").c2
+    assert qp.path_metrics(PU_KEYS, "log_bspline", ends="repeated") == qp.path_metrics(curve)
+    from quatplan.metrics import compare_methods, compare_timings
+
+    both = compare_methods(PU_KEYS, ["log_bspline"],
+                           method_options={"log_bspline": {"ends": "repeated"}})
+    assert both["log_bspline"].metrics == qp.path_metrics(curve, per_segment=201)
+    timed = compare_timings(PU_KEYS, ["log_bspline"], 1.0, 2.0,
+                            method_options={"log_bspline": {"ends": "repeated"}})
+    assert timed["log_bspline"].duration == qp.time_optimal(curve, 1.0, 2.0).duration
+
+
+def test_rotation_vectors_refuses_bad_arguments():
+    curve = qp.Curve(PU_KEYS, "log_bspline", ends="repeated")
+    with pytest.raises(ValueError, match="order"):
+        curve.rotation_vectors(0.5, 3)
+    with pytest.raises(ValueError, match="side"):
+        curve.rotation_vectors(0.5, 0, side="middle")
+    with pytest.raises(ValueError, match="u"):
+        curve.rotation_vectors(3.5)
