@@ -66,6 +66,10 @@ SOURCES = {
 #: The columns of Tables 3-5.
 COLUMNS = ("SN", "u", "x", "y", "z", "theta", "a", "b", "c", "q0", "q1", "q2", "q3")
 
+#: The groups of the columns x..q3 of Tables 3-5, for :func:`quatplan.tables.format_rows`.
+ROW_GROUPS = (("point", "x y z"), ("angle", "theta"), ("axis", "a b c"),
+              ("quaternion", "q0 q1 q2 q3"))
+
 #: The local parameters of the rows of Tables 3-5, as printed.
 PRINTED_U = np.array([0.0, 0.2, 0.5, 0.8, 1.0])
 

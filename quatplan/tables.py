@@ -163,6 +163,30 @@ def format_segment_table(title: str, q, p, t_values, printed_q=None,
                              ["seg", "t"], rows)
 
 
+def format_rows(title: str, label_names, labels, groups, ours, printed=None) -> PrintedComparison:
+    """Rows of any layout beside the print: ``groups`` as ``(name, components)`` pairs that
+    split each row's columns (e.g. ``("point", "x y z"), ("angle", "theta")``), ``labels`` one
+    list of label strings per row, ``ours`` and ``printed`` (optional) of shape (rows, columns).
+    ``str()`` of the result is the text: one block per group."""
+    ours = np.asarray(ours, dtype=float)
+    printed = None if printed is None else np.asarray(printed, dtype=float)
+    widths = [len(components.split()) for _, components in groups]
+    if ours.ndim != 2 or ours.shape[1] != sum(widths):
+        raise ValueError(f"Expected ours with {sum(widths)} columns (the groups'), got shape "
+                         f"{ours.shape}")
+    if printed is not None and printed.shape != ours.shape:
+        raise ValueError(f"Expected printed with the shape of ours {ours.shape}, got "
+                         f"{printed.shape}")
+    if len(labels) != len(ours):
+        raise ValueError(f"Expected {len(ours)} rows of labels, got {len(labels)}")
+    edges = np.cumsum([0] + widths)
+    rows = [([str(x) for x in labels[r]],
+             [(ours[r, a:b], None if printed is None else printed[r, a:b])
+              for a, b in zip(edges[:-1], edges[1:], strict=True)])
+            for r in range(len(ours))]
+    return PrintedComparison(title, list(groups), list(label_names), rows)
+
+
 def _g(x: float, digits: int = 4) -> str:
     """A number for a table: fixed decimals, with tiny rounding shown as 0."""
     return f"{0.0 if abs(x) < 10.0 ** -(digits + 2) else x:.{digits}f}"

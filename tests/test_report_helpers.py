@@ -209,3 +209,29 @@ def test_fastest_ranks_only_beyond_the_accuracies():
     assert fastest(rows) == ("a", ["b"])          # 0.0015 <= 0.002; 0.003 > 0.002
     rows["c"] = T(duration=10.003, accuracy=float("nan"))
     assert fastest(rows) == ("a", ["b", "c"])     # an unknown accuracy ties
+
+
+def test_format_rows_groups_columns_and_flags_beyond_rounding():
+    from quatplan import c2paper
+
+    printed = c2paper.PRINTED_TABLE5[:, 2:]
+    ours = printed.copy()
+    ours[2, 9] += 0.0008                                   # one quaternion cell beyond
+    table = report.format_rows("T5", ["SN", "u"], [["1", "0"], ["2", "0.2"], ["3", "0.5"],
+                                                  ["4", "0.8"], ["5", "1"]],
+                               c2paper.ROW_GROUPS, ours, printed)
+    text = str(table)
+    assert max(len(line) for line in text.splitlines()) <= 90
+    assert [b.splitlines()[0] for b in text.split("\n\n")] == [
+        "T5: point", "T5: angle", "T5: axis", "T5: quaternion"]
+    flagged = [line for line in text.splitlines() if line.endswith(" *")]
+    assert len(flagged) == 1 and flagged[0].split()[:2] == ["3", "0.5"]
+    assert table._repr_html_().count(" *</b></td>") == 1
+    assert "paper" not in str(report.format_rows("T", ["SN"], [["1"]], (("p", "x y"),),
+                                                 [[1.0, 2.0]]))
+    with pytest.raises(ValueError, match="11 columns"):
+        report.format_rows("T", ["SN"], [["1"]], c2paper.ROW_GROUPS, [[1.0, 2.0]])
+    with pytest.raises(ValueError, match="shape of ours"):
+        report.format_rows("T", ["SN"], [["1"]], (("p", "x y"),), [[1.0, 2.0]], [[1.0]])
+    with pytest.raises(ValueError, match="rows of labels"):
+        report.format_rows("T", ["SN"], [], (("p", "x y"),), [[1.0, 2.0]])
