@@ -5,12 +5,26 @@ record names the notebook and the section heading (as written in the notebook's 
 that hold the evidence; the report links there, and ``tests/test_claims.py`` checks that every
 notebook and heading exists and every verdict is one of :data:`VERDICTS`.
 
-The text fields are markdown (``$...$`` is typeset by MathJax).
+The text fields are markdown (``$...$`` is typeset by MathJax). The rows of each paper of
+:data:`PAPERS` stand together, in its order; the front page gives each paper a heading of its
+own.
 """
 
 from __future__ import annotations
 
 from typing import NamedTuple
+
+#: The papers whose claims are on the table: key -> (heading on the front page, anchor id, a
+#: sentence that cites it, or "" where the page's opening paragraph already does).
+PAPERS = {
+    "hopf": ("The paper's claims and what we find", "claims", ""),
+    "c2": ("The first author's C2 paper: its claims and what we find", "claims-c2",
+           "Pu, Shi, Lin, Hu, Li, &ldquo;C2-Continuous Orientation Planning for Robot "
+           "End-Effector with B-Spline Curve Based on Logarithmic Quaternion&rdquo;, "
+           "<i>Mathematical Problems in Engineering</i> 2020, article 2543824 (DOI "
+           "10.1155/2020/2543824): the seed paper's first author's own C2 method, quatplan's "
+           "<code>log_bspline</code>, checked against its own worked example (notebook 10)."),
+}
 
 #: The verdicts, in this order of strength.
 VERDICTS = ("reproduced", "reproduced with errata", "not reproduced", "refuted in general")
@@ -33,6 +47,8 @@ class Claim(NamedTuple):
         The heading of that notebook's section with the evidence, as written (without ``#``).
     also : tuple of (notebook, section)
         Further sections whose outputs hold numbers the row quotes.
+    paper : str
+        Whose claim: a key of :data:`PAPERS` (the Hopf paper by default).
 
     Every number the row quotes in ``we_find`` is shown, as computed, in the outputs of its
     sections (``tests/test_claims.py`` checks each, to the digits quoted).
@@ -45,6 +61,7 @@ class Claim(NamedTuple):
     notebook: str
     section: str
     also: tuple = ()
+    paper: str = "hopf"
 
 
 CLAIMS: tuple[Claim, ...] = (
@@ -199,5 +216,74 @@ CLAIMS: tuple[Claim, ...] = (
         "The one-sided values at K and the size of the jump",
         (("03-paper-example", "Table 2: SQUAD (eq. 9) and its Hopf points"),
          ("07-interpolators-compared", "A weld seam that turns a corner (7 poses), or your poses")),
+    ),
+    Claim(
+        "C2 continuity",
+        "The orientation curve (a cubic B-spline of the keys' logarithms, mapped back by the "
+        "exponential) is C2-continuous",
+        "On its example it is: the knot table finds the angular velocity and acceleration "
+        "continuous at both interior keys to rounding, with the print's end condition and with "
+        "the natural one.",
+        "reproduced",
+        "10-c2-paper-example",
+        "C2 continuity",
+        paper="c2",
+    ),
+    Claim(
+        "The end condition",
+        "The control points are found \"with zero curvature at endpoints\"",
+        "The print repeats the end control points ($d_0 = d_1$, $d_5 = d_4$): $p'' = 2p'$ at the "
+        "start and $p'' = -2p'$ at the end, so the curvature there is 0 but $p''$ is not "
+        "($|p''|$ = 2.4371 and 3.5803), and the angular acceleration is 2.3786 and 3.3633 "
+        "rad/u². The natural spline ($p''$ zero at the ends, `log_bspline`'s default) misses "
+        "Tables 4-5 by up to 0.1058 (44 of 110 cells within rounding): the print is "
+        "`ends=\"repeated\"`.",
+        "reproduced",
+        "10-c2-paper-example",
+        "The end condition: zero curvature, not zero second derivative",
+        (("10-c2-paper-example", "Which end condition: an inverse fit"),),
+        paper="c2",
+    ),
+    Claim(
+        "Smoother than SLERP and SQUAD",
+        "The method has higher smoothness than SLERP and SQUAD",
+        "On its example, yes: SLERP's angular velocity jumps by up to 3.1572 rad/u at a key, "
+        "SQUAD's angular acceleration by up to 61.1%, the log spline is C2; its peak angular "
+        "acceleration is 0.856 and its peak jerk 0.738 times SQUAD's. Timed rest to rest within "
+        "1 rad/s and 2 rad/s², its path is the fastest, 5.8224 s: SQUAD's takes 0.58% longer, "
+        "SLERP's 7.06% (with natural ends the log spline's takes 1.24% longer).",
+        "reproduced",
+        "10-c2-paper-example",
+        "Higher smoothness than SLERP and SQUAD?",
+        paper="c2",
+    ),
+    Claim(
+        "Table 2: the control points",
+        "$d_0 = d_1 = (0.132, -0.283, 0.307)$, $d_2$, $d_3$, and two points labelled "
+        "\"d5\", both $(0.061, 1.258, 1.466)$",
+        "16 of 18 cells reproduce with repeated end control points, none with natural ends. "
+        "The z of $d_0$ and $d_1$ is printed 0.307 for 1.3068, a misprint: with 0.307 the "
+        "spline starts at z = 0.214 instead of key 1's 1.0472, and the printed Table 4 is "
+        "reproduced only with 1.307 (max |d| 0.0006, against 0.2078). The first of the two "
+        "\"d5\" is $d_4$.",
+        "reproduced with errata",
+        "10-c2-paper-example",
+        "Table 2: the keys' logarithm points and the control points",
+        paper="c2",
+    ),
+    Claim(
+        "Tables 4-5: the second and third segments",
+        "At u = 0, 0.2, 0.5, 0.8, 1: the point, angle, axis and quaternion, to 3 decimals",
+        "At the printed u the interior rows do not reproduce (46 of 110 cells). They were "
+        "evaluated at u - 0.02: a cubic in u fits each table's printed points with residuals "
+        "0.0034 and 0.0040 at the printed u, 0.0003 and 0.0001 at u - 0.02; the shift scan peaks "
+        "at 0.02 (108 of 110 cells) and the least-squares shift is 0.0199. Then 108 of 110 "
+        "cells are within 0.0005 and the other two within 0.0006 (0.00055 and 0.00057; not "
+        "counted as misprints).",
+        "reproduced with errata",
+        "10-c2-paper-example",
+        "The interior rows were evaluated at u - 0.02",
+        (("10-c2-paper-example", "Tables 4 and 5 at the printed u"),),
+        paper="c2",
     ),
 )

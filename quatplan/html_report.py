@@ -52,7 +52,7 @@ from nbconvert.preprocessors import CoalesceStreamsPreprocessor
 
 from . import html_page
 from ._files import atomic_file, temporary_name
-from .claims import CLAIMS
+from .claims import CLAIMS, PAPERS
 
 TEMPLATE_DIR = Path(__file__).resolve().parent / "templates"
 TEMPLATE_NAME = "quatplan_report"
@@ -550,6 +550,14 @@ def _verdict_class(verdict: str) -> str:
     return "qp-verdict qp-verdict-" + re.sub(r"[^a-z]+", "-", verdict.lower()).strip("-")
 
 
+def _claims_table(rows) -> str:
+    """One paper's claims as a table, in a box of its own that scrolls if a narrow window
+    cannot hold it."""
+    return ('<div class="qp-wide"><table class="qp-claims"><thead><tr><th>claim</th>'
+            "<th>the paper says</th><th>we find</th><th>verdict</th><th>evidence</th>"
+            "</tr></thead><tbody>\n" + "\n".join(rows) + "\n</tbody></table></div>")
+
+
 def index_html(entries, claims=CLAIMS, poses: PosesRun | None = None) -> str:
     """The report's front page: the claims table and the list of notebooks.
 
@@ -573,7 +581,7 @@ def index_html(entries, claims=CLAIMS, poses: PosesRun | None = None) -> str:
         A claim names a section its notebook does not have.
     """
     by_stem = {e["notebook"]: e for e in entries}
-    rows = []
+    rows = {key: [] for key in PAPERS}
     for c in claims:
         entry = by_stem.get(c.notebook)
         if entry is None:
@@ -588,7 +596,7 @@ def index_html(entries, claims=CLAIMS, poses: PosesRun | None = None) -> str:
         number = c.notebook.split("-", 1)[0]
         evidence = (f"{number} · {inner}" if poses is not None
                     else f'<a href="{href}">{number} · {inner}</a>')
-        rows.append(
+        rows[c.paper].append(
             f"<tr><td>{markdown_html(c.claim)}</td><td>{markdown_html(c.paper_says)}</td>"
             f"<td>{markdown_html(c.we_find)}</td>"
             f'<td><span class="{_verdict_class(c.verdict)}">{html.escape(c.verdict)}</span></td>'
@@ -604,9 +612,19 @@ difference up to 0.0005 is rounding. Every page opens offline.</p>"""]
         toc.append((2, "poses", "Whose poses"))
         parts.append('<h2 id="poses">Whose poses</h2>')
         parts.append(poses.describe_html(entries))
-    if rows:
-        toc.append((2, "claims", "The paper's claims and what we find"))
-        parts.append('<h2 id="claims">The paper&#39;s claims and what we find</h2>')
+    lead = True          # the verdicts are explained above the first table
+    for key, paper_rows in rows.items():
+        if not paper_rows:
+            continue
+        heading, anchor, cites = PAPERS[key]
+        toc.append((2, anchor, heading))
+        parts.append(f'<h2 id="{anchor}">{html.escape(heading)}</h2>')
+        if cites:
+            parts.append(f"<p>{cites}</p>")
+        if not lead:
+            parts.append(_claims_table(paper_rows))
+            continue
+        lead = False
         if poses is not None:
             parts.append('<p><b>This table is about the paper&#39;s example</b> (its three key '
                          "poses), not about the poses above: it is the same in every report. Its "
@@ -618,10 +636,7 @@ difference up to 0.0005 is rounding. Every page opens offline.</p>"""]
                      "own numbers expose); <b>not reproduced</b>; <b>refuted in general</b> "
                      "(true of the example, false as a method). The last column "
                      + ("names" if poses is not None else "links to") + " the evidence.</p>")
-        # (in a box of its own that scrolls, if a narrow window cannot hold it)
-        parts.append('<div class="qp-wide"><table class="qp-claims"><thead><tr><th>claim</th>'
-                     "<th>the paper says</th><th>we find</th><th>verdict</th><th>evidence</th>"
-                     "</tr></thead><tbody>\n" + "\n".join(rows) + "\n</tbody></table></div>")
+        parts.append(_claims_table(paper_rows))
     toc.append((2, "notebooks", "The notebooks"))
     parts.append('<h2 id="notebooks">The notebooks</h2>\n<ol class="qp-notebooks">')
     for e in entries:

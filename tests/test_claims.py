@@ -160,3 +160,25 @@ def test_every_number_a_row_quotes_is_in_its_evidence():
         assert text.strip(), (c.claim, "its sections have no outputs")
         missing += [(c.claim, n) for n in quoted_numbers(c.we_find) if not shown(n, text)]
     assert not missing, missing
+
+
+def test_each_papers_rows_stand_together_and_the_index_heads_each_paper():
+    from quatplan.claims import PAPERS
+    from quatplan.html_report import index_html
+
+    order = [c.paper for c in CLAIMS]
+    assert set(order) == set(PAPERS) and order == sorted(order, key=list(PAPERS).index)
+    assert all(c.notebook == "10-c2-paper-example" for c in CLAIMS if c.paper == "c2")
+    entries = [{"page": f"{nb}.html", "notebook": nb, "title": nb, "summary": "", "download": "",
+                "headings": [(2, f"s{j}", s, s) for j, s in enumerate(
+                    sorted({sec for c in CLAIMS if c.notebook == nb
+                            for _, sec in ((c.notebook, c.section), *c.also)}))]}
+               for nb in dict.fromkeys(c.notebook for c in CLAIMS)]
+    page = index_html(entries)
+    for heading, anchor, _ in PAPERS.values():
+        assert f'<h2 id="{anchor}">' in page and heading.replace("'", "&#x27;") in page
+    assert page.count('<table class="qp-claims">') == len(PAPERS)
+    assert page.index('id="claims"') < page.index('id="claims-c2"') < page.index('id="notebooks"')
+    # without the C2 paper's notebook, only the seed paper's table and heading
+    page = index_html([e for e in entries if e["notebook"] != "10-c2-paper-example"])
+    assert 'id="claims-c2"' not in page and page.count('<table class="qp-claims">') == 1
