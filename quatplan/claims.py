@@ -268,7 +268,7 @@ CLAIMS: tuple[Claim, ...] = (
         "\"d5\" is $d_4$.",
         "reproduced with errata",
         "10-c2-paper-example",
-        "Table 2: the keys' logarithm points and the control points",
+        "Table 2: the logarithm points of the keys and the control points",
         paper="c2",
     ),
     Claim(
