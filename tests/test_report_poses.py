@@ -76,7 +76,7 @@ def test_report_on_the_weld_seam(tmp_path_factory, capsys):
     assert "They are the weld seam of notebooks 07 to 09." in index
     assert "Notebooks 03, 04, 05, 07, 08 and 09 take key poses: each ran with KEYS and TIMES" \
         in index
-    assert "Notebooks 01, 02 and 06 take no poses: shown as committed" in index
+    assert "Notebooks 01, 02, 06 and 10 take no poses: shown as committed" in index
     assert "This table is about the paper's example" in index
     assert 'href="03-paper-example.html#' not in (out / "index.html").read_text("utf-8")
     assert "6 run on the 7 poses of weld-seam.csv" in stdout
