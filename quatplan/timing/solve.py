@@ -416,7 +416,11 @@ def time_optimal(curve, omega_max, alpha_max, *, per_axis=False, grid=None,
     - The motion is within every limit wherever it is sampled, to 0.1% (tested; 0.05% in
       practice): it was checked at 9 points of every grid interval, intervals beyond
       :data:`LIMIT_TOL` were halved, and any excess left was taken out by stretching the time
-      (the factor is :attr:`Motion.scale`).
+      (the factor is :attr:`Motion.scale`). Not inside a turn sharper than the grid can
+      resolve (within :data:`TINY_ARC` of the path's arc, too short to halve): ``squad_timed``
+      with a 1 ms interval beside a 998 s one turns so within 1e-13 of its arc beside a knot,
+      and exceeds its acceleration limit there by up to 0.36% for 1e-7 s (a known failure,
+      tested as such).
 
     Examples
     --------
