@@ -38,8 +38,8 @@ from __future__ import annotations
 import numpy as np
 
 from ._algebra import _conjugate, _multiply, _rotate, _rotation_angle
-from ._curve import Curve
-from ._so3 import body_rates, jr_dot, jr_inv, quaternion_to_rotvec, rotvec_to_quaternion
+from ._curve import ChartCurve
+from ._so3 import jr_dot, jr_inv, quaternion_to_rotvec, rotvec_to_quaternion
 from ._validation import check_choice
 
 ENDS = ("rest", "natural")
@@ -97,7 +97,7 @@ def _knot_rates(v: np.ndarray, dt: np.ndarray, ends: str, stops=None):
     return m, alpha
 
 
-class C2Curve(Curve):
+class C2Curve(ChartCurve):
     r"""C2 through every key at the given times, exact at the keys, with closed-form rates.
 
     See :mod:`quatplan._c2` for the construction.
@@ -184,17 +184,6 @@ class C2Curve(Curve):
         p, _, _ = self._phi(i, h, 0)
         return _multiply(np.take(self.keys, i, axis=0), rotvec_to_quaternion(p))
 
-    def _rates(self, i, h, frame, acceleration):
-        p, dp, ddp = self._phi(i, h, 2 if acceleration else 1)
-        w, a = body_rates(p, dp, ddp if acceleration else None)
-        inv = np.take(self._inv_dt, i)[:, None]
-        out = a * inv**2 if acceleration else w * inv
-        if frame == "world":
-            out = _rotate(_multiply(np.take(self.keys, i, axis=0), rotvec_to_quaternion(p)), out)
-        return out
-
-    def _omega(self, i, h, frame):
-        return self._rates(i, h, frame, False)
-
-    def _alpha(self, i, h, frame):
-        return self._rates(i, h, frame, True)
+    def _chart(self, i, h, derivatives):
+        p, dp, ddp = self._phi(i, h, derivatives)
+        return (np.take(self.keys, i, axis=0), p, dp, ddp, np.take(self._inv_dt, i)[:, None])

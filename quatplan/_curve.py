@@ -27,7 +27,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._algebra import _hemisphere_consistent
+from ._algebra import _hemisphere_consistent, _multiply, _rotate
+from ._so3 import body_rates, rotvec_to_quaternion
 from ._validation import check_bool, check_choice, check_keys, check_parameter, check_times
 
 #: Samples processed per block by the evaluators: large enough to amortise numpy's per-call
@@ -247,6 +248,17 @@ class Curve:
             return self._omega(i, h, frame)
         return self._alpha(i, h, frame)
 
+    def rates_on_segments(self, i: np.ndarray, h: np.ndarray, frame: str = "world"):
+        """Angular velocity and acceleration together, ``(omega, alpha)``, each as
+        :meth:`on_segments` gives it (one evaluation where the method computes both at once).
+        No validation of ``i`` and ``h``."""
+        return self._omega_alpha(i, h, frame)
+
+    def _omega_alpha(self, i: np.ndarray, h: np.ndarray, frame: str):
+        """``(_omega, _alpha)``; a method whose acceleration computes its velocity on the way
+        returns both from one pass."""
+        return self._omega(i, h, frame), self._alpha(i, h, frame)
+
     def segment_samples(self, per_segment: int = 201, order: int = 1, frame: str = "world"):
         """Values or rates sampled segment by segment, each segment with its own ends.
 
@@ -418,3 +430,42 @@ def angular_velocity_segments(keys, per_segment: int = 201, method: str | None =
     check_choice(quantity, "quantity", ("omega", "alpha"))
     curve = as_curve(keys, method, times, **options)
     return curve.segment_samples(per_segment, 1 if quantity == "omega" else 2, frame)
+
+
+class ChartCurve(Curve):
+    r"""A curve :math:`q = K\,\exp(\varphi/2)` in the rotation-vector chart of a base
+    quaternion ``K`` per sample (or of the identity), with :math:`\varphi` and its first two
+    derivatives in closed form: the rates are :func:`quatplan._so3.body_rates` of them, rotated
+    to the world by ``q`` where asked. A subclass defines :meth:`_chart`."""
+
+    analytic_acceleration = True
+
+    def _chart(self, i, h, derivatives):
+        """``(base, phi, dphi, ddphi, inv)`` on segments ``i`` at local ``h``: ``base`` the
+        quaternions (N, 4) the chart is about (``None``: the identity), the derivatives up to
+        ``derivatives`` (the others ``None``) per unit of a parameter that is ``1 / inv`` units
+        of the curve's (``inv`` (N, 1), or ``None``: the curve's own)."""
+        raise NotImplementedError
+
+    def _both(self, i, h, frame, acceleration=True):
+        base, phi, dphi, ddphi, inv = self._chart(i, h, 2 if acceleration else 1)
+        w, a = body_rates(phi, dphi, ddphi if acceleration else None)
+        if inv is not None:
+            w = w * inv
+            a = a * inv**2 if acceleration else None
+        if frame == "world":
+            q = rotvec_to_quaternion(phi)
+            if base is not None:
+                q = _multiply(base, q)
+            w = _rotate(q, w)
+            a = _rotate(q, a) if acceleration else None
+        return w, a
+
+    def _omega(self, i, h, frame):
+        return self._both(i, h, frame, False)[0]
+
+    def _alpha(self, i, h, frame):
+        return self._both(i, h, frame)[1]
+
+    def _omega_alpha(self, i, h, frame):
+        return self._both(i, h, frame)

@@ -58,10 +58,9 @@ from ._algebra import (
     _hemisphere_consistent,
     _is_minus_one,
     _log_vec,
-    _rotate,
 )
-from ._curve import Curve
-from ._so3 import body_rates, rotvec_to_quaternion
+from ._curve import ChartCurve
+from ._so3 import rotvec_to_quaternion
 from ._spline import cubic_pieces
 from ._validation import check_choice
 
@@ -121,7 +120,7 @@ def _repeated_end_pieces(p: np.ndarray, dt: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(np.stack((c3, c2, m[:-1], p[:-1]), axis=1))  # (n - 1, 4, 3)
 
 
-class LogBSplineCurve(Curve):
+class LogBSplineCurve(ChartCurve):
     r"""Pu et al. (2020): a cubic B-spline through the keys' logarithms, exponentiated.
 
     See :mod:`quatplan._log_bspline`: C2 wherever defined, but it depends on the keys' signs,
@@ -209,16 +208,6 @@ class LogBSplineCurve(Curve):
     def _values(self, i, h):
         return rotvec_to_quaternion(self._phi(i, h)[0])
 
-    def _rates(self, i, h, frame, acceleration):
+    def _chart(self, i, h, derivatives):
         phi, dphi, ddphi = self._phi(i, h)
-        w, a = body_rates(phi, dphi, ddphi if acceleration else None)
-        out = a if acceleration else w
-        if frame == "world":
-            out = _rotate(rotvec_to_quaternion(phi), out)
-        return out
-
-    def _omega(self, i, h, frame):
-        return self._rates(i, h, frame, False)
-
-    def _alpha(self, i, h, frame):
-        return self._rates(i, h, frame, True)
+        return None, phi, dphi, ddphi, None

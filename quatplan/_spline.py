@@ -29,9 +29,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._algebra import _multiply, _rotate, _rotation_angle
-from ._curve import Curve
-from ._so3 import body_rates, rotvec_to_quaternion
+from ._algebra import _multiply, _rotation_angle
+from ._curve import ChartCurve
+from ._so3 import rotvec_to_quaternion
 
 #: The smoothness tolerance of the check (that of :func:`quatplan.knot_smoothness`): a converged
 #: scipy spline is continuous to ~1e-9 relative (its solver tolerance), a failed one by O(1).
@@ -63,7 +63,7 @@ def _rotation_spline_class():
     return _IteratedRotationSpline
 
 
-class SplineCurve(Curve):
+class SplineCurve(ChartCurve):
     r"""scipy's ``RotationSpline``: cubic rotation vectors per segment, C2 at interior knots.
 
     End conditions: the rate at the first and last key is the chord rate of the end segment
@@ -101,19 +101,9 @@ class SplineCurve(Curve):
         p, _, _ = self._phi(i, h)
         return _multiply(np.take(self.keys, i, axis=0), rotvec_to_quaternion(p))
 
-    def _rates(self, i, h, frame, acceleration):
+    def _chart(self, i, h, derivatives):
         p, dp, ddp = self._phi(i, h)
-        w, a = body_rates(p, dp, ddp if acceleration else None)
-        out = a if acceleration else w
-        if frame == "world":
-            out = _rotate(_multiply(np.take(self.keys, i, axis=0), rotvec_to_quaternion(p)), out)
-        return out
-
-    def _omega(self, i, h, frame):
-        return self._rates(i, h, frame, False)
-
-    def _alpha(self, i, h, frame):
-        return self._rates(i, h, frame, True)
+        return np.take(self.keys, i, axis=0), p, dp, ddp, None
 
     def _check(self):
         """Refuse a spline that misses a key or is not C2 at an interior knot."""

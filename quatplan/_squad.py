@@ -36,10 +36,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._algebra import _conjugate, _exp_vec, _hemisphere_consistent, _log_vec, _multiply, _rotate
+from ._algebra import (
+    _conjugate,
+    _cross,
+    _exp_vec,
+    _hemisphere_consistent,
+    _log_vec,
+    _multiply,
+    _rotate,
+)
 from ._curve import Curve
 from ._slerp import _antipodal, _Arcs, _slerp
-from ._so3 import jr, jr_inv
+from ._so3 import body_rates, jr, jr_dot, jr_inv
 from ._validation import check_keys, check_parameter, check_quaternion, check_times
 
 
@@ -252,13 +260,47 @@ def _body_rates(qa, qb, wa, wb, h):
     return omega_b, q
 
 
+def _body_acceleration(qa, qb, wa, wb, h):
+    r"""Body angular velocity and acceleration (per unit of ``h``) and the quaternion of SQUAD
+    samples, in closed form.
+
+    With the notation of :func:`_body_rates` and :math:`\omega_p = \omega_{b,B} - R(p)^T
+    \omega_{b,A}` the body rate of :math:`p = A^*B` (both inner SLERPs turn at constant body
+    rates, so :math:`\omega_p' = \omega_p \times R(p)^T\omega_{b,A}`):
+
+    .. math::
+        \psi'' = J_r^{-1}(\psi)\,(\omega_p' - \dot J_r(\psi)\,\psi'), \qquad
+        \varphi'' = g''\psi + 2g'\psi' + g\psi'', \\
+        \alpha_b = -\omega_E \times R(E)^T\omega_{b,A} + J_r(\varphi)\,\varphi''
+                    + \dot J_r(\varphi)\,\varphi',
+
+    :math:`\omega_E = J_r(\varphi)\varphi'` the body rate of :math:`E`, :math:`g'' = -4`.
+    No validation."""
+    p = _multiply(_conjugate(qa), qb)
+    psi = 2.0 * _log_vec(p)
+    wa_p = _rotate(_conjugate(p), wa)
+    w_p = wb - wa_p
+    dpsi = jr_inv(psi, w_p)
+    ddpsi = jr_inv(psi, _cross(w_p, wa_p) - jr_dot(psi, dpsi, dpsi))
+    g = (2.0 * h * (1.0 - h))[:, None]
+    dg = (2.0 - 4.0 * h)[:, None]
+    phi = g * psi
+    dphi = dg * psi + g * dpsi
+    ddphi = -4.0 * psi + 2.0 * dg * dpsi + g * ddpsi
+    e = _exp_vec(0.5 * phi)
+    q = _multiply(qa, e)
+    w_e, a_e = body_rates(phi, dphi, ddphi)
+    wa_e = _rotate(_conjugate(e), wa)
+    return wa_e + w_e, a_e - _cross(w_e, wa_e), q
+
+
 class SquadCurve(Curve):
     r"""The paper's SQUAD (eq. 9): C1 in ``u``, with the paper's end rule.
 
     Each segment runs over its local ``h`` uniformly whatever the key times, so with key times
     of unequal intervals its angular velocity jumps at the knots by the ratio of the intervals
-    (use ``"squad_timed"``). Angular velocity in closed form (:func:`_body_rates`); angular
-    acceleration by one-sided differences inside segments.
+    (use ``"squad_timed"``). Angular velocity and acceleration in closed form
+    (:func:`_body_rates`, :func:`_body_acceleration`).
 
     Options
     -------
@@ -269,6 +311,7 @@ class SquadCurve(Curve):
 
     method = "squad"
     options = ("controls",)
+    analytic_acceleration = True
 
     def _setup(self, controls=None):
         if controls is None:
@@ -297,16 +340,31 @@ class SquadCurve(Curve):
         g *= 2.0
         return _outer(qa, qb, g, i)
 
-    def _omega(self, i, h, frame):
+    def _inner(self, i, h):
+        """The two inner SLERPs at the samples, with their body rates; refused where they are
+        opposite (the outer SLERP has no unique arc)."""
         qa = self._arcs_q.at(i, h)
         qb = self._arcs_s.at(i, h)
         c = np.einsum("ij,ij->i", qa, qb)
         perp = qb - c[:, None] * qa
         _refuse_opposite(c, np.einsum("ij,ij->i", perp, perp), i)
-        w, q = _body_rates(qa, qb, np.take(self._wa, i, axis=0), np.take(self._wb, i, axis=0), h)
+        return qa, qb, np.take(self._wa, i, axis=0), np.take(self._wb, i, axis=0)
+
+    def _omega(self, i, h, frame):
+        w, q = _body_rates(*self._inner(i, h), h)
         if frame == "world":
             w = _rotate(q, w)
         return w * np.take(self._inv_dt, i)[:, None]
+
+    def _alpha(self, i, h, frame):
+        return self._omega_alpha(i, h, frame)[1]
+
+    def _omega_alpha(self, i, h, frame):
+        w, a, q = _body_acceleration(*self._inner(i, h), h)
+        if frame == "world":
+            w, a = _rotate(q, w), _rotate(q, a)
+        inv = np.take(self._inv_dt, i)[:, None]
+        return w * inv, a * inv**2
 
 
 class SquadTimedCurve(SquadCurve):

@@ -113,3 +113,15 @@ def test_many_samples_are_evaluated_in_blocks(method):
     pick = np.array([0, 32767, 32768, 65536, 100_000])
     assert_same_rotation(q[pick], np.array([curve(x) for x in u[pick]]), atol=1e-15)
     np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1, atol=1e-14)
+
+
+@pytest.mark.parametrize("method", list(qp.METHODS))
+@pytest.mark.parametrize("frame", ["world", "body"])
+def test_rates_on_segments_are_the_velocity_and_acceleration_on_segments(method, frame):
+    keys = qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES)
+    curve = qp.Curve(keys, method, times=qp.examples.WELD_SEAM_TIMES)
+    i = np.repeat(np.arange(len(keys) - 1), 9)
+    h = np.tile(np.linspace(0.0, 1.0, 9), len(keys) - 1)       # both one-sided ends of each
+    w, a = curve.rates_on_segments(i, h, frame)
+    np.testing.assert_array_equal(w, curve.on_segments(i, h, 1, frame))
+    np.testing.assert_array_equal(a, curve.on_segments(i, h, 2, frame))

@@ -232,3 +232,24 @@ def test_interpolate_with_given_controls_equals_default(paper_keys):
     np.testing.assert_array_equal(
         qp.interpolate(paper_keys, u, controls=qp.squad_controls(paper_keys)),
         qp.interpolate(paper_keys, u))
+
+
+@pytest.mark.parametrize("method, spaced", [("squad", False), ("squad", True),
+                                            ("squad_timed", True)])
+def test_squad_acceleration_in_closed_form_matches_differences_of_its_velocity(rng, method,
+                                                                                spaced):
+    # the closed form against the base class's 5-point one-sided differences of the closed-form
+    # angular velocity (error O(step^4)), in both frames, one-sided at every knot (h = 0, 1)
+    from quatplan._curve import Curve
+
+    for n in (2, 3, 7):
+        keys = qp.keys_from_axis_angles([(rng.normal(size=3), rng.uniform(0.1, 2.8))
+                                         for _ in range(n)])
+        times = np.cumsum(np.r_[0.0, rng.uniform(0.01, 5.0, n - 1)]) if spaced else None
+        curve = qp.Curve(keys, method, times=times)
+        i = np.repeat(np.arange(n - 1), 41)
+        h = np.tile(np.linspace(0.0, 1.0, 41), n - 1)
+        for frame in ("world", "body"):
+            a = curve.on_segments(i, h, 2, frame)
+            fd = Curve._alpha(curve, i, h, frame)
+            np.testing.assert_allclose(a, fd, atol=1e-8 * (1.0 + np.abs(a).max()))

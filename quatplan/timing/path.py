@@ -68,11 +68,15 @@ class Channel:
         segment's (left-sided) value.
     scale : float
         Its unit in the arc length: the arc length is :math:`\\sqrt{\\sum_c |v_c|^2 / L_c^2}`.
+    both : callable, optional
+        ``both(s, seg)``: the first and second derivatives together, as ``rates`` gives them,
+        where one evaluation gives both for less than two.
     """
 
     name: str
     rates: object
     scale: float = 1.0
+    both: object = None
 
 
 def sided(call, knots):
@@ -98,6 +102,14 @@ def channel_rates(channels, s, seg, knots, order):
     """Every channel's rates at ``s`` on segments ``seg`` (one-sided at knots): a list of
     arrays (N, 3)."""
     return [c.rates(s, seg, order) for c in channels]
+
+
+def channel_rates_both(channels, s, seg, knots):
+    """Every channel's first and second derivatives at ``s`` on segments ``seg``: two lists
+    of arrays (N, 3)."""
+    pairs = [c.both(s, seg) if c.both is not None else (c.rates(s, seg, 1), c.rates(s, seg, 2))
+             for c in channels]
+    return [p[0] for p in pairs], [p[1] for p in pairs]
 
 
 def _stack(channels, vs):
@@ -373,8 +385,8 @@ class PathGeometry:
         vanishes, :math:`\\sigma_{ss}` is the norm of the second derivative: the one-sided
         limit of the first's growth)."""
         s, seg = np.asarray(s, float), np.asarray(seg, int)
-        V1 = _stack(self.channels, channel_rates(self.channels, s, seg, self.knots, 1))
-        V2 = _stack(self.channels, channel_rates(self.channels, s, seg, self.knots, 2))
+        v1, v2 = channel_rates_both(self.channels, s, seg, self.knots)
+        V1, V2 = _stack(self.channels, v1), _stack(self.channels, v2)
         sp = np.linalg.norm(V1, axis=-1)
         with np.errstate(divide="ignore", invalid="ignore"):
             slope = np.where(sp > 0, np.einsum("ij,ij->i", V1, V2) / np.where(sp > 0, sp, 1),
@@ -390,17 +402,16 @@ class PathGeometry:
         there; where the speed vanishes, the geometry a little inside (:data:`NUDGE`)."""
         s = np.asarray(s, float)
         width = np.diff(self.knots)[seg]
-        v1 = channel_rates(self.channels, s, seg, self.knots, 1)
+        v1, v2 = channel_rates_both(self.channels, s, seg, self.knots)
         speed = np.linalg.norm(_stack(self.channels, v1), axis=-1)
         scale = np.maximum(self.segment_lengths[seg] / width, 1e-300)
         small = speed <= 1e-9 * scale
-        at = s
         if small.any():
-            at = s.copy()
-            at[small] += (1 if side == "right" else -1) * NUDGE * width[small]
-            at[small] = np.clip(at[small], self.knots[seg[small]], self.knots[seg[small] + 1])
-            v1 = channel_rates(self.channels, at, seg, self.knots, 1)
-        v2 = channel_rates(self.channels, at, seg, self.knots, 2)
+            at = s[small] + (1 if side == "right" else -1) * NUDGE * width[small]
+            at = np.clip(at, self.knots[seg[small]], self.knots[seg[small] + 1])
+            n1, n2 = channel_rates_both(self.channels, at, seg[small], self.knots)
+            for v, n in zip(v1 + v2, n1 + n2, strict=True):
+                v[small] = n
         V1, V2 = _stack(self.channels, v1), _stack(self.channels, v2)
         sp_at = np.linalg.norm(V1, axis=-1)
         moving = sp_at > 0
