@@ -536,3 +536,63 @@ def test_output_shapes(paper_squad):
     assert m(np.zeros((2, 3)), 2).shape == (2, 3, 3)
     assert [a.shape for a in m.path_parameter(np.zeros(5))] == [(5,)] * 3
     assert "Motion(duration=3.09" in repr(m)
+
+
+# ---------------------------------------------------------------- the grid ------------------
+
+def _timing_grid(curve, intervals=40):
+    from quatplan.timing.grid import Grid
+    from quatplan.timing.path import PathGeometry
+    from quatplan.timing.solve import orientation_channel
+
+    knots = np.asarray(curve.knots, float)
+    path = PathGeometry([orientation_channel(curve, knots)], knots)
+    return Grid(path, *path.grid(intervals))
+
+
+def test_a_split_towards_an_end_halves_the_parts_towards_it():
+    grid = _timing_grid(qp.Curve(qp.paper_key_poses(), "squad"))
+    n = len(grid.s) - 1
+    toward = np.zeros(n, int)
+    toward[[0, n - 1]] = 1, -1
+    pieces = np.ones(n, int)
+    pieces[[0, n - 1, 5]] = 5, 4, 3
+    new = grid.split(pieces, toward)
+    a, b = grid.s[0], grid.s[1]
+    np.testing.assert_allclose(np.diff(new.s[:6]) / (b - a), [1 / 2, 1 / 4, 1 / 8, 1 / 16, 1 / 16])
+    a, b = grid.s[-2], grid.s[-1]
+    np.testing.assert_allclose(np.diff(new.s[-5:]) / (b - a), [1 / 8, 1 / 8, 1 / 4, 1 / 2])
+    j = np.flatnonzero(new.s == grid.s[5])[0]                     # even parts where toward is 0
+    np.testing.assert_allclose(np.diff(new.s[j:j + 4]) / (grid.s[6] - grid.s[5]), [1 / 3] * 3)
+    assert len(new.s) == len(grid.s) + 4 + 3 + 2
+    # the new points carry the curve's geometry there, as an even split's do
+    fresh = _timing_grid(qp.Curve(qp.paper_key_poses(), "squad"))
+    k = np.flatnonzero(~np.isin(new.s, grid.s))
+    w, _ = fresh.path.unit_rates(new.s[k], new.seg[k])[0]
+    np.testing.assert_allclose(new.points["orientation"].w_right[k], w, rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_the_grid_is_graded_towards_knots_where_the_curvature_jumps(method):
+    # SQUAD changes curvature at its keys (not at the seam's middle key, where it is
+    # symmetric), SLERP has none on either side (a geodesic), the C2 curves keep it; the
+    # intervals on both sides of a knot where it jumps are cut into parts halving towards it
+    from quatplan.timing.solve import GRADE, _graded
+
+    curve = qp.Curve(SEAM, method, times=SEAM_TIMES)
+    inner = curve.knots[1:-1]
+    sides = []
+    for side in ("left", "right"):
+        w, a = curve(inner, 1, side=side), curve(inner, 2, side=side)
+        sides.append(np.linalg.norm(np.cross(w, a), axis=1) / np.linalg.norm(w, axis=1) ** 3)
+    jumps = inner[np.abs(sides[0] - sides[1]) > 1e-3 * np.maximum(*sides)]
+    assert (len(jumps) == 4) if method.startswith("squad") else (len(jumps) == 0)
+    grid = _timing_grid(curve)
+    new = _graded(grid)
+    assert len(new.s) == len(grid.s) + 2 * (GRADE - 1) * len(jumps)
+    for knot in jumps:
+        j = np.flatnonzero(new.s == knot)[0]
+        # ... 1/8, 1/16, 1/16 | knot | 1/16, 1/16, 1/8 ... of each interval
+        left, right = np.diff(new.s[j - 3:j + 1]), np.diff(new.s[j:j + 4])
+        np.testing.assert_allclose(left / left[-1], [2, 1, 1], rtol=1e-6)
+        np.testing.assert_allclose(right / right[0], [1, 1, 2], rtol=1e-6)

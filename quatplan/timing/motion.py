@@ -93,6 +93,10 @@ _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(8)
 EXACT_SPEED = 0.5
 
 
+#: The slope of a quintic at 33 points of [0, 1] from its coefficients of z^1..z^5.
+_SLOPES = (np.arange(1, 6)[:, None] * np.linspace(0.0, 1.0, 33)[None, :] ** np.arange(5)[:, None])
+
+
 def _s_map(speed_a, speed_m, speed_b, lam, delta, ds):
     """Coefficients (N, 6) of each interval's arc-length fraction as a polynomial in the
     fraction z of its own parameter: r(z) through (0, 0), (1/2, lam), (1, 1) with the slopes
@@ -103,9 +107,7 @@ def _s_map(speed_a, speed_m, speed_b, lam, delta, ds):
     a, g, b = speed_a * f, speed_m * f, speed_b * f
     rhs = np.stack([np.zeros_like(a), a, lam, g, np.ones_like(a), b], axis=1)
     c = rhs @ _QUINTIC.T
-    z = np.linspace(0.0, 1.0, 33)
-    slope = (c[:, None, 1:] * np.arange(1, 6) * z[None, :, None] ** np.arange(5)).sum(axis=2)
-    bad = (slope < 0).any(axis=1)
+    bad = (c[:, 1:] @ _SLOPES < 0).any(axis=1)
     if bad.any():
         aa, bb = a[bad], b[bad]
         big = aa**2 + bb**2 > 9.0
