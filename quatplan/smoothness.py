@@ -10,19 +10,22 @@ At an interior knot the curve's two one-sided values are compared:
 The magnitudes do not depend on the frame: at a knot ``q`` is continuous, and
 :math:`\alpha_\mathrm{world} = R(q)\,\alpha_\mathrm{body}` because :math:`\omega \times \omega = 0`.
 
-Verdicts that do not depend on units
-------------------------------------
-A jump is compared with a reference of the same dimension taken from the curve itself: the
-larger one-sided value at the knot, unless that is below 1e-3 of the curve's own scale (a knot
-where the motion nearly stops, a hold), in which case the curve's scale. The curve's scale is
-its peak angular speed :math:`W` (for C1) and, for C2, the larger of its peak angular acceleration
-and :math:`W / \Delta t_\mathrm{median}` (so that a uniform turn, whose acceleration is zero, still
-has a scale). A knot is C1 (C2) when the relative jump is at most ``rtol``, or when the jump is
-at the level of floating-point rounding for that knot (:data:`ROUNDING_OMEGA` rad per segment
-duration, :data:`ROUNDING_ALPHA` rad per segment duration squared). Every reference scales like
-the jump under a change of time unit (all times times ``k``) and of the size of the motion, so
-the verdicts do not change (``tests/test_smoothness_properties.py``); the rounding floors only
-matter for motions with steps below about 1e-6 rad.
+Verdicts that do not depend on units, nor on the rest of the path
+-----------------------------------------------------------------
+A jump is compared with a reference of the same dimension taken from the curve beside the
+knot: the larger one-sided value at the knot, unless that is below 1e-3 of the scale of the two
+segments that meet there (a knot where the motion nearly stops, a hold), in which case that
+scale. A segment's scale is its peak angular speed :math:`W_s` (for C1) and, for C2, the larger
+of its peak angular acceleration and :math:`W_s / \Delta t_s` (so that a uniform turn, whose
+acceleration is zero, still has a scale). So a very fast or very slow segment elsewhere (a
+1e-7 s interval at the start) does not make a knot's kink look small. A knot is C1 (C2) when
+the relative jump is at most ``rtol``, or when the jump is at the level of floating-point
+rounding for that knot (:data:`ROUNDING_OMEGA` rad per segment duration, :data:`ROUNDING_ALPHA`
+rad per segment duration squared). Every reference scales like the jump under a change of time
+unit (all times times ``k``) and of the size of the motion, so the verdicts do not change; nor
+do they when a segment that does not touch the knot is made faster or slower by any factor
+from 1e-6 to 1e6 (both in ``tests/test_properties.py``). The rounding floors only matter for
+motions with steps below about 1e-6 rad.
 """
 
 from __future__ import annotations
@@ -31,10 +34,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._algebra import _cross, _rotate, _rotation_angle
+from ._algebra import HOLD_TOL, _cross, _rotate, _rotation_angle
 from ._curve import as_curve
 from ._geometry import vector_angle
 from ._hopf import _relabel
+from ._validation import check_positive
 
 #: Default relative tolerance for calling a knot C1 or C2 smooth.
 SMOOTH_RTOL = 1e-6
@@ -45,9 +49,6 @@ ROUNDING_OMEGA = 1e-12
 #: Jumps of angular acceleration below ``ROUNDING_ALPHA / dt**2`` are rounding: the one-sided
 #: differences of the SQUAD methods are accurate to ~1e-12 rad per segment squared.
 ROUNDING_ALPHA = 1e-11
-
-#: Consecutive keys closer than this rotation angle (rad) are a hold: the arm should stay put.
-HOLD_TOL = 1e-9
 
 #: Samples per held segment when measuring how far a method leaves the held pose.
 HOLD_SAMPLES = 257
@@ -81,11 +82,12 @@ class KnotSmoothness:
 class HoldExcursion:
     """How far a curve leaves a held pose (two consecutive equal keys) inside that segment."""
 
-    segment: int          # the held segment: keys[segment] == keys[segment + 1]
+    segment: int          # the held segment: keys[segment] and keys[segment + 1] within a hold
     u_start: float
     u_end: float
     max_angle: float      # rad: the largest rotation away from the held pose inside the segment
     at: float             # the parameter where it is largest
+    step: float = 0.0     # rad: how far apart the two keys are (0: an exact repeat)
 
     @property
     def max_angle_deg(self) -> float:
@@ -199,49 +201,61 @@ def _relative(jump: np.ndarray, reference: np.ndarray) -> np.ndarray:
 
 
 def hold_excursions(keys, method=None, *, times=None, samples: int = HOLD_SAMPLES,
-                    **options) -> list:
-    """Where two consecutive keys are the same pose (within :data:`HOLD_TOL` rad), how far the
-    curve leaves that pose inside the segment between them.
+                    hold_tol=None, **options) -> list:
+    """Where two consecutive keys are the same pose (within ``hold_tol`` rad: by default the
+    curve's own, ``"c2"``'s ``hold_tol``, else :data:`quatplan.HOLD_TOL`, 0.001 deg), how far
+    the curve leaves those poses inside the segment between them (the angle to the nearer of
+    the two).
 
-    SLERP stays still (0); SQUAD and the splines move, because their tangents at the two keys
-    come from the neighbouring segments.
+    SLERP stays still (0); ``"c2"`` too (it stops at both keys); SQUAD and the splines move,
+    because their tangents at the two keys come from the neighbouring segments.
 
     Returns
     -------
     list of HoldExcursion
     """
     curve = as_curve(keys, method, times, **options)
+    tol = getattr(curve, "hold_tol", HOLD_TOL) if hold_tol is None else check_positive(
+        hold_tol, "hold_tol", minimum=0.0)
     k = curve.keys
-    held = np.flatnonzero(_rotation_angle(k[:-1], k[1:]) <= HOLD_TOL)
+    steps = _rotation_angle(k[:-1], k[1:])
+    held = np.flatnonzero(steps <= tol)
     if held.size == 0:
         return []
     h = np.linspace(0.0, 1.0, samples)
     i = np.repeat(held, samples)
     hh = np.tile(h, held.size)
     q = curve.on_segments(i, hh, 0)
-    angle = _rotation_angle(q, k[i]).reshape(held.size, samples)
+    angle = np.minimum(_rotation_angle(q, k[i]), _rotation_angle(q, k[i + 1]))
+    angle = angle.reshape(held.size, samples)
     out = []
     # a loop over held segments; samples are vectorised
     for row, seg in zip(angle, held, strict=True):
         j = int(np.argmax(row))
         lo, hi = float(curve.knots[seg]), float(curve.knots[seg + 1])
         out.append(HoldExcursion(segment=int(seg), u_start=lo, u_end=hi,
-                                 max_angle=float(row[j]), at=float(lo + h[j] * (hi - lo))))
+                                 max_angle=float(row[j]), at=float(lo + h[j] * (hi - lo)),
+                                 step=float(steps[seg])))
     return out
 
 
-def curve_scales(curve, per_segment: int = 9):
-    """The curve's own scales: peak angular speed ``W`` and the acceleration scale
-    ``max(peak |alpha|, W / median(dt))``, from samples of every segment (ends included)."""
+def segment_peaks(curve, per_segment: int = 9):
+    """Each segment's peak angular speed and acceleration, from samples of the segment (ends
+    included, one-sided): two arrays of shape (n - 1,)."""
     nseg = curve.n_keys - 1
     h = np.linspace(0.0, 1.0, per_segment)
-    i = np.repeat(np.arange(nseg), per_segment)
-    hh = np.tile(h, nseg)
-    w = np.linalg.norm(curve.on_segments(i, hh, 1, "body"), axis=-1)
-    a = np.linalg.norm(curve.on_segments(i, hh, 2, "body"), axis=-1)
+    w, a = curve.rates_on_segments(np.repeat(np.arange(nseg), per_segment), np.tile(h, nseg),
+                                   "body")
+    return (np.linalg.norm(w, axis=-1).reshape(nseg, per_segment).max(axis=1),
+            np.linalg.norm(a, axis=-1).reshape(nseg, per_segment).max(axis=1))
+
+
+def curve_scales(curve, per_segment: int = 9, peaks=None):
+    """The curve's own scales: peak angular speed ``W`` and the acceleration scale
+    ``max(peak |alpha|, W / median(dt))``, from samples of every segment (ends included)."""
+    w, a = segment_peaks(curve, per_segment) if peaks is None else peaks
     scale_w = float(w.max())
-    scale_a = max(float(a.max()), scale_w / float(np.median(curve.dt)))
-    return scale_w, scale_a
+    return scale_w, max(float(a.max()), scale_w / float(np.median(curve.dt)))
 
 
 def knot_smoothness(keys, method=None, rtol: float = SMOOTH_RTOL, *, times=None,
@@ -282,7 +296,8 @@ def knot_smoothness(keys, method=None, rtol: float = SMOOTH_RTOL, *, times=None,
     curve = as_curve(keys, method, times, **options)
     n = curve.n_keys
     holds = hold_excursions(curve)
-    scale_w, scale_a = curve_scales(curve)
+    peaks = segment_peaks(curve)
+    scale_w, scale_a = curve_scales(curve, peaks=peaks)
     if n < 3:
         return SmoothnessReport(method=curve.method, knots=[], rtol=rtol, param=curve.param,
                                 holds=holds, scale_omega=scale_w, scale_alpha=scale_a)
@@ -297,8 +312,12 @@ def knot_smoothness(keys, method=None, rtol: float = SMOOTH_RTOL, *, times=None,
     qr = curve.on_segments(right, zeros, 0)
     wj = np.linalg.norm(wr - wl, axis=-1)
     aj = np.linalg.norm(ar - al, axis=-1)
-    wjr = _relative(wj, _reference(wl, wr, scale_w))
-    ajr = _relative(aj, _reference(al, ar, scale_a))
+    # each knot against its own neighbourhood: the two segments beside it (a fast or slow
+    # segment elsewhere does not change its verdict)
+    seg_w = peaks[0]
+    seg_a = np.maximum(peaks[1], peaks[0] / np.asarray(curve.dt, float))
+    wjr = _relative(wj, _reference(wl, wr, np.maximum(seg_w[left], seg_w[right])))
+    ajr = _relative(aj, _reference(al, ar, np.maximum(seg_a[left], seg_a[right])))
     dt_local = np.minimum(curve.dt[:-1], curve.dt[1:])
     c1 = (wjr <= rtol) | (wj <= ROUNDING_OMEGA / dt_local)
     c2 = c1 & ((ajr <= rtol) | (aj <= ROUNDING_ALPHA / dt_local**2))

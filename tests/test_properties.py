@@ -193,6 +193,35 @@ def test_verdicts_do_not_depend_on_the_unit_of_time(case, k):
             [x.omega_jump_rel for x, r in zip(rb, real, strict=True) if r], rtol=1e-6)
 
 
+@pytest.mark.slow
+@PROFILE
+@given(key_families(), st.sampled_from([1e-6, 1e-3, 1e3, 1e6]), st.data())
+def test_a_knots_verdict_does_not_depend_on_a_segment_that_does_not_touch_it(case, k, data):
+    # one interval scaled by k (the later times shifted): every knot that is not one of its two
+    # ends keeps its C1 and C2 verdicts (issue 15: a 1e-7 s first interval made the kinks of
+    # slerp's knots 2 and 3 look like rounding against the path's peak speed)
+    family, keys, times = case
+    if len(keys) < 5:
+        return
+    times = np.arange(len(keys), dtype=float) if times is None else np.asarray(times, float)
+    j = data.draw(st.integers(0, len(keys) - 2), label="scaled interval")
+    dt = np.diff(times)
+    dt[j] *= k
+    scaled = np.concatenate([[times[0]], times[0] + np.cumsum(dt)])
+    for method in METHODS:
+        a, b = build(keys, method, times), build(keys, method, scaled)
+        if a is None or b is None:
+            continue
+        ra, rb = qp.knot_smoothness(a), qp.knot_smoothness(b)
+        # knot m (1-based) joins intervals m - 1 and m; squad_timed's accelerations at knot m
+        # also depend on intervals m - 2 and m + 1 (through its controls S_(m-1), S_(m+1))
+        reach = 2 if method == "squad_timed" else 1
+        for x, y in zip(ra, rb, strict=True):
+            if x.knot - reach <= j <= x.knot - 1 + reach:
+                continue
+            assert (x.c1, x.c2) == (y.c1, y.c2), (method, family, x.knot, j, k)
+
+
 @pytest.mark.parametrize("scale", [1e-5, 1e-3, 0.1, 1.0])
 def test_verdicts_do_not_depend_on_the_size_of_the_motion(scale):
     # The same shape of motion, every rotation scaled: a kinked SLERP stays kinked, the paper's

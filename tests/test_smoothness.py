@@ -89,3 +89,22 @@ def test_rows_and_rtol(paper_keys):
     assert qp.knot_smoothness(paper_keys, "squad", rtol=0.1).c2  # 5.6% < 10%
     with pytest.raises(ValueError, match="rtol to be a finite number >= 0"):
         qp.knot_smoothness(paper_keys, rtol=-1)
+
+
+def test_a_kink_beside_a_very_fast_segment_is_still_a_kink():
+    # issue 15: KUKA A, B, C rows at 0, 1e-7, 1, 2, 3 s; against the path's peak speed (the
+    # 1e-7 s segment's, 1.7e6 rad/s) slerp's corners of 139 and 90 deg at knots 2 and 3 looked
+    # like rounding, and squad_timed's acceleration jump at knot 2 (1.86 -> 2.71) like none
+    from scipy.spatial.transform import Rotation
+
+    keys = qp.from_scipy(Rotation.from_euler(
+        "ZYX", [[0, 0, 0], [10, 0, 0], [0, 0, 20], [0, 30, 0], [40, 0, 0]], degrees=True))
+    rep = qp.knot_smoothness(keys, "slerp", times=[0, 1e-7, 1, 2, 3])
+    assert [k.c1 for k in rep] == [False, False, False]
+    assert [round(k.omega_jump, 3) for k in rep[1:]] == [0.885, 1.29]
+    assert rep[1].omega_jump_rel > 1 and rep[2].omega_jump_rel > 1
+    rep = qp.knot_smoothness(keys, "squad_timed", times=[0, 1e-4, 1, 2, 3])
+    assert [k.c1 for k in rep] == [True, True, True]
+    assert [k.c2 for k in rep] == [False, False, False]
+    left, right = np.linalg.norm(rep[1].alpha_left), np.linalg.norm(rep[1].alpha_right)
+    assert (round(left, 2), round(right, 2)) == (1.86, 2.71)
