@@ -29,6 +29,7 @@ of :data:`METHODS`; the functions (:func:`interpolate`, :func:`angular_velocity`
 
 from . import examples
 from ._algebra import (
+    HOLD_TOL,
     conjugate,
     exp,
     from_axis_angle,
@@ -95,6 +96,7 @@ from .timing import Motion, time_optimal, uniform_scaling_duration
 __version__ = "0.2.0"
 
 __all__ = [
+    "HOLD_TOL",
     "METHODS",
     "POSE_FORMATS",
     "SMOOTH_RTOL",

@@ -20,6 +20,12 @@ from ._validation import (
 
 _CONJ = np.array([1.0, -1.0, -1.0, -1.0])
 
+#: Consecutive keys closer than this rotation angle (rad) are a hold: the same pose, as a robot
+#: exports it. 0.001 deg (1.75e-5 rad): above the rounding of every export quatplan reads (KUKA
+#: and Staubli angles to 1e-4 deg, Fanuc's to 1e-3 deg, ABB quaternions to 1e-6, so at most
+#: about 1e-5 rad), and far below any pose a program means to reach.
+HOLD_TOL = float(np.radians(1e-3))
+
 
 # --------------------------------------------------------------------------------------------
 # Unchecked kernels (callers guarantee shapes, finiteness and, where needed, unit norm).

@@ -37,16 +37,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._algebra import _conjugate, _multiply, _rotate, _rotation_angle
+from ._algebra import HOLD_TOL, _conjugate, _multiply, _rotate, _rotation_angle
 from ._curve import ChartCurve
 from ._so3 import jr_dot, jr_inv, quaternion_to_rotvec, rotvec_to_quaternion
-from ._validation import check_choice
+from ._validation import check_choice, check_positive
 
 ENDS = ("rest", "natural")
 HOLDS = ("stop", "pass")
-
-#: Consecutive keys closer than this rotation angle (rad) are a hold (as in quatplan.smoothness).
-HOLD_TOL = 1e-9
 
 # Quintic Hermite basis on [0, 1] as coefficients of h^0..h^5; rows: d1(0), d2(0), value(1),
 # d1(1), d2(1) (the value at 0 is 0 in the segment's chart).
@@ -113,22 +110,28 @@ class C2Curve(ChartCurve):
         velocity and acceleration zero at both keys, so the arm stays exactly still for the
         whole hold (and is still C2); ``"pass"`` treats a hold like any segment (the curve then
         leaves the held pose inside it, as SQUAD and the splines do).
+    hold_tol : float, default :data:`quatplan.HOLD_TOL` (0.001 deg, in rad)
+        Two consecutive keys closer than this rotation angle are a hold: a pose a robot export
+        repeats with its rounding (1e-4 deg apart, say) holds still too, between the two
+        (within their distance) instead of swinging away (22.7 deg on KUKA A, B, C rows
+        90,0,0 / 90.0001,0,0 with 1e-9). 0 holds only exact repeats.
     """
 
     method = "c2"
-    options = ("ends", "holds")
+    options = ("ends", "holds", "hold_tol")
     analytic_acceleration = True
 
-    def _setup(self, ends="rest", holds="stop"):
+    def _setup(self, ends="rest", holds="stop", hold_tol=HOLD_TOL):
         self.ends = check_choice(ends, "ends", ENDS)
         self.holds = check_choice(holds, "holds", HOLDS)
+        self.hold_tol = check_positive(hold_tol, "hold_tol", minimum=0.0)
         k = self.keys
         dt = self.dt
         r = quaternion_to_rotvec(_multiply(_conjugate(k[:-1]), k[1:]))       # (n - 1, 3) body
         v = _rotate(k[:-1], r) / dt[:, None]                                  # world chords
         stops = None
         if self.holds == "stop":
-            held = _rotation_angle(k[:-1], k[1:]) <= HOLD_TOL
+            held = _rotation_angle(k[:-1], k[1:]) <= self.hold_tol
             stops = np.zeros(len(k), dtype=bool)
             stops[:-1] |= held
             stops[1:] |= held

@@ -256,9 +256,10 @@ def _warnings(check: MethodCheck, analysis_lines, slerp_length: float) -> list:
                    + ("" if analysis_lines is None else
                       f", lines {int(analysis_lines[h.segment])} and "
                       f"{int(analysis_lines[h.segment + 1])}")
-                   + f", {p} {h.u_start:g} to {h.u_end:g}) moves: the curve leaves the held "
-                   f"pose by up to {h.max_angle_deg:.3g} deg (at {p} = {h.at:.4g}); the tool "
-                   "would wander while it should dwell.")
+                   + f", {p} {h.u_start:g} to {h.u_end:g}"
+                   + (f"; {np.degrees(h.step):.2g} deg apart" if h.step > 0 else "")
+                   + f") moves: the curve leaves the held pose by up to {h.max_angle_deg:.3g} "
+                   f"deg (at {p} = {h.at:.4g}); the tool would wander while it should dwell.")
     if len(moving) > LISTED:
         out.append(f"... and {len(moving) - LISTED:,} more holds that move (over "
                    f"{HOLD_WARN_DEG:g} deg).")

@@ -86,3 +86,39 @@ def test_half_turn_steps_are_fine():
     curve = qp.Curve(np.array(keys), "c2")
     assert qp.knot_smoothness(curve).c2
     assert np.all(np.isfinite(curve(np.linspace(0, 4, 401), 2)))
+
+
+def _near_hold():
+    from scipy.spatial.transform import Rotation
+
+    # KUKA A, B, C rows 0,0,0 / 90,0,0 / 90.0001,0,0 / 0,0,45: a held pose as a robot exports
+    # it, rounded to 1e-4 deg
+    return qp.from_scipy(Rotation.from_euler(
+        "ZYX", [[0, 0, 0], [90, 0, 0], [90.0001, 0, 0], [0, 0, 45]], degrees=True))
+
+
+def test_a_hold_within_export_rounding_holds_still():
+    keys = _near_hold()
+    step = qp.rotation_angle(keys[1], keys[2])
+    assert 1e-6 < step < qp.HOLD_TOL
+    for times in (None, [0.0, 1.0, 1.5, 4.0]):
+        curve = qp.Curve(keys, "c2", times=times)
+        lo, hi = curve.knots[1], curve.knots[2]
+        q = curve(np.linspace(lo, hi, 2001))
+        away = np.minimum(qp.rotation_angle(q, keys[1]), qp.rotation_angle(q, keys[2]))
+        assert away.max() <= step                                # within the two poses' distance
+        np.testing.assert_allclose(curve(np.array([lo, hi]), 1), 0.0, atol=1e-12)
+        (h,) = qp.hold_excursions(curve)
+        assert h.segment == 1 and h.step == pytest.approx(step) and h.max_angle <= step
+    # holding only exact repeats (the former 1e-9 rad), c2 swings 22.7 deg between them
+    swing = qp.hold_excursions(qp.Curve(keys, "c2", hold_tol=1e-9), hold_tol=step)
+    assert round(swing[0].max_angle_deg, 1) == 22.7
+    assert qp.hold_excursions(qp.Curve(keys, "c2", hold_tol=0.0)) == []
+
+
+@pytest.mark.parametrize("bad", [-1e-6, float("nan"), float("inf"), "0.001", True])
+def test_a_bad_hold_tolerance_is_refused_by_name(bad):
+    with pytest.raises(ValueError, match="hold_tol"):
+        qp.Curve(_near_hold(), "c2", hold_tol=bad)
+    with pytest.raises(ValueError, match="hold_tol"):
+        qp.hold_excursions(_near_hold(), "squad", hold_tol=bad)

@@ -48,6 +48,22 @@ def test_warnings_kinks_holds_rest_and_line_numbers():
     assert "not at rest" not in w["c2"]
 
 
+def test_a_hold_within_export_rounding_is_reported_with_how_far_apart():
+    # KUKA A, B, C rows 0,0,0 / 90,0,0 / 90.0001,0,0 / 0,0,45 (issue 15): "Warnings: none"
+    # with a 1e-9 rad hold tolerance while squad, spline and log_bspline swing 11-15 deg
+    from scipy.spatial.transform import Rotation
+
+    keys = qp.from_scipy(Rotation.from_euler(
+        "ZYX", [[0, 0, 0], [90, 0, 0], [90.0001, 0, 0], [0, 0, 45]], degrees=True))
+    a = cp.analyse_poses(keys, lines=np.arange(4) + 2)
+    w = {m: " | ".join(c.warnings) for m, c in a.methods.items()}
+    for m, deg in (("squad", 11.4), ("squad_timed", 11.4), ("spline", 15.2),
+                   ("log_bspline", 13.8)):
+        assert (f"the hold on segment 1 (keys 1 and 2, lines 3 and 4, u 1 to 2; 0.0001 deg "
+                f"apart) moves: the curve leaves the held pose by up to {deg} deg") in w[m]
+    assert "hold" not in w["c2"] and "hold" not in w["slerp"]
+
+
 @pytest.mark.slow
 def test_corners_and_speed_jumps_agree_with_the_timing_stops():
     # with key times SQUAD's speed jumps at the knots but its path turns on smoothly: the
