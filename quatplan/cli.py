@@ -98,24 +98,29 @@ def run_report(args) -> int:
 
     root = project_root(args.root)
     poses = None
-    if args.poses is not None:
-        from .poses_io import PosesError, read_poses
-
-        if args.no_execute:
-            return _error("report", "--poses runs the notebooks on the poses; it cannot be "
-                          "combined with --no-execute")
-        try:
-            poses = PosesRun.from_poses(read_poses(args.poses, format=args.format,
-                                                   normalize=args.normalize))
-        except PosesError as exc:
-            return _error("report", str(exc))
-    elif args.format is not None or args.normalize:
+    if args.poses is not None and args.no_execute:
+        return _error("report", "--poses runs the notebooks on the poses; it cannot be "
+                      "combined with --no-execute")
+    if args.poses is None and (args.format is not None or args.normalize):
         return _error("report", "--format and --normalize describe the file of --poses")
+    # the output before any work: a folder that cannot be made fails now, not after the run
     out = Path(args.out) if args.out else default_report_output(root, args.poses)
     problem = _report_folder_problem(out, root, args.poses)
     if problem:
         return _error("report", f"{problem} (the report replaces its folder as a whole); "
                       "pass another --out")
+    problem = _output_problem(out, "--out" if args.out else "the report folder (the default "
+                              "of --out)", folder=True, typed=args.out)
+    if problem:
+        return _error("report", problem)
+    if args.poses is not None:
+        from .poses_io import PosesError, read_poses
+
+        try:
+            poses = PosesRun.from_poses(read_poses(args.poses, format=args.format,
+                                                   normalize=args.normalize))
+        except PosesError as exc:
+            return _error("report", str(exc))
     try:
         index = build_report(root, out, write_back=not args.no_write_back and poses is None,
                              execute=not args.no_execute, jobs=args.jobs,
@@ -125,6 +130,9 @@ def run_report(args) -> int:
         print("quatplan report: nothing was written; the committed notebooks and figures are "
               "untouched", file=sys.stderr)
         return 1
+    except OSError as exc:      # the folder checked above, then taken away during the run
+        return _error("report", f"cannot write the report to {out}: {exc.strerror or exc}; "
+                      "nothing was written")
     _say(f"open {index}")
     return 0
 
@@ -170,17 +178,21 @@ def _check_error(message: str) -> int:
     return _error("check", message)
 
 
-def _output_problem(path: Path, what: str, inputs) -> str | None:
-    """Why ``path`` cannot be written as ``what`` (an existing directory, or one of
-    ``inputs``: (path, name) pairs); None if it can."""
-    if path.is_dir():
-        return f"the {what} {path} is an existing directory; pass a file name"
-    if not path.parent.is_dir():
-        return f"the folder of the {what} {path} does not exist"
+def _output_problem(path: Path, option: str, inputs=(), folder: bool = False,
+                    typed: str | None = None) -> str | None:
+    """Why ``path`` cannot be written as the output of ``option`` (named as in the message:
+    the option as typed, or its default), or None if it can: one of ``inputs`` ((path, name)
+    pairs), or a place where no file (``folder``: folder) can be created, found by creating and
+    removing one there (:func:`file_output_problem`), before any work and with nothing left.
+    The path is shown as ``typed`` if given (``./x.html`` as the user wrote it)."""
+    from ._files import file_output_problem, folder_output_problem
+
+    shown = path if typed is None else typed
     for other, name in inputs:
         if _same_file(path, Path(other)):
-            return f"the {what} {path} is {name}; pass another file name"
-    return None
+            return f"{option} {shown}: it is {name}; pass another file name"
+    why = folder_output_problem(path) if folder else file_output_problem(path)
+    return None if why is None else f"{option} {shown}: {why}"
 
 
 def run_check(args) -> int:
@@ -209,14 +221,12 @@ def run_check(args) -> int:
         return _check_error("--samples writes one trajectory: pick one --method ("
                             + ", ".join(METHODS) + "), not all")
     out = Path(args.out) if args.out else default_check_output(args.poses)
-    if _same_file(out, Path(args.poses)):
-        return _check_error(f"the output {out} is the input file {args.poses}; pass another "
-                            "--out")
-    problem = _output_problem(out, "output", ())
+    problem = _output_problem(out, "--out" if args.out else "the page (the default of --out)",
+                              ((args.poses, f"the input file {args.poses}"),), typed=args.out)
     if problem is None and args.samples is not None:
-        problem = _output_problem(Path(args.samples), "samples file",
+        problem = _output_problem(Path(args.samples), "--samples",
                                   ((args.poses, f"the input file {args.poses}"),
-                                   (out, f"the page {out}")))
+                                   (out, f"the page {out}")), typed=args.samples)
     if problem:
         return _check_error(problem)
     try:

@@ -3,6 +3,7 @@
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -138,7 +139,7 @@ def test_out_equal_to_the_input_is_refused(tmp_path, capsys, monkeypatch):
                 str(hard), "../" + tmp_path.name + "/poses.csv"):
         assert cli.main(["check", "poses.csv", "--out", out]) == 2, out
         err = capsys.readouterr().err
-        assert "is the input file poses.csv; pass another --out" in err
+        assert f"--out {out}: it is the input file poses.csv; pass another file name" in err
         assert p.read_text(encoding="utf-8") == text
     assert sorted(x.name for x in tmp_path.iterdir()) == ["hard.csv", "link.csv", "poses.csv"]
 
@@ -310,22 +311,75 @@ def test_outputs_that_are_refused(tmp_path, capsys, monkeypatch):
     folder.mkdir()
     page = tmp_path / "p.html"
     for argv, message in (
-            (["--out", folder], f"the output {folder} is an existing directory"),
+            (["--out", folder], f"--out {folder}: it is an existing directory"),
             (["--out", page, "--method", "slerp", "--samples", folder, "--rate", "10"],
-             f"the samples file {folder} is an existing directory"),
+             f"--samples {folder}: it is an existing directory"),
             (["--out", page, "--method", "slerp", "--samples", p, "--rate", "10"],
-             f"the samples file {p} is the input file {p}"),
+             f"--samples {p}: it is the input file {p}"),
             (["--out", page, "--method", "slerp", "--samples", page, "--rate", "10"],
-             f"the samples file {page} is the page {page}"),
+             f"--samples {page}: it is the page {page}"),
             (["--out", tmp_path / "nowhere" / "p.html"],
-             f"the folder of the output {tmp_path / 'nowhere' / 'p.html'} does not exist"),
+             f"--out {tmp_path / 'nowhere' / 'p.html'}: its folder {tmp_path / 'nowhere'} "
+             "does not exist"),
             (["--out", page, "--method", "slerp", "--samples", tmp_path / "nowhere" / "s.csv",
-              "--rate", "10"], "the folder of the samples file")):
+              "--rate", "10"], f"--samples {tmp_path / 'nowhere' / 's.csv'}: its folder")):
         status, _, err = run(capsys, p, *argv)
         assert status == 2 and message in err, err
     assert p.read_text(encoding="utf-8") == text
     assert sorted(x.name for x in tmp_path.iterdir()) == ["folder", "poses.csv"]
     assert list(folder.iterdir()) == []
+
+
+def unwritable(tmp_path):
+    """Output paths no one can write, root included (the tests run as root): (path, reason)."""
+    a_file = tmp_path / "a-file.txt"
+    a_file.write_text("keep me")
+    return [(Path("/sys/x.html"), "cannot create a file in /sys: "),
+            (Path("/proc/x"), "cannot create a file in /proc: "),
+            (a_file / "x.html", f"{a_file} is a file, not a folder"),
+            (tmp_path, "it is an existing directory; pass a file name")]
+
+
+def refuse_any_reading(monkeypatch):
+    """Make reading the poses fail the test: an output refused at once is refused before it."""
+    import quatplan.poses_io as pio
+
+    def never(*args, **kwargs):
+        raise AssertionError("the poses were read before the output was checked")
+
+    monkeypatch.setattr(pio, "read_poses", never)
+
+
+def test_an_unwritable_output_is_refused_before_any_work(tmp_path, capsys, monkeypatch):
+    """Issue 15: --out /sys/x.html analysed for 107 s before refusing; --samples /sys/s.csv
+    exited 2 after the page was written. Now both are tried first: exit 2, one line naming
+    the option, the path and why, nothing read or written."""
+    p = write(tmp_path, "w,x,y,z,time\n1,0,0,0,0\n0.6,0.8,0,0,1\n")
+    page = tmp_path / "p.html"
+    refuse_any_reading(monkeypatch)
+    bad_paths = unwritable(tmp_path)
+    before = sorted(tmp_path.iterdir())
+    for bad, reason in bad_paths:
+        for option, argv in (
+                ("--out", ["--out", bad]),
+                ("--samples", ["--out", page, "--method", "slerp", "--samples", bad,
+                               "--rate", "10"])):
+            status, out, err = run(capsys, p, *argv)
+            assert status == 2 and out == "", (bad, err)
+            assert err.startswith(f"quatplan check: error: {option} {bad}: {reason}"), err
+            assert err.count("\n") == 1 and err.endswith("\n"), err
+            assert "Traceback" not in err and sorted(tmp_path.iterdir()) == before
+    assert (tmp_path / "a-file.txt").read_text() == "keep me"
+
+
+def test_the_default_page_is_checked_too(tmp_path, capsys, monkeypatch):
+    p = write(tmp_path, "w,x,y,z\n1,0,0,0\n0.6,0.8,0,0\n")
+    (tmp_path / "poses.check.html").mkdir()          # where the default page would go
+    refuse_any_reading(monkeypatch)
+    status, _, err = run(capsys, p)
+    assert status == 2 and err == ("quatplan check: error: the page (the default of --out) "
+                                   f"{tmp_path / 'poses.check.html'}: it is an existing "
+                                   "directory; pass a file name\n")
 
 
 @pytest.mark.slow

@@ -150,6 +150,36 @@ def test_an_output_folder_that_is_not_a_report_is_refused(tmp_path, capsys):
     assert (tmp_path / "other" / "notes.txt").read_text() == "keep me" and poses.is_file()
 
 
+def test_an_unwritable_output_folder_is_refused_before_any_work(tmp_path, capsys, monkeypatch):
+    """Issue 15: ``report --poses F --out /sys/rep`` ran every notebook, then died with a
+    PermissionError traceback (FileNotFoundError for /proc). Now the folder is tried first (a
+    folder created and removed where it would go; root too cannot do that in /sys or /proc):
+    exit 2, one line naming --out, the path and why; nothing read, run or written."""
+    import quatplan.html_report as hr
+    import quatplan.poses_io as pio
+
+    def never(*args, **kwargs):
+        raise AssertionError("work was done before the output was checked")
+
+    monkeypatch.setattr(pio, "read_poses", never)
+    monkeypatch.setattr(hr, "build_report", never)
+    poses = tmp_path / "seam.csv"
+    poses.write_text((ROOT / "examples" / "weld-seam.csv").read_text())
+    a_file = tmp_path / "a-file.txt"
+    a_file.write_text("keep me")
+    before = sorted(tmp_path.iterdir())
+    for out, reason in (("/sys/rep", "cannot create a folder in /sys: "),
+                        ("/sys/a/b/rep", "cannot create a folder in /sys: "),
+                        ("/proc/rep", "cannot create a folder in /proc: "),
+                        (str(a_file / "rep"), f"{a_file} is a file, not a folder")):
+        for argv in (["--poses", str(poses)], []):
+            code = cli.main(["report", *argv, "--out", out])
+            err = capsys.readouterr().err
+            assert code == 2 and err.startswith(f"quatplan report: error: --out {out}: {reason}")
+            assert err.count("\n") == 1 and "Traceback" not in err, err
+    assert sorted(tmp_path.iterdir()) == before and a_file.read_text() == "keep me"
+
+
 def test_default_folder():
     assert cli.default_report_output(ROOT) == ROOT / "build" / "report"
     assert cli.default_report_output(ROOT, "examples/weld-seam.csv") == \
