@@ -63,8 +63,14 @@ WORST_KNOTS = 20
 METRIC_SAMPLES = 60_000
 #: Samples of each timed motion for its peaks (at least 4001, about 4 per segment, at most this).
 TIMED_SAMPLES = 60_000
-#: A sampled trajectory has at most this many rows.
-MAX_SAMPLE_ROWS = 20_000_000
+#: A sampled trajectory has at most this many rows unless asked for more (``check
+#: --max-samples``): about 170 bytes a row on disk (340 MB), and 21 bytes a row in memory
+#: (the times) beyond the analysis; measured for issue 15.
+MAX_SAMPLE_ROWS = 2_000_000
+#: ``check`` and ``report --poses`` read at most this many poses unless asked for more
+#: (``--max-poses``): all methods took 630 MB on 20,000 poses and 1.39 GB on 50,000 (peak
+#: RSS, issue 15), about 25 MB per 1,000 poses, so 1.15 GB here, within 1.5 GB.
+MAX_CHECK_POSES = 40_000
 #: Listed items (knots, holds) in one warning, at most.
 LISTED = 10
 
@@ -938,23 +944,26 @@ def sample_row_count(start: float, end: float, rate: float) -> int:
 
 
 def write_samples(path, analysis: CheckAnalysis, method: str, rate: float,
-                  block: int = 65536) -> int:
+                  block: int = 65536, max_rows: int | None = None) -> int:
     """Write the sampled trajectory of one method as CSV; return the number of rows.
 
     Columns :data:`SAMPLE_COLUMNS`: time (s), the unit quaternion ``w, x, y, z``, the
     world-frame angular velocity (rad/s) and acceleration (rad/s^2), at ``rate`` Hz from the
     first key to the last (:func:`sample_times`). Time base: :func:`time_base`. Written through
-    a temporary file beside ``path`` (replaced at the end), block by block.
+    a temporary file beside ``path`` (replaced at the end), block by block. More than
+    ``max_rows`` rows (default :data:`MAX_SAMPLE_ROWS`) are refused with a ``ValueError``.
     """
     from ._validation import check_positive
 
     base = time_base(analysis, method)
     rate = check_positive(rate, "rate")
     c = analysis.methods[method]
+    max_rows = MAX_SAMPLE_ROWS if max_rows is None else max_rows
+    rows = sample_row_count(base.start, base.end, rate)
+    if rows > max_rows:             # counted before the times are built
+        raise ValueError(f"{rows:,} rows at {rate:g} Hz over {base.end - base.start:g} s: "
+                         f"more than {max_rows:,}; lower the rate")
     t = sample_times(base.start, base.end, rate)
-    if t.size > MAX_SAMPLE_ROWS:
-        raise ValueError(f"{t.size:,} rows at {rate:g} Hz over {base.end - base.start:g} s: "
-                         f"more than {MAX_SAMPLE_ROWS:,}; lower the rate")
     if base.kind == "motion":
         motion = c.timing.motion
 

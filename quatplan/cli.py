@@ -118,9 +118,10 @@ def run_report(args) -> int:
 
         try:
             poses = PosesRun.from_poses(read_poses(args.poses, format=args.format,
-                                                   normalize=args.normalize))
+                                                   normalize=args.normalize,
+                                                   max_poses=args.max_poses))
         except PosesError as exc:
-            return _error("report", str(exc))
+            return _error("report", _poses_message(exc))
     try:
         index = build_report(root, out, write_back=not args.no_write_back and poses is None,
                              execute=not args.no_execute, jobs=args.jobs,
@@ -178,6 +179,32 @@ def _check_error(message: str) -> int:
     return _error("check", message)
 
 
+def _poses_message(exc) -> str:
+    """A reader's refusal as the command says it: the bound on poses names ``--max-poses``."""
+    from .check_page import MAX_CHECK_POSES
+    from .poses_io import TooManyPosesError
+
+    if not isinstance(exc, TooManyPosesError):
+        return str(exc)
+    where = exc.path if exc.line is None else f"{exc.path} line {exc.line}"
+    return (f"{where}: more than {exc.bound:,} poses, the bound of --max-poses (default "
+            f"{MAX_CHECK_POSES:,}, about 25 MB of memory per 1,000 poses); not read; pass "
+            "--max-poses N to read more")
+
+
+def _samples_bound_problem(start: float, end: float, rate: float, bound: int) -> str | None:
+    """Why the samples from ``start`` to ``end`` at ``rate`` are too many (the bound of
+    ``--max-samples``), or None."""
+    from .check_page import sample_row_count
+
+    rows = sample_row_count(start, end, rate)
+    if rows <= bound:
+        return None
+    return (f"--samples: {rows:,} rows at {rate:g} Hz over {end - start:g} s, more than "
+            f"{bound:,}, the bound of --max-samples (about 170 bytes a row on disk); lower "
+            "--rate or pass --max-samples N")
+
+
 def _output_problem(path: Path, option: str, inputs=(), folder: bool = False,
                     typed: str | None = None) -> str | None:
     """Why ``path`` cannot be written as the output of ``option`` (named as in the message:
@@ -197,12 +224,10 @@ def _output_problem(path: Path, option: str, inputs=(), folder: bool = False,
 
 def run_check(args) -> int:
     from .check_page import (
-        MAX_SAMPLE_ROWS,
         SAMPLE_COLUMNS,
         analyse_poses,
         build_check_page,
         format_check_text,
-        sample_row_count,
         time_base,
         write_atomically,
         write_samples,
@@ -230,9 +255,10 @@ def run_check(args) -> int:
     if problem:
         return _check_error(problem)
     try:
-        poses = read_poses(args.poses, format=args.format, normalize=args.normalize)
+        poses = read_poses(args.poses, format=args.format, normalize=args.normalize,
+                           max_poses=args.max_poses)
     except PosesError as exc:
-        return _check_error(str(exc))
+        return _check_error(_poses_message(exc))
     keys, times = poses.keys, poses.times
     spacing = ""
     if args.seconds_per_segment is not None:
@@ -246,6 +272,11 @@ def run_check(args) -> int:
         return _check_error(f"{args.poses} has no key times, and u (one unit per segment) is "
                             "not time: pass --omega-max and --alpha-max (the time-optimal "
                             "motion), --seconds-per-segment S, or a time column")
+    if args.samples is not None and limits is None:     # key times: counted before any work
+        problem = _samples_bound_problem(float(times[0]), float(times[-1]), args.rate,
+                                         args.max_samples)
+        if problem:
+            return _check_error(problem)
     methods = list(METHODS) if args.method == "all" else [args.method]
     encoding = ("" if poses.encoding in ("utf-8", "utf-8-sig")
                 else f", text decoded as {poses.encoding}")
@@ -274,11 +305,9 @@ def run_check(args) -> int:
             base = time_base(analysis, args.method)
         except ValueError as exc:
             return _check_error(f"--samples: {exc}")
-        rows = sample_row_count(base.start, base.end, args.rate)
-        if rows > MAX_SAMPLE_ROWS:
-            return _check_error(f"--samples: {rows:,} rows at {args.rate:g} Hz over "
-                                f"{base.end - base.start:g} s, more than {MAX_SAMPLE_ROWS:,}; "
-                                "lower --rate")
+        problem = _samples_bound_problem(base.start, base.end, args.rate, args.max_samples)
+        if problem:
+            return _check_error(problem)
     _say()
     _say(format_check_text(analysis))
     page = build_check_page(analysis, f"quatplan check: {Path(args.poses).name}",
@@ -290,7 +319,8 @@ def run_check(args) -> int:
     _say(f"\nwrote {out}")
     if args.samples is not None:
         try:
-            rows = write_samples(args.samples, analysis, args.method, args.rate)
+            rows = write_samples(args.samples, analysis, args.method, args.rate,
+                                 max_rows=args.max_samples)
         except OSError as exc:
             return _check_error(f"cannot write {args.samples}: {exc.strerror or exc}")
         what = (f"keys {args.seconds_per_segment:g} s apart (--seconds-per-segment)"
@@ -320,7 +350,16 @@ def _positive_int(text: str) -> int:
     return value
 
 
+def _at_least_2(text: str) -> int:
+    value = _positive_int(text)
+    if value < 2:
+        raise argparse.ArgumentTypeError(f"expected at least 2 (poses), got {value}")
+    return value
+
+
 def main(argv=None) -> int:
+    from .check_page import MAX_CHECK_POSES, MAX_SAMPLE_ROWS
+
     parser = argparse.ArgumentParser(prog="python -m quatplan", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
     sub.add_parser("example", help="print the paper's example recomputed beside its printed values")
@@ -346,6 +385,9 @@ def main(argv=None) -> int:
                      help="the pose format of --poses (default: the one format the header fits)")
     rep.add_argument("--normalize", action="store_true",
                      help="--poses: normalise quaternions that are off unit norm")
+    rep.add_argument("--max-poses", type=_at_least_2, default=MAX_CHECK_POSES, metavar="N",
+                     help=f"--poses: read at most N poses (default: {MAX_CHECK_POSES:,}; about "
+                          "25 MB of memory per 1,000 poses); more are refused")
     from .poses_io import POSE_FORMATS
 
     chk = sub.add_parser("check", help="knot tables, path metrics, warnings and an offline page "
@@ -371,6 +413,13 @@ def main(argv=None) -> int:
                           "time: the time-optimal motion with limits, else the key times")
     chk.add_argument("--rate", type=_positive_float, metavar="HZ",
                      help="sample rate of --samples (Hz)")
+    chk.add_argument("--max-poses", type=_at_least_2, default=MAX_CHECK_POSES, metavar="N",
+                     help=f"read at most N poses (default: {MAX_CHECK_POSES:,}, about 1.15 GB "
+                          "for all methods; about 25 MB per 1,000 poses); more are refused")
+    chk.add_argument("--max-samples", type=_positive_int, default=MAX_SAMPLE_ROWS, metavar="N",
+                     help=f"write at most N rows of --samples (default: {MAX_SAMPLE_ROWS:,}, "
+                          "about 170 bytes a row on disk); more are refused before any work "
+                          "with key times, else before anything is written")
     chk.add_argument("--seconds-per-segment", type=_positive_float, metavar="S",
                      help="for a file without key times: the keys are S seconds apart (rates "
                           "in rad/s; a time base for --samples)")

@@ -167,6 +167,15 @@ class PosesError(ValueError):
         super().__init__(f"{where}: {reason}")
 
 
+class TooManyPosesError(PosesError):
+    """More poses in the file than ``read_poses(max_poses=...)`` allows; ``bound`` is that
+    number (the command line names its option for it)."""
+
+    def __init__(self, path, line, bound):
+        self.bound = bound
+        super().__init__(path, line, f"more than {bound:,} poses (max_poses); not read")
+
+
 @dataclass(frozen=True, eq=False)
 class Poses:
     """Key poses read from a file by :func:`read_poses`.
@@ -649,7 +658,8 @@ def _number_problem(cell, encoding):
     return why
 
 
-def read_poses(path, format: str | None = None, normalize: bool = False) -> Poses:
+def read_poses(path, format: str | None = None, normalize: bool = False,
+               max_poses: int = MAX_POSES) -> Poses:
     """Read key poses from a CSV file in any of the :data:`POSE_FORMATS`.
 
     Parameters
@@ -664,6 +674,9 @@ def read_poses(path, format: str | None = None, normalize: bool = False) -> Pose
     normalize : bool
         Accept quaternions (``quaternion``, ``abb``) whose norm is off 1 by more than
         :data:`quatplan.UNIT_NORM_TOL` (values rounded in print) and normalise them.
+    max_poses : int
+        At most this many poses are read; one more is refused (:class:`TooManyPosesError`) at
+        its line, before the rest is read. Default :data:`MAX_POSES`.
 
     Returns
     -------
@@ -675,7 +688,8 @@ def read_poses(path, format: str | None = None, normalize: bool = False) -> Pose
     ------
     PosesError
         A ``ValueError`` naming the file, the line and the reason, for every problem listed in
-        the module docstring; nothing else escapes for any file content.
+        the module docstring; nothing else escapes for any file content. More than
+        ``max_poses`` poses: its subclass :class:`TooManyPosesError`.
     ValueError
         For a bad ``format`` or ``normalize`` argument.
 
@@ -700,9 +714,13 @@ def read_poses(path, format: str | None = None, normalize: bool = False) -> Pose
         raise ValueError(f"Expected path to be a str or path-like, got {path!r}") from None
     if isinstance(source, bytes):
         source = os.fsdecode(source)
+    if isinstance(max_poses, bool) or not isinstance(max_poses, (int, np.integer)) \
+            or max_poses < 2:
+        raise ValueError(f"Expected max_poses to be a whole number >= 2, got {max_poses!r}")
     data = _read_bytes(path, source)
     text, encoding = _decode(data, source)
-    return _parse(text, source, format, bool(normalize), encoding, original=path)
+    return _parse(text, source, format, bool(normalize), encoding, original=path,
+                  max_poses=int(max_poses))
 
 
 def _read_header(cells, format, source, lineno, encoding):
@@ -745,7 +763,7 @@ def _cell_count_problem(cells, width, header_line):
     return f"{n} cell{'s' if n != 1 else ''}, but the header (line {header_line}) has {width}"
 
 
-def _parse(text, source, format, normalize, encoding, original=None):
+def _parse(text, source, format, normalize, encoding, original=None, max_poses=MAX_POSES):
     """Poses from decoded text; ``source`` names the file in messages."""
     spec = wanted = None
     width = header_line = 0
@@ -765,8 +783,8 @@ def _parse(text, source, format, normalize, encoding, original=None):
             continue
         if len(cells) != width:
             raise PosesError(source, lineno, _cell_count_problem(cells, width, header_line))
-        if len(lines) >= MAX_POSES:
-            raise PosesError(source, lineno, f"more than {MAX_POSES:,} poses; not read")
+        if len(lines) >= max_poses:
+            raise TooManyPosesError(source, lineno, max_poses)
         for name, j in wanted:
             cell = cells[j].strip()
             if len(cell) > MAX_CELL_CHARS:

@@ -294,7 +294,10 @@ def test_samples_too_many_rows_refused(monkeypatch, tmp_path):
     a = cp.analyse_poses(SEAM, ["slerp"], times=SEAM_TIMES)
     with pytest.raises(ValueError, match="721 rows at 100 Hz over 7.2 s: more than 100"):
         cp.write_samples(tmp_path / "s.csv", a, "slerp", 100.0)
+    with pytest.raises(ValueError, match="721 rows at 100 Hz over 7.2 s: more than 720"):
+        cp.write_samples(tmp_path / "s.csv", a, "slerp", 100.0, max_rows=720)
     assert list(tmp_path.iterdir()) == []
+    assert cp.write_samples(tmp_path / "s.csv", a, "slerp", 100.0, max_rows=721) == 721
 
 
 @pytest.mark.slow

@@ -382,6 +382,73 @@ def test_the_default_page_is_checked_too(tmp_path, capsys, monkeypatch):
                                    "directory; pass a file name\n")
 
 
+def test_poses_above_the_bound_are_refused_at_their_line(tmp_path, capsys, monkeypatch):
+    """Issue 15: the reader allowed 1,000,000 poses (about 12 GB for all methods). The bound
+    is --max-poses (default MAX_CHECK_POSES), the pose after it refused at its line, before
+    any analysis; the message states the bound and the option."""
+    from quatplan.check_page import MAX_CHECK_POSES
+
+    n = MAX_CHECK_POSES + 1
+    p = write(tmp_path, "w,x,y,z\n" + "1,0,0,0\n0,1,0,0\n" * ((n + 1) // 2))
+    import quatplan.check_page as cp
+
+    def never(*args, **kwargs):
+        raise AssertionError("analysed above the bound")
+
+    monkeypatch.setattr(cp, "analyse_poses", never)
+    status, out, err = run(capsys, p, "--out", tmp_path / "p.html")
+    assert status == 2 and out == ""
+    assert err == (f"quatplan check: error: {p} line {n + 1}: more than {MAX_CHECK_POSES:,} "
+                   f"poses, the bound of --max-poses (default {MAX_CHECK_POSES:,}, about 25 MB "
+                   "of memory per 1,000 poses); not read; pass --max-poses N to read more\n")
+    small = tmp_path / "six.csv"
+    small.write_text("w,x,y,z\n" + "1,0,0,0\n0,1,0,0\n" * 3)
+    status, _, err = run(capsys, small, "--max-poses", "5", "--out", tmp_path / "p.html")
+    assert status == 2 and f"{small} line 7: more than 5 poses, the bound of --max-poses" in err
+    assert sorted(x.name for x in tmp_path.iterdir()) == ["poses.csv", "six.csv"]
+    monkeypatch.undo()
+    status, out, err = run(capsys, small, "--max-poses", "6", "--method", "slerp", "--out",
+                           tmp_path / "p.html")
+    assert status == 0 and out.startswith("6 key poses"), err
+    for bad in ("1", "0", "x"):
+        with pytest.raises(SystemExit):
+            cli.main(["check", str(small), "--max-poses", bad])
+        assert "--max-poses" in capsys.readouterr().err
+
+
+def test_samples_above_the_bound_are_refused_before_any_work(tmp_path, capsys, monkeypatch):
+    """With key times the rows are counted before the analysis; with limits (the duration is
+    the timing's) before anything is written. The message states the bound and the option."""
+    import quatplan.check_page as cp
+
+    p = write(tmp_path, "w,x,y,z,time\n1,0,0,0,0\n0.6,0.8,0,0,10\n")
+    real = cp.analyse_poses
+
+    def never(*args, **kwargs):
+        raise AssertionError("analysed above the bound")
+
+    monkeypatch.setattr(cp, "analyse_poses", never)
+    samples = ["--method", "slerp", "--samples", tmp_path / "s.csv", "--rate", "100"]
+    status, out, err = run(capsys, p, "--out", tmp_path / "p.html", *samples,
+                           "--max-samples", "1000")
+    assert status == 2 and out == "" and err == (
+        "quatplan check: error: --samples: 1,001 rows at 100 Hz over 10 s, more than 1,000, "
+        "the bound of --max-samples (about 170 bytes a row on disk); lower --rate or pass "
+        "--max-samples N\n")
+    status, _, err = run(capsys, p, "--out", tmp_path / "p.html", *samples, "--rate", "2e5")
+    assert status == 2 and (f"2,000,001 rows at 200000 Hz over 10 s, more than "
+                            f"{cp.MAX_SAMPLE_ROWS:,}, the bound of --max-samples") in err
+    monkeypatch.setattr(cp, "analyse_poses", real)
+    status, _, err = run(capsys, p, "--out", tmp_path / "p.html", *samples, "--max-samples",
+                         "100", "--omega-max", "1", "--alpha-max", "1")
+    assert status == 2 and "more than 100, the bound of --max-samples" in err
+    assert sorted(x.name for x in tmp_path.iterdir()) == ["poses.csv"]
+    status, _, err = run(capsys, p, "--out", tmp_path / "p.html", *samples,
+                         "--max-samples", "1001")
+    assert status == 0, err
+    assert len((tmp_path / "s.csv").read_text().splitlines()) == 1 + 1001
+
+
 @pytest.mark.slow
 def test_library_errors_exit_2_with_the_message(tmp_path, capsys, monkeypatch):
     p = write(tmp_path, "w,x,y,z,time\n1,0,0,0,0\n0,1,0,0,1e300\n")

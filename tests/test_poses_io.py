@@ -751,3 +751,20 @@ def test_fuzz_files_that_nearly_fit_a_format(fuzz_dir, case, normalize):
     with open(path, "w", encoding="utf-8") as f:
         f.write(",".join(names) + "\n" + "".join(",".join(r) + "\n" for r in rows))
     check_outcome(path, format=given_format, normalize=normalize)
+
+
+def test_max_poses_bounds_the_read_at_the_line_after_it(tmp_path):
+    from quatplan.poses_io import MAX_POSES, PosesError, TooManyPosesError, read_poses
+
+    p = tmp_path / "p.csv"
+    p.write_text("# a comment\nw,x,y,z\n" + "1,0,0,0\n0,1,0,0\n" * 2)
+    assert read_poses(p, max_poses=4).keys.shape == (4, 4)
+    with pytest.raises(TooManyPosesError) as exc:
+        read_poses(p, max_poses=3)
+    assert isinstance(exc.value, PosesError) and exc.value.bound == 3 and exc.value.line == 6
+    assert str(exc.value) == f"{p} line 6: more than 3 poses (max_poses); not read"
+    for bad in (1, 2.5, True, "4"):
+        with pytest.raises(ValueError, match="max_poses to be a whole number >= 2"):
+            read_poses(p, max_poses=bad)
+    assert read_poses(p).keys.shape == (4, 4) and MAX_POSES == 1_000_000
+

@@ -180,6 +180,21 @@ def test_an_unwritable_output_folder_is_refused_before_any_work(tmp_path, capsys
     assert sorted(tmp_path.iterdir()) == before and a_file.read_text() == "keep me"
 
 
+def test_poses_above_the_bound_are_refused(tmp_path, capsys):
+    from quatplan.check_page import MAX_CHECK_POSES
+
+    poses = tmp_path / "six.csv"
+    poses.write_text("w,x,y,z\n" + "1,0,0,0\n0,1,0,0\n" * 3)
+    code = cli.main(["report", "--poses", str(poses), "--max-poses", "5", "--out",
+                     str(tmp_path / "r")])
+    err = capsys.readouterr().err
+    assert code == 2 and err == (f"quatplan report: error: {poses} line 7: more than 5 poses, "
+                                 f"the bound of --max-poses (default {MAX_CHECK_POSES:,}, "
+                                 "about 25 MB of memory per 1,000 poses); not read; pass "
+                                 "--max-poses N to read more\n")
+    assert not (tmp_path / "r").exists()
+
+
 def test_default_folder():
     assert cli.default_report_output(ROOT) == ROOT / "build" / "report"
     assert cli.default_report_output(ROOT, "examples/weld-seam.csv") == \
