@@ -179,14 +179,23 @@ TIME_SPAN_LIMIT = 1e50
 TIME_RESOLUTION = 1e-12
 
 
-def check_times(times, n_keys: int, name: str = "times") -> np.ndarray:
-    """Validate key times: shape ``(n_keys,)``, finite, strictly increasing, within range."""
+def check_times(times, n_keys: int, name: str = "times", lines=None) -> np.ndarray:
+    """Validate key times: shape ``(n_keys,)``, finite, strictly increasing, within range.
+
+    ``lines``: the file line of each key (1-based, as :func:`quatplan.read_poses` gives them);
+    with it a message names the file's lines ("line 3: time ...") instead of the array's
+    0-based indices ("times[1] - times[0] ...")."""
     t = as_float_array(times, name)
     if t.shape != (n_keys,):
         raise ValueError(f"Expected {name} with shape ({n_keys},), one per key, got {t.shape}")
     with np.errstate(over="ignore", invalid="ignore"):
         dt = np.diff(t)
     bad = ~(dt > 0)
+    if bad.any() and lines is not None:
+        j = int(np.argmax(bad)) + 1
+        raise ValueError(f"line {int(lines[j])}: time {float(t[j])!r} is not greater than "
+                         f"{float(t[j - 1])!r} on line {int(lines[j - 1])}: key times must "
+                         "be strictly increasing")
     if bad.any():
         j = int(np.argmax(bad)) + 1
         raise ValueError(f"{name}[{j}] = {float(t[j])!r} is not greater than {name}[{j - 1}] = "
@@ -194,10 +203,20 @@ def check_times(times, n_keys: int, name: str = "times") -> np.ndarray:
     with np.errstate(over="ignore"):
         span = float(t[-1] - t[0])
     if not (1.0 / TIME_SPAN_LIMIT <= span <= TIME_SPAN_LIMIT):
-        raise ValueError(f"{name} span {span:g} (from {float(t[0]):g} to {float(t[-1]):g}) is "
+        what = name if lines is None else f"lines {int(lines[0])} to {int(lines[-1])}: times"
+        raise ValueError(f"{what} span {span:g} (from {float(t[0]):g} to {float(t[-1]):g}) is "
                          f"outside [{1 / TIME_SPAN_LIMIT:g}, {TIME_SPAN_LIMIT:g}]: rates in "
                          "that unit would overflow; rescale the times")
     short = dt < TIME_RESOLUTION * span
+    if short.any() and lines is not None:
+        j = int(np.argmax(short)) + 1
+        def shown(x):       # as the file likely has it: shortest round trip, no ".0"
+            return repr(float(x)).removesuffix(".0")
+
+        raise ValueError(f"line {int(lines[j])}: time {shown(t[j])} is {float(dt[j - 1]):g} "
+                         f"after {shown(t[j - 1])} on line {int(lines[j - 1])}, less than "
+                         f"{TIME_RESOLUTION:g} of the whole span {span:g}: the two keys are "
+                         "numerically at the same time")
     if short.any():
         j = int(np.argmax(short)) + 1
         raise ValueError(f"{name}[{j}] - {name}[{j - 1}] = {float(dt[j - 1]):g} is shorter than "

@@ -117,11 +117,14 @@ def run_report(args) -> int:
         from .poses_io import PosesError, read_poses
 
         try:
-            poses = PosesRun.from_poses(read_poses(args.poses, format=args.format,
-                                                   normalize=args.normalize,
-                                                   max_poses=args.max_poses))
+            read = read_poses(args.poses, format=args.format, normalize=args.normalize,
+                              max_poses=args.max_poses)
         except PosesError as exc:
             return _error("report", _poses_message(exc))
+        problem = _times_problem(read)
+        if problem:
+            return _error("report", problem)
+        poses = PosesRun.from_poses(read)
     try:
         index = build_report(root, out, write_back=not args.no_write_back and poses is None,
                              execute=not args.no_execute, jobs=args.jobs,
@@ -192,6 +195,36 @@ def _poses_message(exc) -> str:
             "--max-poses N to read more")
 
 
+def _times_problem(poses) -> str | None:
+    """Why the key times of ``poses`` (read from a file) cannot be used, named by the file's
+    lines; None if they can (or there are none). Checked before any work."""
+    from ._validation import check_times
+
+    if poses.times is None:
+        return None
+    try:
+        check_times(poses.times, len(poses.keys), lines=poses.lines)
+    except ValueError as exc:
+        return f"{poses.source} {exc}" if str(exc).startswith("line") else \
+            f"{poses.source}: {exc}"
+    return None
+
+
+def _limits_problem(args) -> str | None:
+    """Why --omega-max or --alpha-max is out of the range quatplan times within, named as
+    typed; None if neither is."""
+    from .timing.solve import LIMIT_RANGE
+
+    low, high = LIMIT_RANGE
+    for option, value, unit in (("--omega-max", args.omega_max, "rad/s"),
+                                ("--alpha-max", args.alpha_max, "rad/s^2")):
+        if value is not None and not low <= value <= high:
+            return (f"{option} {value:g} is outside {low:g} to {high:g} ({unit}): quatplan "
+                    "times paths within these limits, far beyond any arm's, where the squared "
+                    "speeds of the timing stay well inside double precision")
+    return None
+
+
 def _samples_bound_problem(start: float, end: float, rate: float, bound: int) -> str | None:
     """Why the samples from ``start`` to ``end`` at ``rate`` are too many (the bound of
     ``--max-samples``), or None."""
@@ -242,6 +275,9 @@ def run_check(args) -> int:
     if (args.samples is None) != (args.rate is None):
         return _check_error("--samples FILE.csv and --rate HZ go together: pass both or "
                             "neither")
+    problem = _limits_problem(args)
+    if problem:
+        return _check_error(problem)
     if args.samples is not None and args.method == "all":
         return _check_error("--samples writes one trajectory: pick one --method ("
                             + ", ".join(METHODS) + "), not all")
@@ -259,6 +295,9 @@ def run_check(args) -> int:
                            max_poses=args.max_poses)
     except PosesError as exc:
         return _check_error(_poses_message(exc))
+    problem = _times_problem(poses)
+    if problem:
+        return _check_error(problem)
     keys, times = poses.keys, poses.times
     spacing = ""
     if args.seconds_per_segment is not None:

@@ -449,6 +449,44 @@ def test_samples_above_the_bound_are_refused_before_any_work(tmp_path, capsys, m
     assert len((tmp_path / "s.csv").read_text().splitlines()) == 1 + 1001
 
 
+def test_times_are_named_by_their_file_lines(tmp_path, capsys, monkeypatch):
+    """Issue 15: keys 1e-13 s apart were "times[1] - times[0] = 1e-13 ..." (0-based indices,
+    no file line, though the README promises it). A comment and a blank line put the poses on
+    lines 3, 5 and 6; the refusal comes before any analysis, also for report --poses."""
+    import quatplan.check_page as cp
+
+    monkeypatch.setattr(cp, "analyse_poses", lambda *a, **k: pytest.fail("analysed"))
+    p = write(tmp_path, "# times in s\nw,x,y,z,time\n1,0,0,0,5\n\n0,1,0,0,5.0000000000001\n"
+                        "1,0,0,0,6\n")
+    status, _, err = run(capsys, p, "--out", tmp_path / "p.html")
+    assert status == 2 and err == (
+        f"quatplan check: error: {p} line 5: time 5.0000000000001 is "
+        f"{float('5.0000000000001') - 5:g} after 5 on line 3, less than 1e-12 of the whole span "
+        "1: the two keys are numerically at the same time\n")
+    code = cli.main(["report", "--poses", str(p), "--out", str(tmp_path / "r")])
+    assert code == 2 and f"{p} line 5: time 5.0000000000001 is " in capsys.readouterr().err
+    p = write(tmp_path, "w,x,y,z,time\n1,0,0,0,0\n0,1,0,0,1e300\n")
+    status, _, err = run(capsys, p, "--out", tmp_path / "p.html")
+    assert status == 2 and f"{p} lines 2 to 3: times span 1e+300 (from 0 to 1e+300) is " \
+                           "outside [1e-50, 1e+50]" in err
+    assert sorted(x.name for x in tmp_path.iterdir()) == ["poses.csv"]
+
+
+@pytest.mark.parametrize("option, value, unit", [("--omega-max", "1e13", "rad/s"),
+                                                 ("--alpha-max", "1e-13", "rad/s^2")])
+def test_limits_out_of_range_name_the_option(tmp_path, capsys, monkeypatch, option, value,
+                                             unit):
+    """Issue 15: --omega-max 1e13 named the file and the parameter omega_max; it is the
+    option's value, refused before the file is read."""
+    p = write(tmp_path, "w,x,y,z\n1,0,0,0\n0,1,0,0\n")
+    refuse_any_reading(monkeypatch)
+    other = {"--omega-max": "--alpha-max", "--alpha-max": "--omega-max"}[option]
+    status, _, err = run(capsys, p, option, value, other, "1", "--out", tmp_path / "p.html")
+    assert status == 2 and err.startswith(
+        f"quatplan check: error: {option} {float(value):g} is outside 1e-12 to 1e+12 ({unit}): ")
+    assert "omega_max" not in err and str(p) not in err and err.count("\n") == 1
+
+
 @pytest.mark.slow
 def test_library_errors_exit_2_with_the_message(tmp_path, capsys, monkeypatch):
     p = write(tmp_path, "w,x,y,z,time\n1,0,0,0,0\n0,1,0,0,1e300\n")

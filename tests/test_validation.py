@@ -1,5 +1,7 @@
 """Bad input is refused with a ValueError that names the argument and what was wrong."""
 
+import re
+
 import numpy as np
 import pytest
 
@@ -175,3 +177,22 @@ def test_overflow_is_not_a_zero_or_non_unit_quaternion():
 def test_wrong_kinds_of_arguments_name_the_argument(call, match):
     with pytest.raises(ValueError, match=match):
         call()
+
+
+def test_check_times_names_file_lines_when_given():
+    """Issue 15: with the file's lines (1-based, comments and blanks counted) the messages
+    name them, not the array's 0-based indices."""
+    from quatplan._validation import check_times
+
+    lines = np.array([3, 5, 9])
+    gap = re.escape(f"{1.0000000000001 - 1.0:g}")
+    with pytest.raises(ValueError, match=rf"^times\[2\] - times\[1\] = {gap} is shorter"):
+        check_times([0.0, 1.0, 1.0000000000001], 3)
+    with pytest.raises(ValueError, match=rf"^line 9: time 1\.0000000000001 is {gap} after 1 on "
+                                         r"line 5, less than 1e-12 of the whole span 1: "):
+        check_times([0.0, 1.0, 1.0000000000001], 3, lines=lines)
+    with pytest.raises(ValueError, match=r"^line 5: time 0\.0 is not greater than 0\.0 on line 3"):
+        check_times([0.0, 0.0, 1.0], 3, lines=lines)
+    with pytest.raises(ValueError, match=r"^lines 3 to 9: times span 1e\+60 "):
+        check_times([0.0, 1.0, 1e60], 3, lines=lines)
+    assert check_times([0.0, 1.0, 2.0], 3, lines=lines).tolist() == [0.0, 1.0, 2.0]
