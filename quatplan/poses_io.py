@@ -35,7 +35,9 @@ for fanuc and rpy, ``"XYZ"`` for staubli; ``from_rotvec`` for rotvec and axis-an
 Header rules
 ------------
 - Column names are case-insensitive, surrounding whitespace is ignored, columns may come in any
-  order. Cells may be quoted (``"0.5"``); cells are separated by commas only.
+  order. Cells may be quoted (``"0.5"``); cells are separated by commas only. Excel's
+  ``sep=,`` line before the header is skipped (another separator is refused, and so is a KUKA
+  controller file, ``.dat``/``.src``, named as such).
 - An optional ``time`` column holds the key times (finite, strictly increasing).
 - Position columns ``x, y, z`` (any of them) are allowed beside every format except the
   quaternion written ``w,x,y,z`` (where x, y, z are the quaternion); they must hold finite
@@ -763,6 +765,31 @@ def _cell_count_problem(cells, width, header_line):
     return f"{n} cell{'s' if n != 1 else ''}, but the header (line {header_line}) has {width}"
 
 
+#: The first words of a KUKA KRL file's lines (a ``.dat`` or ``.src`` from the controller).
+#: A word is followed by a space, so that a CSV header (``pos,w,x,y,z``) never matches.
+_KRL = re.compile(r"^(&ACCESS|&REL|&PARAM|&COMMENT|(DEFDAT|DEF|DECL|E6POS|E6AXIS|FRAME|POS)\s)",
+                  re.IGNORECASE)
+
+
+def _before_header(stripped, source, lineno) -> bool:
+    """Whether a line before the header is to be skipped: Excel's ``sep=,`` (its separator
+    line). Another separator, or a KUKA controller file's line, is refused with what it is."""
+    bare = stripped.strip('"')                      # also written quoted: "sep=,"
+    if bare.lower().startswith("sep="):
+        sep = bare[4:].strip()
+        if sep == ",":
+            return True
+        raise PosesError(source, lineno, f"the file declares Excel's separator {sep!r} "
+                                         f"({stripped}): cells must be separated by commas; "
+                                         "save it as CSV with commas")
+    if _KRL.match(stripped):
+        raise PosesError(source, lineno, f"{stripped[:40]!r} is a line of a KUKA controller "
+                                         "file (KRL .dat/.src: DEFDAT, DECL E6POS ...), not a "
+                                         "CSV of poses; export the poses as CSV with the header "
+                                         "X,Y,Z,A,B,C (format kuka), one pose per row")
+    return False
+
+
 def _parse(text, source, format, normalize, encoding, original=None, max_poses=MAX_POSES):
     """Poses from decoded text; ``source`` names the file in messages."""
     spec = wanted = None
@@ -775,6 +802,8 @@ def _parse(text, source, format, normalize, encoding, original=None, max_poses=M
                                              f"the limit of {MAX_LINE_CHARS:,}; not read")
         stripped = line_text.strip()
         if not stripped or stripped.startswith("#"):
+            continue
+        if spec is None and _before_header(stripped, source, lineno):
             continue
         cells = _cells(line_text, source, lineno)
         if spec is None:

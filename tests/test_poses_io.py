@@ -768,3 +768,39 @@ def test_max_poses_bounds_the_read_at_the_line_after_it(tmp_path):
             read_poses(p, max_poses=bad)
     assert read_poses(p).keys.shape == (4, 4) and MAX_POSES == 1_000_000
 
+
+
+def test_excels_separator_line_is_skipped_and_others_refused(tmp_path):
+    """Issue 15: Excel's ``sep=,`` first line was "column 2 of the header has no name"."""
+    from quatplan.poses_io import PosesError, read_poses
+
+    p = tmp_path / "excel.csv"
+    for first in ("sep=,", "SEP=,", '"sep=,"'):
+        p.write_text(f"{first}\nw,x,y,z\n1,0,0,0\n0,1,0,0\n")
+        poses = read_poses(p)
+        assert poses.format == "quaternion" and poses.lines.tolist() == [3, 4], first
+    p.write_text("sep=;\nw;x;y;z\n1;0;0;0\n")
+    with pytest.raises(PosesError, match=r"line 1: the file declares Excel's separator ';' "
+                                         r"\(sep=;\): cells must be separated by commas"):
+        read_poses(p)
+    p.write_text("w,x,y,z\nsep=,\n1,0,0,0\n")        # only before the header
+    with pytest.raises(PosesError, match=r"line 2: 2 cells, but the header \(line 1\) has 4"):
+        read_poses(p)
+
+
+@pytest.mark.parametrize("first", ["&ACCESS RVP", "DEFDAT  seam", "DECL E6POS XP1={X 500.0}"])
+def test_a_kuka_controller_file_is_named_as_one(tmp_path, first):
+    """Issue 15: a KUKA .dat was told "cells must be separated by commas"."""
+    from quatplan.poses_io import PosesError, read_poses
+
+    p = tmp_path / "seam.dat"
+    p.write_text(f"{first}\nDECL E6POS XP2={{X 550.0,Y 0,Z 300,A 0,B 0,C 90}}\nENDDAT\n")
+    with pytest.raises(PosesError) as exc:
+        read_poses(p)
+    assert str(exc.value) == (f"{p} line 1: {first[:40]!r} is a line of a KUKA controller file "
+                              "(KRL .dat/.src: DEFDAT, DECL E6POS ...), not a CSV of poses; "
+                              "export the poses as CSV with the header X,Y,Z,A,B,C (format "
+                              "kuka), one pose per row")
+    p.write_text("pos,frame,w,x,y,z\n1,2,1,0,0,0\n")   # header words: not KRL
+    with pytest.raises(PosesError, match="fits no pose format"):
+        read_poses(p)
