@@ -501,6 +501,13 @@ def _line_of(text, pos):
     return head.count("\n") + head.count("\r") - head.count("\r\n") + 1
 
 
+#: Bytes of latin-1 and cp1252 alike that robot exports have in headers and comments: the
+#: degree sign, micro, squared, cubed, plus-minus, middle dot, and the German and French
+#: letters of both encodings' common part (the same bytes in cp1250 too).
+_WESTERN = frozenset("\u00b0\u00b5\u00b2\u00b3\u00b1\u00b7\u00e4\u00f6\u00fc\u00c4\u00d6\u00dc"
+                     "\u00df\u00e9\u00e8\u00e0\u00e7".encode("latin-1"))
+
+
 def _decode(data, source):
     """(text, encoding name): UTF-8 (BOM optional), UTF-16/32 with a BOM, else detected."""
     boms = ((codecs.BOM_UTF8, "utf-8-sig", "UTF-8"),
@@ -524,6 +531,11 @@ def _decode(data, source):
     if text is None and b"\x00" not in data:
         with contextlib.suppress(UnicodeDecodeError):   # not UTF-8: detect the encoding below
             text, encoding = data.decode("utf-8"), "utf-8"
+    if text is None and b"\x00" not in data and set(data) - set(range(128)) <= _WESTERN:
+        # a few degree signs or umlauts in a header or comment are too little text for
+        # detection (A\xb0 was read as mac_latin2, "A\u012f"): these bytes are the same
+        # characters in latin-1 and cp1252, the encodings of Western European Windows exports
+        text, encoding = data.decode("cp1252"), "cp1252"
     if text is None:
         try:
             from charset_normalizer import from_bytes

@@ -804,3 +804,20 @@ def test_a_kuka_controller_file_is_named_as_one(tmp_path, first):
     p.write_text("pos,frame,w,x,y,z\n1,2,1,0,0,0\n")   # header words: not KRL
     with pytest.raises(PosesError, match="fits no pose format"):
         read_poses(p)
+
+
+def test_a_latin1_degree_sign_is_decoded_as_one(tmp_path):
+    """Issue 15: a latin-1 ``A\u00b0`` header was decoded as mac_latin2 (``a\u012f``): too little
+    text for detection. Bytes that are the same characters in latin-1 and cp1252 are read so."""
+    from quatplan.poses_io import PosesError, read_poses
+
+    p = tmp_path / "kuka.csv"
+    p.write_bytes("# Winkel in \u00b0, L\u00e4nge in mm\nX,Y,Z,A,B,C\n500,0,300,90,0,0\n"
+                  "550,0,300,0,0,90\n".encode("latin-1"))
+    poses = read_poses(p)
+    assert poses.encoding == "cp1252" and poses.format == "kuka" and poses.lines.tolist() == [3, 4]
+    p.write_bytes("X,Y,Z,A\u00b0,B\u00b0,C\u00b0\n500,0,300,90,0,0\n".encode("latin-1"))
+    with pytest.raises(PosesError) as exc:
+        read_poses(p)
+    assert "the header x,y,z,a\u00b0,b\u00b0,c\u00b0 fits no pose format" in str(exc.value)
+    assert "(The file was decoded as cp1252.)" in str(exc.value)
