@@ -71,6 +71,10 @@ MAX_SAMPLE_ROWS = 2_000_000
 #: (``--max-poses``): all methods took 630 MB on 20,000 poses and 1.39 GB on 50,000 (peak
 #: RSS, issue 15), about 25 MB per 1,000 poses, so 1.15 GB here, within 1.5 GB.
 MAX_CHECK_POSES = 40_000
+#: An end rate is rounding, not motion, below this fraction of the path's own scale (its
+#: length, at least 1 rad, per parameter span; per span squared for accelerations): far above
+#: double rounding (1e-16) and far below any motion worth a warning.
+ROUNDING = 1e-12
 #: Listed items (knots, holds) in one warning, at most.
 LISTED = 10
 
@@ -273,8 +277,13 @@ def _warnings(check: MethodCheck, analysis_lines, slerp_length: float) -> list:
                    f"({met.path_length:.4g} rad against {slerp_length:.4g} rad, the shortest "
                    "through the keys): it detours between the keys.")
     if not met.starts_and_ends_at_rest:
-        tol_w = 1e-9 * max(met.peak_speed, 1e-300)
-        tol_a = 1e-9 * max(met.peak_acceleration, 1e-300)
+        # rounding is no speed: below 1e-9 of the peak, or ROUNDING of the path's own scale
+        # (its length, at least 1 rad, over its span): 1.7e-17 rad/u between equal keys
+        lo, hi = check.curve.domain
+        span = hi - lo
+        scale = max(met.path_length, 1.0)
+        tol_w = max(1e-9 * met.peak_speed, ROUNDING * scale / span)
+        tol_a = max(1e-9 * met.peak_acceleration, ROUNDING * scale / span ** 2)
         ends = []
         for where, w, a in (("starts", met.start_speed, met.start_acceleration),
                             ("ends", met.end_speed, met.end_acceleration)):

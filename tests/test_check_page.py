@@ -33,6 +33,20 @@ def test_analysis_matches_the_library_for_every_method():
     assert a.methods["slerp"].metrics.path_length == pytest.approx(a.slerp_length, rel=1e-9)
 
 
+@pytest.mark.parametrize("times", [None, [0.0, 2.0], [1.7e9, 1.7e9 + 0.001]])
+def test_equal_keys_do_not_warn_of_rounding_as_motion(times):
+    """Issue 15: two identical poses warned "not at rest: starts at |w| = 1.7e-17 rad/u" (the
+    old tolerance was relative to the peak, itself rounding). Rates below 1e-12 of the path's
+    scale per span are rounding; a slight real motion still warns."""
+    key = qp.from_axis_angle([0.2, 0.5, 0.8], 0.7)      # a pose with rounding in its rates
+    a = cp.analyse_poses(np.array([key, key]), list(qp.METHODS), times=times)
+    for m, c in a.methods.items():
+        assert "not at rest" not in " | ".join(c.warnings), (m, c.warnings)
+    moved = np.array([key, qp.multiply(key, qp.from_axis_angle([1, 0, 0], 1e-6))])
+    a = cp.analyse_poses(moved, ["slerp"], times=times)
+    assert "not at rest" in " | ".join(a.methods["slerp"].warnings)
+
+
 def test_warnings_kinks_holds_rest_and_line_numbers():
     lines = np.arange(len(HELD)) + 2                   # a header on line 1
     a = cp.analyse_poses(HELD, lines=lines)
