@@ -98,24 +98,33 @@ def run_report(args) -> int:
 
     root = project_root(args.root)
     poses = None
-    if args.poses is not None:
-        from .poses_io import PosesError, read_poses
-
-        if args.no_execute:
-            return _error("report", "--poses runs the notebooks on the poses; it cannot be "
-                          "combined with --no-execute")
-        try:
-            poses = PosesRun.from_poses(read_poses(args.poses, format=args.format,
-                                                   normalize=args.normalize))
-        except PosesError as exc:
-            return _error("report", str(exc))
-    elif args.format is not None or args.normalize:
+    if args.poses is not None and args.no_execute:
+        return _error("report", "--poses runs the notebooks on the poses; it cannot be "
+                      "combined with --no-execute")
+    if args.poses is None and (args.format is not None or args.normalize):
         return _error("report", "--format and --normalize describe the file of --poses")
+    # the output before any work: a folder that cannot be made fails now, not after the run
     out = Path(args.out) if args.out else default_report_output(root, args.poses)
     problem = _report_folder_problem(out, root, args.poses)
     if problem:
         return _error("report", f"{problem} (the report replaces its folder as a whole); "
                       "pass another --out")
+    problem = _output_problem(out, "--out" if args.out else "the report folder (the default "
+                              "of --out)", folder=True, typed=args.out)
+    if problem:
+        return _error("report", problem)
+    if args.poses is not None:
+        from .poses_io import PosesError, read_poses
+
+        try:
+            read = read_poses(args.poses, format=args.format, normalize=args.normalize,
+                              max_poses=args.max_poses)
+        except PosesError as exc:
+            return _error("report", _poses_message(exc))
+        problem = _times_problem(read)
+        if problem:
+            return _error("report", problem)
+        poses = PosesRun.from_poses(read)
     try:
         index = build_report(root, out, write_back=not args.no_write_back and poses is None,
                              execute=not args.no_execute, jobs=args.jobs,
@@ -125,6 +134,9 @@ def run_report(args) -> int:
         print("quatplan report: nothing was written; the committed notebooks and figures are "
               "untouched", file=sys.stderr)
         return 1
+    except OSError as exc:      # the folder checked above, then taken away during the run
+        return _error("report", f"cannot write the report to {out}: {exc.strerror or exc}; "
+                      "nothing was written")
     _say(f"open {index}")
     return 0
 
@@ -170,27 +182,85 @@ def _check_error(message: str) -> int:
     return _error("check", message)
 
 
-def _output_problem(path: Path, what: str, inputs) -> str | None:
-    """Why ``path`` cannot be written as ``what`` (an existing directory, or one of
-    ``inputs``: (path, name) pairs); None if it can."""
-    if path.is_dir():
-        return f"the {what} {path} is an existing directory; pass a file name"
-    if not path.parent.is_dir():
-        return f"the folder of the {what} {path} does not exist"
+def _poses_message(exc) -> str:
+    """A reader's refusal as the command says it: the bound on poses names ``--max-poses``."""
+    from .check_page import MAX_CHECK_POSES
+    from .poses_io import TooManyPosesError
+
+    if not isinstance(exc, TooManyPosesError):
+        return str(exc)
+    where = exc.path if exc.line is None else f"{exc.path} line {exc.line}"
+    return (f"{where}: more than {exc.bound:,} poses, the bound of --max-poses (default "
+            f"{MAX_CHECK_POSES:,}, about 25 MB of memory per 1,000 poses); not read; pass "
+            "--max-poses N to read more")
+
+
+def _times_problem(poses) -> str | None:
+    """Why the key times of ``poses`` (read from a file) cannot be used, named by the file's
+    lines; None if they can (or there are none). Checked before any work."""
+    from ._validation import check_times
+
+    if poses.times is None:
+        return None
+    try:
+        check_times(poses.times, len(poses.keys), lines=poses.lines)
+    except ValueError as exc:
+        return f"{poses.source} {exc}" if str(exc).startswith("line") else \
+            f"{poses.source}: {exc}"
+    return None
+
+
+def _limits_problem(args) -> str | None:
+    """Why --omega-max or --alpha-max is out of the range quatplan times within, named as
+    typed; None if neither is."""
+    from .timing.solve import LIMIT_RANGE
+
+    low, high = LIMIT_RANGE
+    for option, value, unit in (("--omega-max", args.omega_max, "rad/s"),
+                                ("--alpha-max", args.alpha_max, "rad/s^2")):
+        if value is not None and not low <= value <= high:
+            return (f"{option} {value:g} is outside {low:g} to {high:g} ({unit}): quatplan "
+                    "times paths within these limits, far beyond any arm's, where the squared "
+                    "speeds of the timing stay well inside double precision")
+    return None
+
+
+def _samples_bound_problem(start: float, end: float, rate: float, bound: int) -> str | None:
+    """Why the samples from ``start`` to ``end`` at ``rate`` are too many (the bound of
+    ``--max-samples``), or None."""
+    from .check_page import sample_row_count
+
+    rows = sample_row_count(start, end, rate)
+    if rows <= bound:
+        return None
+    return (f"--samples: {rows:,} rows at {rate:g} Hz over {end - start:g} s, more than "
+            f"{bound:,}, the bound of --max-samples (about 170 bytes a row on disk); lower "
+            "--rate or pass --max-samples N")
+
+
+def _output_problem(path: Path, option: str, inputs=(), folder: bool = False,
+                    typed: str | None = None) -> str | None:
+    """Why ``path`` cannot be written as the output of ``option`` (named as in the message:
+    the option as typed, or its default), or None if it can: one of ``inputs`` ((path, name)
+    pairs), or a place where no file (``folder``: folder) can be created, found by creating and
+    removing one there (:func:`file_output_problem`), before any work and with nothing left.
+    The path is shown as ``typed`` if given (``./x.html`` as the user wrote it)."""
+    from ._files import file_output_problem, folder_output_problem
+
+    shown = path if typed is None else typed
     for other, name in inputs:
         if _same_file(path, Path(other)):
-            return f"the {what} {path} is {name}; pass another file name"
-    return None
+            return f"{option} {shown}: it is {name}; pass another file name"
+    why = folder_output_problem(path) if folder else file_output_problem(path)
+    return None if why is None else f"{option} {shown}: {why}"
 
 
 def run_check(args) -> int:
     from .check_page import (
-        MAX_SAMPLE_ROWS,
         SAMPLE_COLUMNS,
         analyse_poses,
         build_check_page,
         format_check_text,
-        sample_row_count,
         time_base,
         write_atomically,
         write_samples,
@@ -205,24 +275,29 @@ def run_check(args) -> int:
     if (args.samples is None) != (args.rate is None):
         return _check_error("--samples FILE.csv and --rate HZ go together: pass both or "
                             "neither")
+    problem = _limits_problem(args)
+    if problem:
+        return _check_error(problem)
     if args.samples is not None and args.method == "all":
         return _check_error("--samples writes one trajectory: pick one --method ("
                             + ", ".join(METHODS) + "), not all")
     out = Path(args.out) if args.out else default_check_output(args.poses)
-    if _same_file(out, Path(args.poses)):
-        return _check_error(f"the output {out} is the input file {args.poses}; pass another "
-                            "--out")
-    problem = _output_problem(out, "output", ())
+    problem = _output_problem(out, "--out" if args.out else "the page (the default of --out)",
+                              ((args.poses, f"the input file {args.poses}"),), typed=args.out)
     if problem is None and args.samples is not None:
-        problem = _output_problem(Path(args.samples), "samples file",
+        problem = _output_problem(Path(args.samples), "--samples",
                                   ((args.poses, f"the input file {args.poses}"),
-                                   (out, f"the page {out}")))
+                                   (out, f"the page {out}")), typed=args.samples)
     if problem:
         return _check_error(problem)
     try:
-        poses = read_poses(args.poses, format=args.format, normalize=args.normalize)
+        poses = read_poses(args.poses, format=args.format, normalize=args.normalize,
+                           max_poses=args.max_poses)
     except PosesError as exc:
-        return _check_error(str(exc))
+        return _check_error(_poses_message(exc))
+    problem = _times_problem(poses)
+    if problem:
+        return _check_error(problem)
     keys, times = poses.keys, poses.times
     spacing = ""
     if args.seconds_per_segment is not None:
@@ -236,6 +311,11 @@ def run_check(args) -> int:
         return _check_error(f"{args.poses} has no key times, and u (one unit per segment) is "
                             "not time: pass --omega-max and --alpha-max (the time-optimal "
                             "motion), --seconds-per-segment S, or a time column")
+    if args.samples is not None and limits is None:     # key times: counted before any work
+        problem = _samples_bound_problem(float(times[0]), float(times[-1]), args.rate,
+                                         args.max_samples)
+        if problem:
+            return _check_error(problem)
     methods = list(METHODS) if args.method == "all" else [args.method]
     encoding = ("" if poses.encoding in ("utf-8", "utf-8-sig")
                 else f", text decoded as {poses.encoding}")
@@ -264,11 +344,9 @@ def run_check(args) -> int:
             base = time_base(analysis, args.method)
         except ValueError as exc:
             return _check_error(f"--samples: {exc}")
-        rows = sample_row_count(base.start, base.end, args.rate)
-        if rows > MAX_SAMPLE_ROWS:
-            return _check_error(f"--samples: {rows:,} rows at {args.rate:g} Hz over "
-                                f"{base.end - base.start:g} s, more than {MAX_SAMPLE_ROWS:,}; "
-                                "lower --rate")
+        problem = _samples_bound_problem(base.start, base.end, args.rate, args.max_samples)
+        if problem:
+            return _check_error(problem)
     _say()
     _say(format_check_text(analysis))
     page = build_check_page(analysis, f"quatplan check: {Path(args.poses).name}",
@@ -280,7 +358,8 @@ def run_check(args) -> int:
     _say(f"\nwrote {out}")
     if args.samples is not None:
         try:
-            rows = write_samples(args.samples, analysis, args.method, args.rate)
+            rows = write_samples(args.samples, analysis, args.method, args.rate,
+                                 max_rows=args.max_samples)
         except OSError as exc:
             return _check_error(f"cannot write {args.samples}: {exc.strerror or exc}")
         what = (f"keys {args.seconds_per_segment:g} s apart (--seconds-per-segment)"
@@ -310,7 +389,16 @@ def _positive_int(text: str) -> int:
     return value
 
 
+def _at_least_2(text: str) -> int:
+    value = _positive_int(text)
+    if value < 2:
+        raise argparse.ArgumentTypeError(f"expected at least 2 (poses), got {value}")
+    return value
+
+
 def main(argv=None) -> int:
+    from .check_page import MAX_CHECK_POSES, MAX_SAMPLE_ROWS
+
     parser = argparse.ArgumentParser(prog="python -m quatplan", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
     sub.add_parser("example", help="print the paper's example recomputed beside its printed values")
@@ -336,6 +424,9 @@ def main(argv=None) -> int:
                      help="the pose format of --poses (default: the one format the header fits)")
     rep.add_argument("--normalize", action="store_true",
                      help="--poses: normalise quaternions that are off unit norm")
+    rep.add_argument("--max-poses", type=_at_least_2, default=MAX_CHECK_POSES, metavar="N",
+                     help=f"--poses: read at most N poses (default: {MAX_CHECK_POSES:,}; about "
+                          "25 MB of memory per 1,000 poses); more are refused")
     from .poses_io import POSE_FORMATS
 
     chk = sub.add_parser("check", help="knot tables, path metrics, warnings and an offline page "
@@ -361,6 +452,13 @@ def main(argv=None) -> int:
                           "time: the time-optimal motion with limits, else the key times")
     chk.add_argument("--rate", type=_positive_float, metavar="HZ",
                      help="sample rate of --samples (Hz)")
+    chk.add_argument("--max-poses", type=_at_least_2, default=MAX_CHECK_POSES, metavar="N",
+                     help=f"read at most N poses (default: {MAX_CHECK_POSES:,}, about 1.15 GB "
+                          "for all methods; about 25 MB per 1,000 poses); more are refused")
+    chk.add_argument("--max-samples", type=_positive_int, default=MAX_SAMPLE_ROWS, metavar="N",
+                     help=f"write at most N rows of --samples (default: {MAX_SAMPLE_ROWS:,}, "
+                          "about 170 bytes a row on disk); more are refused before any work "
+                          "with key times, else before anything is written")
     chk.add_argument("--seconds-per-segment", type=_positive_float, metavar="S",
                      help="for a file without key times: the keys are S seconds apart (rates "
                           "in rad/s; a time base for --samples)")

@@ -35,7 +35,9 @@ for fanuc and rpy, ``"XYZ"`` for staubli; ``from_rotvec`` for rotvec and axis-an
 Header rules
 ------------
 - Column names are case-insensitive, surrounding whitespace is ignored, columns may come in any
-  order. Cells may be quoted (``"0.5"``); cells are separated by commas only.
+  order. Cells may be quoted (``"0.5"``); cells are separated by commas only. Excel's
+  ``sep=,`` line before the header is skipped (another separator is refused, and so is a KUKA
+  controller file, ``.dat``/``.src``, named as such).
 - An optional ``time`` column holds the key times (finite, strictly increasing).
 - Position columns ``x, y, z`` (any of them) are allowed beside every format except the
   quaternion written ``w,x,y,z`` (where x, y, z are the quaternion); they must hold finite
@@ -165,6 +167,15 @@ class PosesError(ValueError):
         self.path, self.line, self.reason = path, line, reason
         where = f"{path}" if line is None else f"{path} line {line}"
         super().__init__(f"{where}: {reason}")
+
+
+class TooManyPosesError(PosesError):
+    """More poses in the file than ``read_poses(max_poses=...)`` allows; ``bound`` is that
+    number (the command line names its option for it)."""
+
+    def __init__(self, path, line, bound):
+        self.bound = bound
+        super().__init__(path, line, f"more than {bound:,} poses (max_poses); not read")
 
 
 @dataclass(frozen=True, eq=False)
@@ -490,6 +501,13 @@ def _line_of(text, pos):
     return head.count("\n") + head.count("\r") - head.count("\r\n") + 1
 
 
+#: Bytes of latin-1 and cp1252 alike that robot exports have in headers and comments: the
+#: degree sign, micro, squared, cubed, plus-minus, middle dot, and the German and French
+#: letters of both encodings' common part (the same bytes in cp1250 too).
+_WESTERN = frozenset("\u00b0\u00b5\u00b2\u00b3\u00b1\u00b7\u00e4\u00f6\u00fc\u00c4\u00d6\u00dc"
+                     "\u00df\u00e9\u00e8\u00e0\u00e7".encode("latin-1"))
+
+
 def _decode(data, source):
     """(text, encoding name): UTF-8 (BOM optional), UTF-16/32 with a BOM, else detected."""
     boms = ((codecs.BOM_UTF8, "utf-8-sig", "UTF-8"),
@@ -513,6 +531,11 @@ def _decode(data, source):
     if text is None and b"\x00" not in data:
         with contextlib.suppress(UnicodeDecodeError):   # not UTF-8: detect the encoding below
             text, encoding = data.decode("utf-8"), "utf-8"
+    if text is None and b"\x00" not in data and set(data) - set(range(128)) <= _WESTERN:
+        # a few degree signs or umlauts in a header or comment are too little text for
+        # detection (A\xb0 was read as mac_latin2, "A\u012f"): these bytes are the same
+        # characters in latin-1 and cp1252, the encodings of Western European Windows exports
+        text, encoding = data.decode("cp1252"), "cp1252"
     if text is None:
         try:
             from charset_normalizer import from_bytes
@@ -649,7 +672,8 @@ def _number_problem(cell, encoding):
     return why
 
 
-def read_poses(path, format: str | None = None, normalize: bool = False) -> Poses:
+def read_poses(path, format: str | None = None, normalize: bool = False,
+               max_poses: int = MAX_POSES) -> Poses:
     """Read key poses from a CSV file in any of the :data:`POSE_FORMATS`.
 
     Parameters
@@ -664,6 +688,9 @@ def read_poses(path, format: str | None = None, normalize: bool = False) -> Pose
     normalize : bool
         Accept quaternions (``quaternion``, ``abb``) whose norm is off 1 by more than
         :data:`quatplan.UNIT_NORM_TOL` (values rounded in print) and normalise them.
+    max_poses : int
+        At most this many poses are read; one more is refused (:class:`TooManyPosesError`) at
+        its line, before the rest is read. Default :data:`MAX_POSES`.
 
     Returns
     -------
@@ -675,7 +702,8 @@ def read_poses(path, format: str | None = None, normalize: bool = False) -> Pose
     ------
     PosesError
         A ``ValueError`` naming the file, the line and the reason, for every problem listed in
-        the module docstring; nothing else escapes for any file content.
+        the module docstring; nothing else escapes for any file content. More than
+        ``max_poses`` poses: its subclass :class:`TooManyPosesError`.
     ValueError
         For a bad ``format`` or ``normalize`` argument.
 
@@ -700,9 +728,13 @@ def read_poses(path, format: str | None = None, normalize: bool = False) -> Pose
         raise ValueError(f"Expected path to be a str or path-like, got {path!r}") from None
     if isinstance(source, bytes):
         source = os.fsdecode(source)
+    if isinstance(max_poses, bool) or not isinstance(max_poses, (int, np.integer)) \
+            or max_poses < 2:
+        raise ValueError(f"Expected max_poses to be a whole number >= 2, got {max_poses!r}")
     data = _read_bytes(path, source)
     text, encoding = _decode(data, source)
-    return _parse(text, source, format, bool(normalize), encoding, original=path)
+    return _parse(text, source, format, bool(normalize), encoding, original=path,
+                  max_poses=int(max_poses))
 
 
 def _read_header(cells, format, source, lineno, encoding):
@@ -745,7 +777,32 @@ def _cell_count_problem(cells, width, header_line):
     return f"{n} cell{'s' if n != 1 else ''}, but the header (line {header_line}) has {width}"
 
 
-def _parse(text, source, format, normalize, encoding, original=None):
+#: The first words of a KUKA KRL file's lines (a ``.dat`` or ``.src`` from the controller).
+#: A word is followed by a space, so that a CSV header (``pos,w,x,y,z``) never matches.
+_KRL = re.compile(r"^(&ACCESS|&REL|&PARAM|&COMMENT|(DEFDAT|DEF|DECL|E6POS|E6AXIS|FRAME|POS)\s)",
+                  re.IGNORECASE)
+
+
+def _before_header(stripped, source, lineno) -> bool:
+    """Whether a line before the header is to be skipped: Excel's ``sep=,`` (its separator
+    line). Another separator, or a KUKA controller file's line, is refused with what it is."""
+    bare = stripped.strip('"')                      # also written quoted: "sep=,"
+    if bare.lower().startswith("sep="):
+        sep = bare[4:].strip()
+        if sep == ",":
+            return True
+        raise PosesError(source, lineno, f"the file declares Excel's separator {sep!r} "
+                                         f"({stripped}): cells must be separated by commas; "
+                                         "save it as CSV with commas")
+    if _KRL.match(stripped):
+        raise PosesError(source, lineno, f"{stripped[:40]!r} is a line of a KUKA controller "
+                                         "file (KRL .dat/.src: DEFDAT, DECL E6POS ...), not a "
+                                         "CSV of poses; export the poses as CSV with the header "
+                                         "X,Y,Z,A,B,C (format kuka), one pose per row")
+    return False
+
+
+def _parse(text, source, format, normalize, encoding, original=None, max_poses=MAX_POSES):
     """Poses from decoded text; ``source`` names the file in messages."""
     spec = wanted = None
     width = header_line = 0
@@ -758,6 +815,8 @@ def _parse(text, source, format, normalize, encoding, original=None):
         stripped = line_text.strip()
         if not stripped or stripped.startswith("#"):
             continue
+        if spec is None and _before_header(stripped, source, lineno):
+            continue
         cells = _cells(line_text, source, lineno)
         if spec is None:
             spec, wanted, width = _read_header(cells, format, source, lineno, encoding)
@@ -765,8 +824,8 @@ def _parse(text, source, format, normalize, encoding, original=None):
             continue
         if len(cells) != width:
             raise PosesError(source, lineno, _cell_count_problem(cells, width, header_line))
-        if len(lines) >= MAX_POSES:
-            raise PosesError(source, lineno, f"more than {MAX_POSES:,} poses; not read")
+        if len(lines) >= max_poses:
+            raise TooManyPosesError(source, lineno, max_poses)
         for name, j in wanted:
             cell = cells[j].strip()
             if len(cell) > MAX_CELL_CHARS:

@@ -3,6 +3,7 @@
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -138,7 +139,7 @@ def test_out_equal_to_the_input_is_refused(tmp_path, capsys, monkeypatch):
                 str(hard), "../" + tmp_path.name + "/poses.csv"):
         assert cli.main(["check", "poses.csv", "--out", out]) == 2, out
         err = capsys.readouterr().err
-        assert "is the input file poses.csv; pass another --out" in err
+        assert f"--out {out}: it is the input file poses.csv; pass another file name" in err
         assert p.read_text(encoding="utf-8") == text
     assert sorted(x.name for x in tmp_path.iterdir()) == ["hard.csv", "link.csv", "poses.csv"]
 
@@ -310,22 +311,180 @@ def test_outputs_that_are_refused(tmp_path, capsys, monkeypatch):
     folder.mkdir()
     page = tmp_path / "p.html"
     for argv, message in (
-            (["--out", folder], f"the output {folder} is an existing directory"),
+            (["--out", folder], f"--out {folder}: it is an existing directory"),
             (["--out", page, "--method", "slerp", "--samples", folder, "--rate", "10"],
-             f"the samples file {folder} is an existing directory"),
+             f"--samples {folder}: it is an existing directory"),
             (["--out", page, "--method", "slerp", "--samples", p, "--rate", "10"],
-             f"the samples file {p} is the input file {p}"),
+             f"--samples {p}: it is the input file {p}"),
             (["--out", page, "--method", "slerp", "--samples", page, "--rate", "10"],
-             f"the samples file {page} is the page {page}"),
+             f"--samples {page}: it is the page {page}"),
             (["--out", tmp_path / "nowhere" / "p.html"],
-             f"the folder of the output {tmp_path / 'nowhere' / 'p.html'} does not exist"),
+             f"--out {tmp_path / 'nowhere' / 'p.html'}: its folder {tmp_path / 'nowhere'} "
+             "does not exist"),
             (["--out", page, "--method", "slerp", "--samples", tmp_path / "nowhere" / "s.csv",
-              "--rate", "10"], "the folder of the samples file")):
+              "--rate", "10"], f"--samples {tmp_path / 'nowhere' / 's.csv'}: its folder")):
         status, _, err = run(capsys, p, *argv)
         assert status == 2 and message in err, err
     assert p.read_text(encoding="utf-8") == text
     assert sorted(x.name for x in tmp_path.iterdir()) == ["folder", "poses.csv"]
     assert list(folder.iterdir()) == []
+
+
+def unwritable(tmp_path):
+    """Output paths no one can write, root included (the tests run as root): (path, reason)."""
+    a_file = tmp_path / "a-file.txt"
+    a_file.write_text("keep me")
+    return [(Path("/sys/x.html"), "cannot create a file in /sys: "),
+            (Path("/proc/x"), "cannot create a file in /proc: "),
+            (a_file / "x.html", f"{a_file} is a file, not a folder"),
+            (tmp_path, "it is an existing directory; pass a file name")]
+
+
+def refuse_any_reading(monkeypatch):
+    """Make reading the poses fail the test: an output refused at once is refused before it."""
+    import quatplan.poses_io as pio
+
+    def never(*args, **kwargs):
+        raise AssertionError("the poses were read before the output was checked")
+
+    monkeypatch.setattr(pio, "read_poses", never)
+
+
+def test_an_unwritable_output_is_refused_before_any_work(tmp_path, capsys, monkeypatch):
+    """Issue 15: --out /sys/x.html analysed for 107 s before refusing; --samples /sys/s.csv
+    exited 2 after the page was written. Now both are tried first: exit 2, one line naming
+    the option, the path and why, nothing read or written."""
+    p = write(tmp_path, "w,x,y,z,time\n1,0,0,0,0\n0.6,0.8,0,0,1\n")
+    page = tmp_path / "p.html"
+    refuse_any_reading(monkeypatch)
+    bad_paths = unwritable(tmp_path)
+    before = sorted(tmp_path.iterdir())
+    for bad, reason in bad_paths:
+        for option, argv in (
+                ("--out", ["--out", bad]),
+                ("--samples", ["--out", page, "--method", "slerp", "--samples", bad,
+                               "--rate", "10"])):
+            status, out, err = run(capsys, p, *argv)
+            assert status == 2 and out == "", (bad, err)
+            assert err.startswith(f"quatplan check: error: {option} {bad}: {reason}"), err
+            assert err.count("\n") == 1 and err.endswith("\n"), err
+            assert "Traceback" not in err and sorted(tmp_path.iterdir()) == before
+    assert (tmp_path / "a-file.txt").read_text() == "keep me"
+
+
+def test_the_default_page_is_checked_too(tmp_path, capsys, monkeypatch):
+    p = write(tmp_path, "w,x,y,z\n1,0,0,0\n0.6,0.8,0,0\n")
+    (tmp_path / "poses.check.html").mkdir()          # where the default page would go
+    refuse_any_reading(monkeypatch)
+    status, _, err = run(capsys, p)
+    assert status == 2 and err == ("quatplan check: error: the page (the default of --out) "
+                                   f"{tmp_path / 'poses.check.html'}: it is an existing "
+                                   "directory; pass a file name\n")
+
+
+def test_poses_above_the_bound_are_refused_at_their_line(tmp_path, capsys, monkeypatch):
+    """Issue 15: the reader allowed 1,000,000 poses (about 12 GB for all methods). The bound
+    is --max-poses (default MAX_CHECK_POSES), the pose after it refused at its line, before
+    any analysis; the message states the bound and the option."""
+    from quatplan.check_page import MAX_CHECK_POSES
+
+    n = MAX_CHECK_POSES + 1
+    p = write(tmp_path, "w,x,y,z\n" + "1,0,0,0\n0,1,0,0\n" * ((n + 1) // 2))
+    import quatplan.check_page as cp
+
+    def never(*args, **kwargs):
+        raise AssertionError("analysed above the bound")
+
+    monkeypatch.setattr(cp, "analyse_poses", never)
+    status, out, err = run(capsys, p, "--out", tmp_path / "p.html")
+    assert status == 2 and out == ""
+    assert err == (f"quatplan check: error: {p} line {n + 1}: more than {MAX_CHECK_POSES:,} "
+                   f"poses, the bound of --max-poses (default {MAX_CHECK_POSES:,}, about 25 MB "
+                   "of memory per 1,000 poses); not read; pass --max-poses N to read more\n")
+    small = tmp_path / "six.csv"
+    small.write_text("w,x,y,z\n" + "1,0,0,0\n0,1,0,0\n" * 3)
+    status, _, err = run(capsys, small, "--max-poses", "5", "--out", tmp_path / "p.html")
+    assert status == 2 and f"{small} line 7: more than 5 poses, the bound of --max-poses" in err
+    assert sorted(x.name for x in tmp_path.iterdir()) == ["poses.csv", "six.csv"]
+    monkeypatch.undo()
+    status, out, err = run(capsys, small, "--max-poses", "6", "--method", "slerp", "--out",
+                           tmp_path / "p.html")
+    assert status == 0 and out.startswith("6 key poses"), err
+    for bad in ("1", "0", "x"):
+        with pytest.raises(SystemExit):
+            cli.main(["check", str(small), "--max-poses", bad])
+        assert "--max-poses" in capsys.readouterr().err
+
+
+def test_samples_above_the_bound_are_refused_before_any_work(tmp_path, capsys, monkeypatch):
+    """With key times the rows are counted before the analysis; with limits (the duration is
+    the timing's) before anything is written. The message states the bound and the option."""
+    import quatplan.check_page as cp
+
+    p = write(tmp_path, "w,x,y,z,time\n1,0,0,0,0\n0.6,0.8,0,0,10\n")
+    real = cp.analyse_poses
+
+    def never(*args, **kwargs):
+        raise AssertionError("analysed above the bound")
+
+    monkeypatch.setattr(cp, "analyse_poses", never)
+    samples = ["--method", "slerp", "--samples", tmp_path / "s.csv", "--rate", "100"]
+    status, out, err = run(capsys, p, "--out", tmp_path / "p.html", *samples,
+                           "--max-samples", "1000")
+    assert status == 2 and out == "" and err == (
+        "quatplan check: error: --samples: 1,001 rows at 100 Hz over 10 s, more than 1,000, "
+        "the bound of --max-samples (about 170 bytes a row on disk); lower --rate or pass "
+        "--max-samples N\n")
+    status, _, err = run(capsys, p, "--out", tmp_path / "p.html", *samples, "--rate", "2e5")
+    assert status == 2 and (f"2,000,001 rows at 200000 Hz over 10 s, more than "
+                            f"{cp.MAX_SAMPLE_ROWS:,}, the bound of --max-samples") in err
+    monkeypatch.setattr(cp, "analyse_poses", real)
+    status, _, err = run(capsys, p, "--out", tmp_path / "p.html", *samples, "--max-samples",
+                         "100", "--omega-max", "1", "--alpha-max", "1")
+    assert status == 2 and "more than 100, the bound of --max-samples" in err
+    assert sorted(x.name for x in tmp_path.iterdir()) == ["poses.csv"]
+    status, _, err = run(capsys, p, "--out", tmp_path / "p.html", *samples,
+                         "--max-samples", "1001")
+    assert status == 0, err
+    assert len((tmp_path / "s.csv").read_text().splitlines()) == 1 + 1001
+
+
+def test_times_are_named_by_their_file_lines(tmp_path, capsys, monkeypatch):
+    """Issue 15: keys 1e-13 s apart were "times[1] - times[0] = 1e-13 ..." (0-based indices,
+    no file line, though the README promises it). A comment and a blank line put the poses on
+    lines 3, 5 and 6; the refusal comes before any analysis, also for report --poses."""
+    import quatplan.check_page as cp
+
+    monkeypatch.setattr(cp, "analyse_poses", lambda *a, **k: pytest.fail("analysed"))
+    p = write(tmp_path, "# times in s\nw,x,y,z,time\n1,0,0,0,5\n\n0,1,0,0,5.0000000000001\n"
+                        "1,0,0,0,6\n")
+    status, _, err = run(capsys, p, "--out", tmp_path / "p.html")
+    assert status == 2 and err == (
+        f"quatplan check: error: {p} line 5: time 5.0000000000001 is "
+        f"{float('5.0000000000001') - 5:g} after 5 on line 3, less than 1e-12 of the whole span "
+        "1: the two keys are numerically at the same time\n")
+    code = cli.main(["report", "--poses", str(p), "--out", str(tmp_path / "r")])
+    assert code == 2 and f"{p} line 5: time 5.0000000000001 is " in capsys.readouterr().err
+    p = write(tmp_path, "w,x,y,z,time\n1,0,0,0,0\n0,1,0,0,1e300\n")
+    status, _, err = run(capsys, p, "--out", tmp_path / "p.html")
+    assert status == 2 and f"{p} lines 2 to 3: times span 1e+300 (from 0 to 1e+300) is " \
+                           "outside [1e-50, 1e+50]" in err
+    assert sorted(x.name for x in tmp_path.iterdir()) == ["poses.csv"]
+
+
+@pytest.mark.parametrize("option, value, unit", [("--omega-max", "1e13", "rad/s"),
+                                                 ("--alpha-max", "1e-13", "rad/s^2")])
+def test_limits_out_of_range_name_the_option(tmp_path, capsys, monkeypatch, option, value,
+                                             unit):
+    """Issue 15: --omega-max 1e13 named the file and the parameter omega_max; it is the
+    option's value, refused before the file is read."""
+    p = write(tmp_path, "w,x,y,z\n1,0,0,0\n0,1,0,0\n")
+    refuse_any_reading(monkeypatch)
+    other = {"--omega-max": "--alpha-max", "--alpha-max": "--omega-max"}[option]
+    status, _, err = run(capsys, p, option, value, other, "1", "--out", tmp_path / "p.html")
+    assert status == 2 and err.startswith(
+        f"quatplan check: error: {option} {float(value):g} is outside 1e-12 to 1e+12 ({unit}): ")
+    assert "omega_max" not in err and str(p) not in err and err.count("\n") == 1
 
 
 @pytest.mark.slow
