@@ -90,6 +90,7 @@ from .smoothness import (
     SmoothnessReport,
     hold_excursions,
     knot_smoothness,
+    segment_swings,
 )
 from .timing import Motion, time_optimal, uniform_scaling_duration
 
@@ -132,6 +133,7 @@ __all__ = [
     "from_scipy",
     "hemisphere_consistent",
     "hold_excursions",
+    "segment_swings",
     "hopf",
     "hopf_curve",
     "hopf_fibre",

@@ -94,6 +94,9 @@ class MethodCheck:
         The ``ValueError`` message when the method cannot be used for these keys (then
         ``curve``, ``smoothness``, ``metrics`` are None).
     smoothness : quatplan.SmoothnessReport
+    swings : list of quatplan.HoldExcursion
+        The segments along which the curve goes farther from both its keys than they are
+        apart (:func:`quatplan.smoothness.segment_swings`).
     metrics : quatplan.PathMetrics
     timing : quatplan.metrics.TimedPath or None
         With limits: the time-optimal motion and its facts.
@@ -109,6 +112,7 @@ class MethodCheck:
     curve: object = None
     refused: str | None = None
     smoothness: object = None           # SmoothnessReport
+    swings: list = field(default_factory=list)
     metrics: object = None              # PathMetrics
     timing: object = None               # metrics.TimedPath
     timing_error: str | None = None
@@ -273,6 +277,18 @@ def _warnings(check: MethodCheck, analysis_lines, slerp_length: float) -> list:
     if len(moving) > LISTED:
         out.append(f"... and {len(moving) - LISTED:,} more holds that move (over "
                    f"{HOLD_WARN_DEG:g} deg).")
+    swings = [h for h in check.swings if h.max_angle_deg > HOLD_WARN_DEG]
+    for h in swings[:LISTED]:
+        out.append(f"between keys {h.segment} and {h.segment + 1}"
+                   + ("" if analysis_lines is None else
+                      f" (lines {int(analysis_lines[h.segment])} and "
+                      f"{int(analysis_lines[h.segment + 1])})")
+                   + f", {np.degrees(h.step):.3g} deg apart, the curve swings up to "
+                   f"{h.max_angle_deg:.3g} deg away from both (at {p} = {h.at:.4g}): it "
+                   "detours where the keys barely move (SLERP does not).")
+    if len(swings) > LISTED:
+        out.append(f"... and {len(swings) - LISTED:,} more segments where the curve swings "
+                   "farther from both keys than they are apart.")
     if slerp_length > 0 and met.path_length > LONG_PATH_RATIO * slerp_length:
         out.append(f"the path is {met.path_length / slerp_length:.2f} times as long as SLERP's "
                    f"({met.path_length:.4g} rad against {slerp_length:.4g} rad, the shortest "
@@ -358,7 +374,7 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
     from ._algebra import _rotation_angle
     from ._curve import Curve
     from .metrics import path_metrics
-    from .smoothness import knot_smoothness
+    from .smoothness import knot_smoothness, segment_swings
 
     methods = list(METHODS) if methods is None else list(methods)
     if not methods:
@@ -388,6 +404,7 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
             curve = reference if m == "slerp" else Curve(keys, m, times)
             check.curve = curve
             check.smoothness = knot_smoothness(curve)
+            check.swings = segment_swings(curve)
             check.metrics = path_metrics(curve, per_segment=per)
             check.drawing = _drawing(curve)
         except ValueError as exc:

@@ -239,6 +239,50 @@ def hold_excursions(keys, method=None, *, times=None, samples: int = HOLD_SAMPLE
     return out
 
 
+#: Samples per segment when looking for swings (:func:`segment_swings`).
+SWING_SAMPLES = 17
+
+
+def segment_swings(keys, method=None, *, times=None, samples: int = SWING_SAMPLES,
+                   hold_tol=None, **options) -> list:
+    """The segments (not holds) along which the curve goes farther from both of its keys than
+    they are from each other: it swings away where the keys barely move (``"c2"`` by 22.7 deg
+    between two poses 1 deg apart, on KUKA rows 90,0,0 / 91,0,0 between 0,0,0 and 0,0,45),
+    which SLERP never does.
+
+    Returns
+    -------
+    list of HoldExcursion
+        One per such segment: ``max_angle`` is the largest angle to the nearer key, ``step``
+        the angle between the keys. Holds (keys within ``hold_tol``, as in
+        :func:`hold_excursions`) are left to that function.
+    """
+    curve = as_curve(keys, method, times, **options)
+    tol = getattr(curve, "hold_tol", HOLD_TOL) if hold_tol is None else check_positive(
+        hold_tol, "hold_tol", minimum=0.0)
+    check_positive(samples, "samples", integer=True, minimum=2)
+    k = curve.keys
+    steps = _rotation_angle(k[:-1], k[1:])
+    h = np.linspace(0.0, 1.0, samples)
+    worst = np.zeros(len(steps))
+    where = np.zeros(len(steps), int)
+    per_block = max(1, 2_000_000 // samples)           # segments at a time: bounded memory
+    for lo in range(0, len(steps), per_block):
+        seg = np.arange(lo, min(lo + per_block, len(steps)))
+        i = np.repeat(seg, samples)
+        q = curve.on_segments(i, np.tile(h, seg.size), 0)
+        away = np.minimum(_rotation_angle(q, k[i]), _rotation_angle(q, k[i + 1]))
+        away = away.reshape(seg.size, samples)
+        worst[seg], where[seg] = away.max(axis=1), away.argmax(axis=1)
+    swung = np.flatnonzero((steps > tol) & (worst > steps))
+    knots = curve.knots
+    return [HoldExcursion(segment=int(j), u_start=float(knots[j]), u_end=float(knots[j + 1]),
+                          max_angle=float(worst[j]),
+                          at=float(knots[j] + h[where[j]] * (knots[j + 1] - knots[j])),
+                          step=float(steps[j]))
+            for j in swung]
+
+
 def segment_peaks(curve, per_segment: int = 9):
     """Each segment's peak angular speed and acceleration, from samples of the segment (ends
     included, one-sided): two arrays of shape (n - 1,)."""

@@ -339,3 +339,17 @@ def test_many_stops_are_counted_not_listed():
     text = cp.format_check_text(a)
     assert "  1, 2, 3, 4, 5, 6, 7, 8, 9, 10\n" in text
     assert "slerp stops at 12 knots: 1, 2, 3, 4, 5, 6, 7, 8, 9, 10 and 2 more" in text
+
+
+def test_a_swing_between_keys_that_barely_move_is_warned_by_name_and_size():
+    from scipy.spatial.transform import Rotation
+
+    keys = qp.from_scipy(Rotation.from_euler(
+        "ZYX", [[0, 0, 0], [90, 0, 0], [91, 0, 0], [0, 0, 45]], degrees=True))
+    a = cp.analyse_poses(keys, lines=np.arange(4) + 2)
+    w = {m: " | ".join(c.warnings) for m, c in a.methods.items()}
+    assert "swings" not in w["slerp"]
+    assert ("c2: " not in w["c2"] and "between keys 1 and 2 (lines 3 and 4), 1 deg apart, the "
+            "curve swings up to 22.4 deg away from both") in w["c2"]
+    for m, deg in (("squad", "11"), ("spline", "14.8"), ("log_bspline", "13.4")):
+        assert f"1 deg apart, the curve swings up to {deg} deg away from both" in w[m]

@@ -108,3 +108,40 @@ def test_a_kink_beside_a_very_fast_segment_is_still_a_kink():
     assert [k.c2 for k in rep] == [False, False, False]
     left, right = np.linalg.norm(rep[1].alpha_left), np.linalg.norm(rep[1].alpha_right)
     assert (round(left, 2), round(right, 2)) == (1.86, 2.71)
+
+
+def _kuka(*rows):
+    from scipy.spatial.transform import Rotation
+
+    return qp.from_scipy(Rotation.from_euler("ZYX", rows, degrees=True))
+
+
+def test_a_swing_between_keys_that_barely_move_is_found_for_every_method_but_slerp():
+    # two poses 1 deg apart between 90 deg turns: every smooth method swings 11-22 deg away
+    keys = _kuka([0, 0, 0], [90, 0, 0], [91, 0, 0], [0, 0, 45])
+    step = qp.rotation_angle(keys[1], keys[2])
+    expected = {"squad": 11.0, "squad_timed": 11.0, "spline": 14.8, "c2": 22.4,
+                "log_bspline": 13.4}
+    for method in qp.METHODS:
+        swings = qp.segment_swings(keys, method)
+        if method == "slerp":
+            assert swings == []
+            continue
+        (s,) = swings
+        assert s.segment == 1 and s.step == pytest.approx(step)
+        assert round(s.max_angle_deg, 1) == expected[method]
+        # the record is where the curve is: its angle to the nearer key at s.at
+        q = qp.Curve(keys, method)(np.array([s.at]))
+        near = min(qp.rotation_angle(q, keys[1])[0], qp.rotation_angle(q, keys[2])[0])
+        assert near == pytest.approx(s.max_angle, rel=1e-12)
+
+
+def test_no_swing_where_the_keys_are_far_apart_or_a_hold():
+    for keys, times in ((qp.paper_key_poses(), None),
+                        (qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES),
+                         qp.examples.WELD_SEAM_TIMES)):
+        for method in qp.METHODS:
+            assert qp.segment_swings(keys, method, times=times) == []
+    held = _kuka([0, 0, 0], [90, 0, 0], [90.0001, 0, 0], [0, 0, 45])
+    assert qp.segment_swings(held, "squad") == []              # a hold: hold_excursions's
+    assert qp.segment_swings(held, "squad", hold_tol=0.0)[0].segment == 1
