@@ -264,13 +264,15 @@ def _warnings(check: MethodCheck, analysis_lines, slerp_length: float) -> list:
               "The direction of the angular velocity is continuous there: the path turns on "
               "smoothly and the key times make the jump, so a motion timed along the path "
               "(--omega-max and --alpha-max) passes these knots without stopping.")
+    def lines_of(h, before):
+        return ("" if analysis_lines is None else
+                f"{before}lines {int(analysis_lines[h.segment])} and "
+                f"{int(analysis_lines[h.segment + 1])}")
+
     moving = [h for h in rep.holds if h.max_angle_deg > HOLD_WARN_DEG]
     for h in moving[:LISTED]:
         out.append(f"the hold on segment {h.segment} (keys {h.segment} and {h.segment + 1}"
-                   + ("" if analysis_lines is None else
-                      f", lines {int(analysis_lines[h.segment])} and "
-                      f"{int(analysis_lines[h.segment + 1])}")
-                   + f", {p} {h.u_start:g} to {h.u_end:g}"
+                   f"{lines_of(h, ', ')}, {p} {h.u_start:g} to {h.u_end:g}"
                    + (f"; {np.degrees(h.step):.2g} deg apart" if h.step > 0 else "")
                    + f") moves: the curve leaves the held pose by up to {h.max_angle_deg:.3g} "
                    f"deg (at {p} = {h.at:.4g}); the tool would wander while it should dwell.")
@@ -279,11 +281,9 @@ def _warnings(check: MethodCheck, analysis_lines, slerp_length: float) -> list:
                    f"{HOLD_WARN_DEG:g} deg).")
     swings = [h for h in check.swings if h.max_angle_deg > HOLD_WARN_DEG]
     for h in swings[:LISTED]:
-        out.append(f"between keys {h.segment} and {h.segment + 1}"
-                   + ("" if analysis_lines is None else
-                      f" (lines {int(analysis_lines[h.segment])} and "
-                      f"{int(analysis_lines[h.segment + 1])})")
-                   + f", {np.degrees(h.step):.3g} deg apart, the curve swings up to "
+        where = lines_of(h, " (") + (")" if analysis_lines is not None else "")
+        out.append(f"between keys {h.segment} and {h.segment + 1}{where}, "
+                   f"{np.degrees(h.step):.3g} deg apart, the curve swings up to "
                    f"{h.max_angle_deg:.3g} deg away from both (at {p} = {h.at:.4g}): it "
                    "detours where the keys barely move (SLERP does not).")
     if len(swings) > LISTED:
