@@ -462,13 +462,14 @@ def knot_table_text(report, full: bool | None = None, short: bool = False) -> st
     :data:`WORST_KNOTS` knots with the largest relative jumps, and the holds."""
     if full is None:
         full = len(report) <= FULL_TABLE_KNOTS
-    head = (f"Knot smoothness of {report.method} (rtol {report.rtol:g}; w in rad/{report.param},"
-            f" a in rad/{report.param}^2, Hopf tangent angle in deg): {short_verdict(report)}")
+    per = _per(report.param)
+    head = (f"Knot smoothness of {report.method} (rtol {report.rtol:g}; w in rad/{per},"
+            f" a in rad/{per}^2, Hopf tangent angle in deg): {short_verdict(report)}")
     if full:
-        lines = report.table_lines()
+        lines = report.table_lines(per=per)
         return "\n".join([head] + lines[1:]) if short else "\n".join(lines)
     worst = _worst_knots(report)
-    lines = report.table_lines(worst)             # only the lines shown are formatted
+    lines = report.table_lines(worst, per=per)    # only the lines shown are formatted
     rows = lines[2:2 + len(worst)]
     holds = lines[2 + len(worst):]
     shown = holds[:LISTED] + ([f"... and {len(holds) - LISTED:,} more holds"]
@@ -494,7 +495,8 @@ def format_check_text(analysis: CheckAnalysis) -> str:
         out += ["", f"Path metrics ({analysis.per_segment} samples per segment; the shortest "
                     f"path through the keys, SLERP's, is {analysis.slerp_length:.4f} rad):",
                 format_method_comparison({m: (c.smoothness, c.metrics)
-                                          for m, c in usable.items()})]
+                                          for m, c in usable.items()},
+                                         per=_per(analysis.param))]
     if analysis.limits is not None:
         timed = {m: c.timing for m, c in usable.items() if c.timing is not None}
         out += ["", f"Time-optimal rest-to-rest motion within |w| <= {analysis.limits[0]:g} "

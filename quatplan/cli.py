@@ -320,8 +320,12 @@ def run_check(args) -> int:
     encoding = ("" if poses.encoding in ("utf-8", "utf-8-sig")
                 else f", text decoded as {poses.encoding}")
     header = (f"{len(keys)} key poses ({poses.format}{encoding}) from {args.poses}"
-              + (f", at times {times[0]:.15g} to {times[-1]:.15g}"
-                 if poses.times is not None else "") + spacing)
+              + (f", at times {times[0]:.15g} to {times[-1]:.15g} s (column "
+                 f"{poses.time_column}" + (f", read in {poses.time_unit}"
+                                            if poses.time_unit != "s" else "") + ")"
+                 if poses.times is not None else "") + spacing
+              + (f"; column(s) {', '.join(poses.ignored)} not read (not in format "
+                 f"{poses.format})" if poses.ignored else ""))
     _say(header, flush=True)
     try:
         analysis = analyse_poses(keys, methods, times=times, lines=poses.lines,

@@ -94,6 +94,13 @@ MAX_CELL_CHARS = 64
 MAX_POSES = 1_000_000
 
 TIME_COLUMN = "time"
+#: Headers read as the time column, with the unit they name (seconds without one; ROS's
+#: ``%time``, from ``rostopic echo -p``, is in nanoseconds): ``t``, ``time``, ``timestamp``,
+#: ``stamp``, each optionally with ``[s]``, ``(ms)``, ``_us``, ...
+_TIME_HEADER = re.compile(r"(%time|time|t|timestamp|stamp)"
+                          r"(?:\s*[\[(]\s*(s|sec|ms|us|\u00b5s|ns)\s*[\])]|_(s|sec|ms|us|ns))?")
+#: Seconds per unit of a time header.
+_TIME_UNITS = {"s": 1.0, "sec": 1.0, "ms": 1e3, "us": 1e6, "\u00b5s": 1e6, "ns": 1e9}
 POSITION_COLUMNS = ("x", "y", "z")
 
 
@@ -196,6 +203,13 @@ class Poses:
         The path as given to :func:`read_poses`.
     encoding : str
         The text encoding the file was decoded with (``"utf-8"`` for most files).
+    time_column : str or None
+        The header of the time column as the file spells it (``t [ms]``, ``timestamp``, ...).
+    time_unit : str
+        The unit that header names (``"s"`` without one; ``"ns"`` for ROS's ``%time``);
+        ``times`` are in seconds whatever it is.
+    ignored : tuple of str
+        Columns of the file that a forced ``format`` does not read.
     """
 
     keys: np.ndarray
@@ -204,6 +218,9 @@ class Poses:
     lines: np.ndarray
     source: object
     encoding: str = "utf-8"
+    time_column: str | None = None
+    time_unit: str = "s"
+    ignored: tuple = ()
 
     def __len__(self) -> int:
         return len(self.keys)
@@ -625,6 +642,7 @@ def _choose_format(names, format, source, lineno, encoding):
     if len(names) == 1 and any(sep in names[0] for sep in ";\t "):
         hint = (" The header is a single cell: cells must be separated by commas, not "
                 "semicolons, tabs or spaces.")
+    hint += _near_miss_hint(names)
     if not encoding.startswith("utf") and \
             any(not n.isascii() for n in names):
         hint += f" (The file was decoded as {encoding}.)"
@@ -649,6 +667,35 @@ def _choose_format(names, format, source, lineno, encoding):
         closest = ""
     raise PosesError(source, lineno, f"the header {shown} fits no pose format.{closest}{hint} "
                                      f"{_describe_formats()}")
+
+
+#: Unit suffixes a header may carry that the formats do not: ``A [deg]``, ``rx (rad)``, ``b_deg``.
+_UNIT_SUFFIX = re.compile(r"\s*(?:[\[(]\s*[^\])]*[\])]|_(?:deg|rad|degrees|radians))$")
+
+
+def _near_miss_hint(names):
+    """A hint when the header would fit a format without its unit suffixes, or without the
+    dotted prefixes of a ROS topic export (``field.pose.orientation.x``)."""
+    for what, stripped in (
+            ("without the unit suffixes", [_UNIT_SUFFIX.sub("", n) for n in names]),
+            ("without the dotted prefixes (a ROS topic export?)",
+             # ROS stamps count nanoseconds
+             [{"stamp": "time_ns"}.get(n.rsplit(".", 1)[-1], n.rsplit(".", 1)[-1])
+              if "." in n else n for n in names])):
+        if stripped == names:
+            continue
+        fits = []
+        for spec in _FORMATS.values():
+            for cols, pos in spec.variants():
+                allowed = set(cols) | {TIME_COLUMN} | (set(POSITION_COLUMNS) if pos else set())
+                have = {TIME_COLUMN if _time_header(n) else n for n in stripped}
+                if set(cols) <= have <= allowed and spec.name not in fits:
+                    fits.append(spec.name)
+        if fits:
+            return (f" {what[0].upper()}{what[1:]} it reads as {' or '.join(fits)}: rename "
+                    f"the columns {','.join(stripped)} (the units are the format's: see "
+                    "below).")
+    return ""
 
 
 def _number_problem(cell, encoding):
@@ -737,9 +784,20 @@ def read_poses(path, format: str | None = None, normalize: bool = False,
                   max_poses=int(max_poses))
 
 
+def _time_header(name):
+    """(unit, seconds per unit) if ``name`` (stripped, lower case) names a time column."""
+    m = _TIME_HEADER.fullmatch(name)
+    if m is None:
+        return None
+    unit = m.group(2) or m.group(3) or ("ns" if m.group(1) == "%time" else "s")
+    return unit, _TIME_UNITS[unit]
+
+
 def _read_header(cells, format, source, lineno, encoding):
-    """(format spec, [(column, cell index)] to read, number of cells) from the header row."""
-    names = [c.strip().lower() for c in cells]
+    """(format spec, [(column, cell index)] to read, number of cells, (time header, unit,
+    seconds per unit) or None, ignored columns) from the header row."""
+    typed = [c.strip() for c in cells]
+    names = [c.lower() for c in typed]
     for j, name in enumerate(names):
         if not name:
             trailing = " (a trailing comma?)" if j == len(names) - 1 else ""
@@ -753,6 +811,17 @@ def _read_header(cells, format, source, lineno, encoding):
         raise PosesError(source, lineno, "the first row holds numbers, not column names: the "
                                          "file needs a header row naming the columns, such as "
                                          "w,x,y,z or a,b,c")
+    time = None
+    for j, name in enumerate(names):
+        found = _time_header(name)
+        if found is None:
+            continue
+        if time is not None:
+            raise PosesError(source, lineno, f"two time columns: {typed[time[0]]} (column "
+                                             f"{time[0] + 1}) and {typed[j]} (column {j + 1})")
+        time = (j, *found)
+    if time is not None:
+        names[time[0]] = TIME_COLUMN
     seen = {}
     for j, name in enumerate(names):
         if name in seen:
@@ -761,7 +830,9 @@ def _read_header(cells, format, source, lineno, encoding):
         seen[name] = j
     spec, cols, position = _choose_format(names, format, source, lineno, encoding)
     read = list(cols) + ([TIME_COLUMN] if TIME_COLUMN in seen else []) + list(position)
-    return spec, [(c, seen[c]) for c in read], len(names)
+    ignored = tuple(typed[j] for j, n in enumerate(names) if n not in read)
+    timing = None if time is None else (typed[time[0]], time[1], time[2])
+    return spec, [(c, seen[c]) for c in read], len(names), timing, ignored
 
 
 def _cell_count_problem(cells, width, header_line):
@@ -819,7 +890,8 @@ def _parse(text, source, format, normalize, encoding, original=None, max_poses=M
             continue
         cells = _cells(line_text, source, lineno)
         if spec is None:
-            spec, wanted, width = _read_header(cells, format, source, lineno, encoding)
+            spec, wanted, width, timing, ignored = _read_header(cells, format, source, lineno,
+                                                                encoding)
             header_line = lineno
             continue
         if len(cells) != width:
@@ -862,6 +934,8 @@ def _parse(text, source, format, normalize, encoding, original=None, max_poses=M
     times = None
     if TIME_COLUMN in names[k:]:
         times = arr[:, k + names[k:].index(TIME_COLUMN)].copy()
+        if timing[2] != 1.0:
+            times /= timing[2]
         with np.errstate(over="ignore"):
             steps = np.diff(times)
         bad = np.flatnonzero(steps <= 0)
@@ -880,5 +954,7 @@ def _parse(text, source, format, normalize, encoding, original=None, max_poses=M
     keys.setflags(write=False)
     line_arr.setflags(write=False)
     return Poses(keys=keys, times=times, format=spec.name, lines=line_arr,
-                 source=source if original is None else original, encoding=encoding)
+                 source=source if original is None else original, encoding=encoding,
+                 time_column=None if timing is None else timing[0],
+                 time_unit="s" if timing is None else timing[1], ignored=ignored)
 

@@ -151,15 +151,18 @@ class SmoothnessReport:
     def __repr__(self) -> str:
         return "\n".join(self.table_lines())
 
-    def table_lines(self, knots=None) -> list:
+    def table_lines(self, knots=None, per: str | None = None) -> list:
         """The lines of the report's table (its ``repr``): the title, the header, a line per
-        knot (every knot, or those at the indices ``knots``), then the holds. Formatting a line
-        costs more than computing it: a large report formats only the lines it shows."""
+        knot (every knot, or those at the indices ``knots``), then the holds; the rates per
+        ``per`` (``"s"`` for key times in seconds; default the parameter, ``t`` or ``u``).
+        Formatting a line costs more than computing it: a large report formats only the lines
+        it shows."""
         p = self.param
+        unit = p if per is None else per
         head = (f"{'knot':>4s} {p:>7s} {'|w jump|':>10s} {'rel':>9s} {'|a jump|':>10s} "
                 f"{'rel':>9s} {'Hopf angle':>10s}  C1   C2")
-        lines = [f"Knot smoothness of {self.method} (rtol {self.rtol:g}; w in rad/{p}, "
-                 f"a in rad/{p}^2, Hopf tangent angle in deg): {self.verdict}", head]
+        lines = [f"Knot smoothness of {self.method} (rtol {self.rtol:g}; w in rad/{unit}, "
+                 f"a in rad/{unit}^2, Hopf tangent angle in deg): {self.verdict}", head]
         for k in (self.knots if knots is None else [self.knots[j] for j in knots]):
             ang = ("undefined" if np.isnan(k.hopf_tangent_angle)
                    else f"{k.hopf_tangent_angle_deg:.3f}")

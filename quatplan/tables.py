@@ -192,7 +192,7 @@ def _g(x: float, digits: int = 4) -> str:
     return f"{0.0 if abs(x) < 10.0 ** -(digits + 2) else x:.{digits}f}"
 
 
-def format_method_comparison(results: dict) -> str:
+def format_method_comparison(results: dict, per: str | None = None) -> str:
     """A table, one row per method: C1 and C2 at the knots, angular speed and acceleration at
     the two ends, path length, peak speed, acceleration and jerk, the largest velocity jump and
     relative acceleration jump at a knot, and how far the curve leaves a held pose.
@@ -201,10 +201,13 @@ def format_method_comparison(results: dict) -> str:
     ----------
     results : dict
         As :func:`quatplan.compare_methods` returns (method -> (smoothness, metrics)).
+    per : str, optional
+        The unit of time in the rates' units (``"s"`` for key times in seconds); default the
+        curves' parameter (``t`` or ``u``).
     """
     if not results:
         return "(no methods)"
-    p = next(iter(results.values()))[1].param
+    p = next(iter(results.values()))[1].param if per is None else per
     head = (f"{'method':12s} {'C1':>3s} {'C2':>3s} {'|w| ends':>15s} {'|a| ends':>15s} "
             f"{'path':>7s} {'peak |w|':>8s} {'peak |a|':>8s} {'peak jerk':>9s} "
             f"{'|w| jump':>8s} {'|a| jump':>8s} {'hold':>6s}")

@@ -591,3 +591,17 @@ def test_a_closed_pipe_still_writes_the_page(tmp_path):
     assert proc.wait(120) == 0, err
     assert first.startswith(b"7 key poses (axis-angle)") and err == b""
     assert page.stat().st_size > 10_000 and len(samples.read_text().splitlines()) == 362
+
+
+def test_check_says_which_column_holds_the_times_in_which_unit_and_what_it_did_not_read(
+        capsys, tmp_path):
+    path = tmp_path / "ms.csv"
+    path.write_text("time (ms),foo,A,B,C\n0,1,0,0,0\n1500,2,90,0,0\n4000,3,90,0,30\n",
+                    encoding="utf-8")
+    code, out, err = run(capsys, path, "--format", "kuka", "--method", "c2", "--out",
+                         tmp_path / "ms.html")
+    assert code == 0, err
+    first = out.splitlines()[0]
+    assert "at times 0 to 4 s (column time (ms), read in ms)" in first
+    assert "; column(s) foo not read (not in format kuka)" in first
+    assert "rad/s" in out and "rad/t" not in out and "rad/u" not in out

@@ -821,3 +821,49 @@ def test_a_latin1_degree_sign_is_decoded_as_one(tmp_path):
         read_poses(p)
     assert "the header x,y,z,a\u00b0,b\u00b0,c\u00b0 fits no pose format" in str(exc.value)
     assert "(The file was decoded as cp1252.)" in str(exc.value)
+
+
+@pytest.mark.parametrize("header, unit, per_second", [
+    ("time", "s", 1.0), ("t", "s", 1.0), ("T", "s", 1.0), ("t [s]", "s", 1.0),
+    ("t_s", "s", 1.0), ("time (s)", "s", 1.0), ("timestamp", "s", 1.0), ("stamp", "s", 1.0),
+    ("time [ms]", "ms", 1e3), ("t_ms", "ms", 1e3), ("Time (us)", "us", 1e6),
+    ("t [\u00b5s]", "\u00b5s", 1e6), ("time_ns", "ns", 1e9), ("%time", "ns", 1e9)])
+def test_a_time_header_with_its_unit_is_read_as_times_in_seconds(tmp_path, header, unit,
+                                                                 per_second):
+    # issue 15: a 't [s]' or 'timestamp' header was refused, and --format kuka then dropped
+    # the times silently (rates in rad/u)
+    path = tmp_path / "timed.csv"
+    path.write_text(f"{header},A,B,C\n0,0,0,0\n1500,90,0,0\n4000,90,0,30\n", encoding="utf-8")
+    poses = qp.read_poses(path)
+    assert poses.format == "kuka" and poses.time_column == header and poses.time_unit == unit
+    np.testing.assert_array_equal(poses.times, np.array([0.0, 1500.0, 4000.0]) / per_second)
+    assert poses.ignored == ()
+
+
+def test_two_time_columns_are_refused_and_a_forced_format_names_what_it_ignores(tmp_path):
+    path = tmp_path / "two.csv"
+    path.write_text("t,timestamp,A,B,C\n0,0,0,0,0\n1,1,90,0,0\n", encoding="utf-8")
+    with pytest.raises(qp.PosesError, match=r"line 1: two time columns: t \(column 1\) and "
+                                            r"timestamp \(column 2\)"):
+        qp.read_poses(path)
+    path.write_text("t,foo,A,B,C\n0,7,0,0,0\n1,8,90,0,0\n", encoding="utf-8")
+    poses = qp.read_poses(path, format="kuka")
+    assert poses.ignored == ("foo",) and poses.times is not None
+
+
+@pytest.mark.parametrize("header, hint", [
+    ("A [deg],B [deg],C [deg]", "Without the unit suffixes it reads as kuka: rename the "
+                                "columns a,b,c"),
+    ("rx_rad,ry_rad,rz_rad", "Without the unit suffixes it reads as rotvec or staubli"),
+    ("field.header.stamp,field.pose.orientation.x,field.pose.orientation.y,"
+     "field.pose.orientation.z,field.pose.orientation.w",
+     "Without the dotted prefixes (a ROS topic export?) it reads as quaternion: rename the "
+     "columns time_ns,x,y,z,w")])
+def test_a_near_miss_header_gets_a_hint(tmp_path, header, hint):
+    path = tmp_path / "near.csv"
+    width = header.count(",") + 1
+    row = ",".join(["0"] * (width - 1) + ["1"])
+    path.write_text(f"{header}\n{row}\n{row}\n", encoding="utf-8")
+    with pytest.raises(qp.PosesError) as info:
+        qp.read_poses(path)
+    assert hint in str(info.value)
