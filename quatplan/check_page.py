@@ -956,20 +956,29 @@ def time_base(analysis: CheckAnalysis, method: str) -> TimeBase:
 
 
 def sample_times(start: float, end: float, rate: float) -> np.ndarray:
-    """``start, start + 1/rate, ...`` up to ``end``, and ``end`` itself if it falls between."""
-    count = int(math.floor((end - start) * rate * (1 + 1e-12))) + 1
-    t = start + np.arange(count) / rate
-    t = np.minimum(t, end)
-    if end - t[-1] > 1e-9 / rate:
-        t = np.append(t, end)
+    """``start, start + 1/rate, ...``: every time on the rate's grid, the last the first at
+    or after ``end`` (where the samples hold the end pose)."""
+    # k / rate from start * rate: 0.1 + 2 / 10 is 0.30000000000000004, (1 + 2) / 10 is 0.3
+    t = (start * rate + np.arange(sample_row_count(start, end, rate))) / rate
+    t[0] = start
     return t
 
 
 def sample_row_count(start: float, end: float, rate: float) -> int:
     """The number of rows :func:`sample_times` gives (without building them)."""
-    count = int(math.floor((end - start) * rate * (1 + 1e-12))) + 1
-    last = start + (count - 1) / rate
-    return count + (1 if end - min(last, end) > 1e-9 / rate else 0)
+    steps = (end - start) * rate
+    return int(math.ceil(steps * (1 - 1e-12))) + 1
+
+
+def _shortest(values: np.ndarray) -> np.ndarray:
+    """Each number in the fewest digits that read back to it (15, else 17): 0.04, not
+    0.040000000000000001."""
+    out = np.char.mod("%.15g", values)
+    long = out.astype(float) != values
+    if long.any():
+        out = out.astype("<U25")
+        out[long] = np.char.mod("%.17g", values[long])
+    return out
 
 
 def write_samples(path, analysis: CheckAnalysis, method: str, rate: float,
@@ -978,7 +987,8 @@ def write_samples(path, analysis: CheckAnalysis, method: str, rate: float,
 
     Columns :data:`SAMPLE_COLUMNS`: time (s), the unit quaternion ``w, x, y, z``, the
     world-frame angular velocity (rad/s) and acceleration (rad/s^2), at ``rate`` Hz from the
-    first key to the last (:func:`sample_times`). Time base: :func:`time_base`. Written through
+    first key to the last, every row on the rate's grid, the last the first at or after the
+    end, holding the end pose (:func:`sample_times`). Time base: :func:`time_base`. Written through
     a temporary file beside ``path`` (replaced at the end), block by block. More than
     ``max_rows`` rows (default :data:`MAX_SAMPLE_ROWS`) are refused with a ``ValueError``.
     """
@@ -1008,11 +1018,19 @@ def write_samples(path, analysis: CheckAnalysis, method: str, rate: float,
         f.write(",".join(SAMPLE_COLUMNS) + "\n")
         for s in range(0, t.size, block):
             ts = t[s:s + block]
-            q, w, a = evaluate(ts)
-            # times to the last bit (%.17g): key times may be clock readings, 1.7e9 s,
-            # where 12 digits would repeat samples 4 ms apart
-            np.savetxt(f, np.column_stack([ts, q, w, a]), fmt=["%.17g"] + ["%.12g"] * 10,
-                       delimiter=",")
+            # past the last key (the last row, on the rate's grid) the end pose is held
+            at = np.minimum(ts, base.end)
+            if s + block >= t.size:
+                at[-1] = base.end                 # the end pose, whatever the last bits
+            q, w, a = evaluate(at)
+            # times to the last bit in the fewest digits (key times may be clock readings,
+            # 1.7e9 s, where 12 digits would repeat samples 4 ms apart); values to 12 digits,
+            # never "-0"
+            cells = np.char.mod("%.12g", np.column_stack([q, w, a]) + 0.0)
+            line = _shortest(ts)
+            for j in range(cells.shape[1]):
+                line = np.char.add(np.char.add(line, ","), cells[:, j])
+            f.write("\n".join(line.tolist()) + "\n")
     return int(t.size)
 
 

@@ -259,16 +259,30 @@ def test_drawing_is_decimated_but_keys_are_kept(monkeypatch):
     assert len(fig.data[-1].x) == 120                                 # every k-th
 
 
-def test_sample_times_reach_the_last_key():
+def test_sample_times_are_on_the_rate_grid_and_reach_the_last_key():
+    # issue 15: the last row was off the grid (3.1 between 3.0 and 3.25); now the first grid
+    # time at or after the end, where the samples hold the end pose
     t = cp.sample_times(0.0, 1.0, 4.0)
     np.testing.assert_array_equal(t, [0, 0.25, 0.5, 0.75, 1.0])
     t = cp.sample_times(2.0, 3.1, 4.0)
-    np.testing.assert_allclose(t, [2, 2.25, 2.5, 2.75, 3.0, 3.1])
+    np.testing.assert_array_equal(t, [2, 2.25, 2.5, 2.75, 3.0, 3.25])
+    np.testing.assert_array_equal(cp.sample_times(0.1, 0.3, 10.0), [0.1, 0.2, 0.3])
     for start, end, rate in ((0.0, 1.0, 4.0), (2.0, 3.1, 4.0), (0.0, 7.2, 250.0),
-                             (0.1, 0.30000000000000004, 10.0)):
+                             (0.1, 0.30000000000000004, 10.0), (1.7e9, 1.7e9 + 3.3, 250.0)):
         t = cp.sample_times(start, end, rate)
         assert cp.sample_row_count(start, end, rate) == t.size
-        assert t[0] == start and t[-1] == end and np.all(np.diff(t) > 0)
+        assert t[0] == start and t[-1] >= end - 1e-9 / rate and t[-2] < end
+        assert np.all(np.diff(t) > 0)
+        # a clock reading of 1.7e9 s resolves 2.4e-7 s (its last bit): 6e-5 of a 4 ms step
+        ulp = np.spacing(end)
+        np.testing.assert_allclose(np.diff(t), 1 / rate, rtol=0, atol=1e-12 / rate + ulp)
+
+
+def test_sample_cells_read_back_to_the_last_bit_in_the_fewest_digits():
+    values = np.array([0.04, 0.1 + 0.2, 1 / 3, 1.7e9 + 0.004, 2.5, 1e-300])
+    text = cp._shortest(values)
+    assert list(text[:2]) == ["0.04", "0.30000000000000004"]
+    np.testing.assert_array_equal(text.astype(float), values)
 
 
 def read_samples(path):
@@ -290,6 +304,28 @@ def test_samples_on_the_key_times(tmp_path):
     np.testing.assert_allclose(data[:, 8:11], curve(t, 2), atol=1e-10)
     assert np.abs(data[[0, -1], 5:]).max() < 1e-11         # c2 from rest to rest
     assert sorted(x.name for x in tmp_path.iterdir()) == ["s.csv"]
+
+
+def test_samples_hold_the_end_pose_on_the_rate_grid_in_plain_numbers(tmp_path):
+    a = cp.analyse_poses(SEAM, ["c2", "slerp"], times=SEAM_TIMES)
+    out = tmp_path / "s.csv"
+    rows = cp.write_samples(out, a, "c2", 3.0)                # 7.2 s is not on a 1/3 s grid
+    text = out.read_text(encoding="utf-8")
+    _, data = read_samples(out)
+    assert rows == data.shape[0] == 23
+    np.testing.assert_allclose(data[:, 0], np.arange(23) / 3.0, rtol=0, atol=1e-15)
+    assert data[-1, 0] > SEAM_TIMES[-1]
+    np.testing.assert_allclose(data[-1, 1:5], SEAM[-1] * np.sign(SEAM[-1] @ data[-1, 1:5]),
+                               atol=1e-12)                      # the end pose, held
+    times = [line.split(",", 1)[0] for line in text.splitlines()[1:]]
+    assert times[3] == "1" and times[6] == "2" and "0.33333333333333331" in times[1]
+    assert all(float(x) == v for x, v in zip(times, data[:, 0], strict=True))
+    # the time-optimal motion's rates at rest are -0.0 in places (-0.0 * x): written as 0
+    timed = cp.analyse_poses(SEAM, ["slerp"], omega_max=1.0, alpha_max=2.0)
+    motion = timed.methods["slerp"].timing.motion
+    assert np.signbit(motion(np.array([0.0]), 1)).any()
+    cp.write_samples(out, timed, "slerp", 10.0)
+    assert ",-0," not in out.read_text(encoding="utf-8").replace("\n", ",")
 
 
 @pytest.mark.slow
