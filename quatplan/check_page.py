@@ -955,12 +955,14 @@ def time_base(analysis: CheckAnalysis, method: str) -> TimeBase:
                      "--seconds-per-segment S, or a time column")
 
 
-def sample_times(start: float, end: float, rate: float) -> np.ndarray:
+def sample_times(start: float, end: float, rate: float, rows=None) -> np.ndarray:
     """``start, start + 1/rate, ...``: every time on the rate's grid, the last the first at
-    or after ``end`` (where the samples hold the end pose)."""
+    or after ``end`` (where the samples hold the end pose); or those of the row indices
+    ``rows`` (a range: a block of them)."""
     # k / rate from start * rate: 0.1 + 2 / 10 is 0.30000000000000004, (1 + 2) / 10 is 0.3
-    t = (start * rate + np.arange(sample_row_count(start, end, rate))) / rate
-    t[0] = start
+    k = np.arange(sample_row_count(start, end, rate)) if rows is None else np.asarray(rows)
+    t = (start * rate + k) / rate
+    t[k == 0] = start
     return t
 
 
@@ -1002,7 +1004,6 @@ def write_samples(path, analysis: CheckAnalysis, method: str, rate: float,
     if rows > max_rows:             # counted before the times are built
         raise ValueError(f"{rows:,} rows at {rate:g} Hz over {base.end - base.start:g} s: "
                          f"more than {max_rows:,}; lower the rate")
-    t = sample_times(base.start, base.end, rate)
     if base.kind == "motion":
         motion = c.timing.motion
 
@@ -1016,11 +1017,12 @@ def write_samples(path, analysis: CheckAnalysis, method: str, rate: float,
 
     with atomic_file(path) as f:
         f.write(",".join(SAMPLE_COLUMNS) + "\n")
-        for s in range(0, t.size, block):
-            ts = t[s:s + block]
+        # block by block, the times too: memory does not grow with the rows
+        for s in range(0, rows, block):
+            ts = sample_times(base.start, base.end, rate, range(s, min(s + block, rows)))
             # past the last key (the last row, on the rate's grid) the end pose is held
             at = np.minimum(ts, base.end)
-            if s + block >= t.size:
+            if s + block >= rows:
                 at[-1] = base.end                 # the end pose, whatever the last bits
             q, w, a = evaluate(at)
             # times to the last bit in the fewest digits (key times may be clock readings,
@@ -1031,7 +1033,7 @@ def write_samples(path, analysis: CheckAnalysis, method: str, rate: float,
             for j in range(cells.shape[1]):
                 line = np.char.add(np.char.add(line, ","), cells[:, j])
             f.write("\n".join(line.tolist()) + "\n")
-    return int(t.size)
+    return int(rows)
 
 
 def write_atomically(path, text: str) -> None:

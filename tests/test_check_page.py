@@ -329,6 +329,21 @@ def test_samples_hold_the_end_pose_on_the_rate_grid_in_plain_numbers(tmp_path):
 
 
 @pytest.mark.slow
+def test_writing_samples_takes_memory_by_the_block_not_by_the_row(tmp_path):
+    import tracemalloc
+
+    a = cp.analyse_poses(SEAM, ["slerp"], times=SEAM_TIMES)
+    peaks = []
+    for rate in (100.0, 10000.0):                   # 721 and 72,001 rows, 100 a block
+        tracemalloc.start()
+        rows = cp.write_samples(tmp_path / "s.csv", a, "slerp", rate, block=100)
+        peaks.append(tracemalloc.get_traced_memory()[1])
+        tracemalloc.stop()
+        assert rows == round(7.2 * rate) + 1
+    assert peaks[1] < 1.5 * peaks[0], peaks
+
+
+@pytest.mark.slow
 def test_samples_of_the_time_optimal_motion(tmp_path):
     a = cp.analyse_poses(SEAM, ["spline"], omega_max=1.0, alpha_max=2.0)
     timing = a.methods["spline"].timing
