@@ -478,12 +478,48 @@ def knot_table_text(report, full: bool | None = None, short: bool = False) -> st
                       "relative jumps (all of them on the page):", lines[1]] + rows + shown)
 
 
+def recommendation(analysis: CheckAnalysis):
+    """The method to hand the robot: ``(method or None, the one-line verdict)``.
+
+    Among the methods that are C2 at every knot and have no warning (at rest at both ends, no
+    kink, no moving hold or swing, no detour), the fastest within the limits where the paths
+    were timed (``c2`` where it ties, within the durations' accuracies), else ``c2`` if it
+    is one of them, else the first in :data:`quatplan.METHODS`. Without one, none: the line
+    names the warnings to read.
+    """
+    from .tables import fastest
+
+    usable = analysis.usable
+    clean = [m for m, c in usable.items() if not c.warnings and c.smoothness.c2]
+    warned = {m: len(c.warnings) for m, c in analysis.methods.items() if c.warnings}
+    others = (f" {sum(warned.values()):,} warning(s) on " + ", ".join(
+        f"{m} ({k})" for m, k in warned.items()) + "." if warned else " No warnings.")
+    if not clean:
+        return None, ("Verdict: no method is C2 without warnings for these poses; read the "
+                      "warnings." + others)
+    timed = {m: usable[m].timing for m in clean if usable[m].timing is not None}
+    if timed:
+        best, ties = fastest(timed)
+        pick = "c2" if "c2" in timed and (best == "c2" or "c2" in ties) else best
+        t = timed[pick]
+        timing = (f", {t.duration:.4g} s within the limits (within "
+                  f"{accuracy_text(t.accuracy)} of the optimum"
+                  + (", as fast as " + ", ".join(m for m in [best, *ties] if m != pick)
+                     if len(ties) else "") + ")")
+    else:
+        pick = "c2" if "c2" in clean else next(m for m in METHODS if m in clean)
+        timing = ("" if analysis.limits is not None else
+                  "; --omega-max and --alpha-max time it")
+    return pick, (f"Verdict: {pick} (C2 at every knot, at rest at both ends, no warnings"
+                  f"{timing})." + others)
+
+
 def format_check_text(analysis: CheckAnalysis) -> str:
     """What ``python -m quatplan check`` prints: the knot table of each method, the metrics
     table, the timing table with limits, and the warnings."""
     from .tables import format_method_comparison, format_timings
 
-    out = []
+    out = [recommendation(analysis)[1]]
     for m, c in analysis.methods.items():
         out.append("")
         if c.refused is not None:
@@ -541,6 +577,7 @@ ul.qp-warnings { background: #fff4e5; border-left: 4px solid #D55E00;
   padding: 0.5em 0.5em 0.5em 2em; margin: 0.5em 0 1em; }
 ul.qp-warnings li { margin: 0.2em 0; }
 p.qp-fine { background: #eef7ee; border-left: 4px solid #1b7a1b; padding: 0.4em 0.8em; }
+p.qp-verdict { font-weight: bold; border-left: 4px solid #1f4e9c; padding: 0.4em 0.8em; }
 .qp-pair { display: flex; flex-wrap: wrap; gap: 0.5em; }
 details.qp-full pre { font-size: 12px; max-height: 40em; overflow: auto; }
 pre.qp-text { font-size: 12px; overflow-x: auto; }
@@ -639,7 +676,8 @@ def _metrics_table(analysis: CheckAnalysis) -> str:
         hold = (f"{np.degrees(r.max_hold_excursion):.3g}" if r.holds else "-")
         rows.append([_esc(m), f'<td class="qp-text">{_esc(short_verdict(r))}</td>',
                      f"{t.path_length:.4f}", f"{ratio:.3f}", f"{t.peak_speed:.4f}",
-                     f"{t.peak_acceleration:.4f}",
+                     # where the angular velocity jumps, its acceleration is an impulse
+                     f"{t.peak_acceleration:.4f}" if r.c1 else "impulse",
                      f"{end(t.start_speed, tol_w)}, {end(t.end_speed, tol_w)}",
                      f"{end(t.start_acceleration, tol_a)}, {end(t.end_acceleration, tol_a)}",
                      f"{t.max_velocity_jump:.4g}", hold])
@@ -834,6 +872,8 @@ def build_check_page(analysis: CheckAnalysis, title: str, source: str = "",
               f"in {p}; " + "; ".join(_esc(x) for x in notes) + ".</p>")
     body.append(intro)
 
+    body.append(f'<p class="qp-verdict">{_esc(recommendation(analysis)[1])}</p>')
+
     # warnings
     toc.append((2, "warnings", "Warnings"))
     warn = [(m, w) for m, c in analysis.methods.items() for w in c.warnings]
@@ -866,7 +906,11 @@ def build_check_page(analysis: CheckAnalysis, title: str, source: str = "",
             "travel jumps (a corner) or reverses (a cusp). "
             "L/W: path length over the speed limit, a lower bound. "
             "Uniform scaling: the same path at one constant time scale (* it starts and ends "
-            "at rest, so it bounds the optimum from above).</p>")
+            "at rest, so it bounds the optimum from above; "
+            "without *, it is the curve's own timing played faster or slower: it need not "
+            "start or end at rest, and it counts no impulse where the angular velocity jumps "
+            "(SLERP's kinks), so it can be shorter than the optimum and is no rest-to-rest "
+            "timing).</p>")
         body.append(_timing_table(analysis))
         timed = {m: c.timing for m, c in analysis.usable.items() if c.timing is not None}
         if timed:

@@ -222,8 +222,12 @@ def format_method_comparison(results: dict, per: str | None = None) -> str:
             f"{m:12s} {'yes' if rep.c1 else 'no':>3s} {'yes' if rep.c2 else 'no':>3s} "
             f"{_g(met.start_speed, 3) + ' ' + _g(met.end_speed, 3):>15s} "
             f"{_g(met.start_acceleration, 3) + ' ' + _g(met.end_acceleration, 3):>15s} "
-            f"{met.path_length:7.4f} {met.peak_speed:8.4f} {met.peak_acceleration:8.4f} "
-            f"{met.peak_jerk:9.3f} {met.max_velocity_jump:8.4f} {worst_a:8.3f} {hold}")
+            f"{met.path_length:7.4f} {met.peak_speed:8.4f} "
+            + (f"{met.peak_acceleration:8.4f} " if rep.c1 else f"{'impulse':>8s} ")
+            + f"{met.peak_jerk:9.3f} {met.max_velocity_jump:8.4f} {worst_a:8.3f} {hold}")
+    if any(not rep.c1 for rep, _ in results.values()):
+        lines.append("impulse: the angular velocity jumps at a knot (|w| jump), so its "
+                     "acceleration there is an\nimpulse, however small it is inside segments")
     return "\n".join(lines)
 
 
@@ -274,7 +278,11 @@ def format_timings(timings: dict) -> str:
                  "when the\ntiming's grid is halved); stops: the knots where the motion comes "
                  "to rest")
     lines.append("* the path starts and ends at rest, so its uniform scaling is itself a "
-                 "rest-to-rest\ntiming and bounds the optimum from above")
+                 "rest-to-rest\ntiming and bounds the optimum from above; without *, it is "
+                 "the curve's own timing played\nfaster or slower: it need not start or end at "
+                 "rest, and it counts no impulse where the\nangular velocity jumps (SLERP's "
+                 "kinks), so it can be shorter than the optimum and is no\nrest-to-rest "
+                 "timing")
     return "\n".join(lines)
 
 

@@ -1,6 +1,7 @@
 """quatplan.check_page: the analysis behind ``python -m quatplan check``, its text, page and
 sampled trajectory."""
 
+import html
 import re
 
 import numpy as np
@@ -404,3 +405,30 @@ def test_a_swing_between_keys_that_barely_move_is_warned_by_name_and_size():
             "curve swings up to 22.4 deg away from both") in w["c2"]
     for m, deg in (("squad", "11"), ("spline", "14.8"), ("log_bspline", "13.4")):
         assert f"1 deg apart, the curve swings up to {deg} deg away from both" in w[m]
+
+
+def test_a_one_line_verdict_names_the_method_to_hand_the_robot_or_why_none():
+    from scipy.spatial.transform import Rotation
+
+    a = cp.analyse_poses(SEAM, times=SEAM_TIMES)
+    pick, line = cp.recommendation(a)
+    assert pick == "c2" and line.startswith("Verdict: c2 (C2 at every knot, at rest at both "
+                                            "ends, no warnings; --omega-max and --alpha-max")
+    warned = sum(len(c.warnings) for c in a.methods.values())
+    assert f"{warned:,} warning(s) on slerp (" in line
+    assert cp.format_check_text(a).splitlines()[0] == line
+    swing = qp.from_scipy(Rotation.from_euler(
+        "ZYX", [[0, 0, 0], [90, 0, 0], [91, 0, 0], [0, 0, 45]], degrees=True))
+    pick, line = cp.recommendation(cp.analyse_poses(swing))
+    assert pick is None and "no method is C2 without warnings" in line and "c2 (1)" in line
+
+
+@pytest.mark.slow
+def test_the_verdict_with_limits_gives_the_duration_and_its_accuracy():
+    a = cp.analyse_poses(SEAM, times=SEAM_TIMES, omega_max=1.0, alpha_max=2.0)
+    pick, line = cp.recommendation(a)
+    t = a.methods["c2"].timing
+    assert pick == "c2"
+    assert f", {t.duration:.4g} s within the limits (within " in line
+    page = cp.build_check_page(a, "seam")
+    assert f'<p class="qp-verdict">{html.escape(line, quote=True)}</p>' in page

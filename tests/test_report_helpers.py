@@ -114,12 +114,16 @@ def test_compare_methods_and_its_table(paper_keys):
     rep, met = results["slerp"]
     assert not rep.c1 and met.max_velocity_jump == pytest.approx(2.0376, abs=1e-4)
     lines = report.format_method_comparison(results).splitlines()
-    assert len(lines) == 4 and lines[0].split()[:3] == ["method", "C1", "C2"]
+    assert len(lines) == 6 and lines[0].split()[:3] == ["method", "C1", "C2"]
     assert "rad/u" in lines[1] and "rad/u^3" in lines[1]                 # the units row
     assert lines[2].split()[:3] == ["slerp", "no", "no"]
     assert lines[3].split()[:3] == ["squad", "yes", "no"]
     assert lines[2].split()[-1] == "-"                                   # no hold
     assert f"{met.path_length:7.4f}".strip() in lines[2]
+    # slerp's angular velocity jumps at the knot: its acceleration is an impulse there, not the
+    # 0 it is inside segments (issue 15); squad's peak is a number
+    assert lines[2].split()[9] == "impulse" and lines[3].split()[9] != "impulse"
+    assert lines[4].startswith("impulse: the angular velocity jumps at a knot")
 
 
 def test_sample_rates_and_figure(paper_keys):
