@@ -55,6 +55,7 @@ from ._hopf import construction_curve, hopf, hopf_curve, hopf_fibre, hopf_veloci
 from ._log_bspline import LogBSplineCurve
 from ._registry import METHODS
 from ._slerp import SlerpCurve, slerp
+from ._spacing import centripetal_times
 from ._spline import SplineCurve
 from ._squad import (
     SquadCurve,
@@ -121,6 +122,7 @@ __all__ = [
     "axis_velocities",
     "body_axes",
     "build_curves",
+    "centripetal_times",
     "compare_methods",
     "conjugate",
     "construction_curve",
