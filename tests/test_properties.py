@@ -206,3 +206,20 @@ def test_verdicts_do_not_depend_on_the_size_of_the_motion(scale):
     for method, (c1, c2) in expected.items():
         rep = qp.knot_smoothness(keys, method, times=[0, 1, 1.5, 3, 3.2, 4])
         assert (rep.c1, rep.c2) == (c1, c2), (method, scale, rep)
+
+
+@pytest.mark.slow
+@PROFILE
+@given(key_families())
+def test_centripetal_times_keep_c2_close_to_slerp(case):
+    # Issue 15: c2 on times far from the geometry detours (12.7 rad against 2.25); on the keys'
+    # own centripetal times its path is within 10% of SLERP's, the shortest through the keys.
+    # The family's times are replaced: this is about the times centripetal_times gives.
+    family, keys, _ = case
+    times = qp.centripetal_times(keys, float(len(keys) - 1))
+    shortest = qp.path_metrics(keys, "slerp", times=times).path_length
+    length = qp.path_metrics(keys, "c2", times=times).path_length
+    if shortest == 0.0:       # every key one pose (opposite pairs, full turns): c2 holds still
+        assert length <= 1e-12, family
+    else:
+        assert length <= 1.1 * shortest, (family, length, shortest)
