@@ -126,6 +126,9 @@ class CheckAnalysis:
         Samples per segment of the path metrics.
     limits : (float, float) or None
         ``(omega_max, alpha_max)`` (rad/s, rad/s^2) when the paths were timed.
+    spacing : str
+        Where the key times come from: "keys" (the file's own, or none), "uniform", "chord" or
+        "centripetal" (``check --spacing``).
     """
 
     keys: np.ndarray
@@ -135,6 +138,7 @@ class CheckAnalysis:
     slerp_length: float
     per_segment: int
     limits: tuple | None = None
+    spacing: str = "keys"
 
     @property
     def param(self) -> str:
@@ -229,7 +233,8 @@ def _per(param: str) -> str:
     return "s" if param == "t" else "u"
 
 
-def _warnings(check: MethodCheck, analysis_lines, slerp_length: float) -> list:
+def _warnings(check: MethodCheck, analysis_lines, slerp_length: float,
+              centripetal_length: float | None = None) -> list:
     rep, met = check.smoothness, check.metrics
     p, t = check.curve.param, _per(check.curve.param)
     out = []
@@ -265,7 +270,8 @@ def _warnings(check: MethodCheck, analysis_lines, slerp_length: float) -> list:
     if slerp_length > 0 and met.path_length > LONG_PATH_RATIO * slerp_length:
         out.append(f"the path is {met.path_length / slerp_length:.2f} times as long as SLERP's "
                    f"({met.path_length:.4g} rad against {slerp_length:.4g} rad, the shortest "
-                   "through the keys): it detours between the keys.")
+                   "through the keys): it detours between the keys."
+                   + _spacing_hint(check.method, slerp_length, centripetal_length))
     if not met.starts_and_ends_at_rest:
         tol_w = 1e-9 * max(met.peak_speed, 1e-300)
         tol_a = 1e-9 * max(met.peak_acceleration, 1e-300)
@@ -280,6 +286,31 @@ def _warnings(check: MethodCheck, analysis_lines, slerp_length: float) -> list:
             out.append(" and ".join(ends) + ": not at rest; an arm at rest must jump to that "
                        "speed (or acceleration) at the end keys.")
     return out
+
+
+def _spacing_hint(method: str, slerp_length: float, centripetal_length) -> str:
+    """For a detour the key times make: the path on centripetal times, if that is within
+    :data:`LONG_PATH_RATIO` of SLERP's ('' otherwise, or without it)."""
+    if centripetal_length is None or not centripetal_length <= LONG_PATH_RATIO * slerp_length:
+        return ""
+    return (f" The key times make the detour: on times from the keys' geometry (--spacing "
+            f"centripetal) {method}'s path is {centripetal_length:.4g} rad "
+            f"({centripetal_length / slerp_length:.2f} times SLERP's), and --omega-max with "
+            "--alpha-max give that path its time-optimal timing.")
+
+
+def _centripetal_length(curve, per: int):
+    """The path length of ``curve``'s method on the keys' centripetal times over the same span
+    (:func:`quatplan._spacing.spaced_times`), or None where the method refuses them."""
+    from ._curve import Curve
+    from ._spacing import spaced_times
+    from .metrics import path_metrics
+
+    times, _ = spaced_times(curve.keys, curve.times, "centripetal")
+    try:
+        return path_metrics(Curve(curve.keys, curve.method, times), per_segment=per).path_length
+    except ValueError:
+        return None
 
 
 def _timed(check: MethodCheck, omega_max: float, alpha_max: float) -> None:
@@ -309,7 +340,7 @@ def _timed(check: MethodCheck, omega_max: float, alpha_max: float) -> None:
 
 
 def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
-                  alpha_max=None, progress=None) -> CheckAnalysis:
+                  alpha_max=None, progress=None, spacing="keys") -> CheckAnalysis:
     """Everything ``python -m quatplan check`` reports, for each method.
 
     Parameters
@@ -326,6 +357,11 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
         Limits (rad/s, rad/s^2), both or neither: each method's path is then timed.
     progress : callable, optional
         Called with a line of text before each slow step (the timing).
+    spacing : {"keys", "uniform", "chord", "centripetal"}
+        Where ``times`` come from (``check --spacing``; :func:`quatplan._spacing.spaced_times`
+        made them), named in the text and on the page. Unless "centripetal", a method whose path
+        is more than :data:`LONG_PATH_RATIO` times SLERP's is also built on centripetal times,
+        and its warning says whether those give a path close to SLERP's.
 
     Returns
     -------
@@ -352,6 +388,10 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
             raise ValueError(f"Expected methods in {', '.join(METHODS)}, got {m!r}")
     if (omega_max is None) != (alpha_max is None):
         raise ValueError("Expected omega_max and alpha_max together (both or neither)")
+    from ._spacing import SPACINGS
+    from ._validation import check_choice
+
+    check_choice(spacing, "spacing", ("keys", *SPACINGS))
     limits = None
     if omega_max is not None:
         from .timing.solve import check_limit
@@ -378,9 +418,13 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
             out[m] = MethodCheck(method=m, refused=str(exc),
                                  warnings=[f"refused for these keys: {exc}"])
             continue
-        check.warnings.extend(_warnings(check, lines, slerp_length))
+        detour = slerp_length > 0 and check.metrics.path_length > LONG_PATH_RATIO * slerp_length
+        geometric = (_centripetal_length(curve, per)
+                     if detour and spacing != "centripetal" else None)
+        check.warnings.extend(_warnings(check, lines, slerp_length, geometric))
     analysis = CheckAnalysis(keys=k, times=reference.times, lines=lines, methods=out,
-                             slerp_length=slerp_length, per_segment=per, limits=limits)
+                             slerp_length=slerp_length, per_segment=per, limits=limits,
+                             spacing=spacing)
     if limits is not None:
         for m, check in analysis.usable.items():
             if progress is not None:
@@ -459,7 +503,8 @@ def format_check_text(analysis: CheckAnalysis) -> str:
     usable = analysis.usable
     if usable:
         out += ["", f"Path metrics ({analysis.per_segment} samples per segment; the shortest "
-                    f"path through the keys, SLERP's, is {analysis.slerp_length:.4f} rad):",
+                    f"path through the keys, SLERP's, is {analysis.slerp_length:.4f} rad"
+                    + _spacing_words(analysis) + "):",
                 format_method_comparison({m: (c.smoothness, c.metrics)
                                           for m, c in usable.items()})]
     if analysis.limits is not None:
@@ -480,6 +525,11 @@ def format_check_text(analysis: CheckAnalysis) -> str:
     out += ["", "Warnings:" if warn else "Warnings: none"]
     out += [f"- {m}: {w}" for m, w in warn]
     return "\n".join(out).lstrip("\n")
+
+
+def _spacing_words(analysis: CheckAnalysis) -> str:
+    """'; key times from --spacing X' when the curves are not on the file's own times."""
+    return "" if analysis.spacing == "keys" else f"; key times from --spacing {analysis.spacing}"
 
 
 def timing_grid_note(analysis: CheckAnalysis) -> str:
@@ -780,7 +830,10 @@ def build_check_page(analysis: CheckAnalysis, title: str, source: str = "",
     unit = "rad/s" if p == "t" else "rad per unit of u"
     intro = (
         f"<p>{_esc(description or f'{n:,} key poses' + (f' from {source}' if source else ''))}. "
-        + ("Parameter: the key times t (s), so rates are in rad/s." if p == "t" else
+        + ("Parameter: the key times t (s), so rates are in rad/s." if p == "t"
+           and analysis.spacing == "keys" else
+           f"Parameter: the key times t (s) of --spacing {analysis.spacing}, from the keys' "
+           "geometry, not the file's, so rates are in rad/s of those times." if p == "t" else
            "Parameter: u, one unit per segment (the file has no key times), so rates are per "
            "unit of u, not per second.")
         + " Knot j is key j, counted from 0 (line: its line in the file). A smooth-looking "
@@ -914,7 +967,8 @@ def time_base(analysis: CheckAnalysis, method: str) -> TimeBase:
                         f"the time-optimal motion ({c.timing.duration:.6g} s)")
     if analysis.times is not None:
         return TimeBase("times", float(analysis.times[0]), float(analysis.times[-1]),
-                        "the key times")
+                        "the key times" if analysis.spacing == "keys" else
+                        f"the key times of --spacing {analysis.spacing}")
     raise ValueError("the keys have no times: u (one unit per segment) is not time; pass "
                      "--omega-max and --alpha-max (the time-optimal motion), "
                      "--seconds-per-segment S, or a time column")

@@ -184,6 +184,7 @@ def _output_problem(path: Path, what: str, inputs) -> str | None:
 
 
 def run_check(args) -> int:
+    from ._spacing import spaced_times
     from .check_page import (
         MAX_SAMPLE_ROWS,
         SAMPLE_COLUMNS,
@@ -236,6 +237,8 @@ def run_check(args) -> int:
         return _check_error(f"{args.poses} has no key times, and u (one unit per segment) is "
                             "not time: pass --omega-max and --alpha-max (the time-optimal "
                             "motion), --seconds-per-segment S, or a time column")
+    times, spaced = spaced_times(keys, times, args.spacing)
+    spacing += spaced
     methods = list(METHODS) if args.method == "all" else [args.method]
     encoding = ("" if poses.encoding in ("utf-8", "utf-8-sig")
                 else f", text decoded as {poses.encoding}")
@@ -247,7 +250,8 @@ def run_check(args) -> int:
         analysis = analyse_poses(keys, methods, times=times, lines=poses.lines,
                                  omega_max=None if limits is None else limits[0],
                                  alpha_max=None if limits is None else limits[1],
-                                 progress=lambda line: _say(line, flush=True))
+                                 progress=lambda line: _say(line, flush=True),
+                                 spacing=args.spacing)
     except ValueError as exc:
         return _check_error(f"{args.poses}: {exc}")
     if not analysis.usable:
@@ -284,7 +288,8 @@ def run_check(args) -> int:
         except OSError as exc:
             return _check_error(f"cannot write {args.samples}: {exc.strerror or exc}")
         what = (f"keys {args.seconds_per_segment:g} s apart (--seconds-per-segment)"
-                if base.kind == "times" and args.seconds_per_segment is not None else base.what)
+                if base.kind == "times" and args.seconds_per_segment is not None
+                and args.spacing in ("keys", "uniform") else base.what)
         _say(f"wrote {args.samples}: {rows:,} samples of {args.method} at {args.rate:g} Hz "
              f"from {what}: " + ",".join(SAMPLE_COLUMNS) + " (world frame)")
     return 0
@@ -364,6 +369,13 @@ def main(argv=None) -> int:
     chk.add_argument("--seconds-per-segment", type=_positive_float, metavar="S",
                      help="for a file without key times: the keys are S seconds apart (rates "
                           "in rad/s; a time base for --samples)")
+    chk.add_argument("--spacing", choices=("keys", "uniform", "chord", "centripetal"),
+                     default="keys",
+                     help="the key times the curves are built on: keys (default): the file's "
+                          "own, or uniform if it has none; uniform: equal intervals over the "
+                          "same span; chord: intervals in proportion to each segment's turn; "
+                          "centripetal: to its square root, a path close to SLERP's (the time-"
+                          "optimal timing with --omega-max and --alpha-max is then the motion's)")
     args = parser.parse_args(argv)
     if args.command == "example":
         _say(example_report())
