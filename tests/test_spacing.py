@@ -108,6 +108,8 @@ def test_times_shape_a_path_close_to_slerps():
     good = qp.path_metrics(keys, "c2", times=qp.centripetal_times(keys, 3.0)).path_length
     assert bad > 3 * slerp
     assert good < 1.1 * slerp
+    # the README's numbers (check --spacing)
+    assert (round(bad, 2), round(good, 2), round(slerp, 2)) == (5.81, 1.48, 1.44)
 
 
 @pytest.mark.parametrize("kwargs, match", [
