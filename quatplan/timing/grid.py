@@ -55,11 +55,9 @@ class Grid:
             lam = np.where(self.delta > 0, half / np.where(self.delta > 0, self.delta, 1), 0.5)
         self.lam = np.clip(lam, 1e-6, 1.0 - 1e-6)
 
-    def split(self, pieces, toward=None) -> Grid:
+    def split(self, pieces) -> Grid:
         """A new grid with interval ``j`` cut into ``pieces[j]`` equal parts (1: as it is; a
-        bool array: halved where True), or, where ``toward[j]`` is 1 (-1), into parts that halve
-        towards its end (start): 1/2, 1/4, ..., twice the last. Only the new points are
-        evaluated."""
+        bool array: halved where True). Only the new points are evaluated."""
         pieces = np.asarray(pieces)
         pieces = np.where(pieces.astype(bool), np.maximum(pieces.astype(int), 2), 1) \
             if pieces.dtype == bool else np.maximum(pieces.astype(int), 1)
@@ -73,9 +71,7 @@ class Grid:
         k = pieces[j]
         # the new grid points inside the split intervals, and where they go
         owner = np.repeat(j, k - 1)
-        side = np.zeros(len(j), int) if toward is None else np.asarray(toward)[j]
-        frac = np.concatenate([_fractions(n, d) for n, d in zip(k.tolist(), side.tolist(),
-                                                                strict=True)])
+        frac = np.concatenate([np.arange(1, n) / n for n in k])
         new_s = self.s[owner] + frac * (self.s[owner + 1] - self.s[owner])
         new_seg = self.seg[owner]
         at = owner + 1
@@ -165,12 +161,3 @@ def coarsened(grid: Grid, keep_points) -> Grid:
 def _origin(new_s, old_s):
     """For each interval of the new grid, the interval of the old grid it lies in."""
     return np.clip(np.searchsorted(old_s, new_s[:-1], side="right") - 1, 0, len(old_s) - 2)
-
-
-def _fractions(n: int, toward: int) -> np.ndarray:
-    """The n - 1 cut points of an interval as fractions of it: even, or halving towards its
-    end (``toward`` 1) or start (-1)."""
-    if toward == 0:
-        return np.arange(1, n) / n
-    cuts = 1.0 - 0.5 ** np.arange(1, n)
-    return cuts if toward > 0 else (1.0 - cuts)[::-1]

@@ -3,16 +3,14 @@ r"""The fastest rest-to-rest traversal of a path within its limits: :func:`time_
 The steps, each in its own module:
 
 1. :class:`~quatplan.timing.path.PathGeometry`: the path by its arc length, its stops (corners
-   at knots, cusps), and a grid that follows its length and its turning, graded towards every
-   knot where the path's curvature jumps (SQUAD's: there the error falls only as the length
-   of the interval that touches the knot);
+   at knots, cusps), and a grid that follows its length and its turning;
 2. :mod:`~quatplan.timing.constraints`: every limit as bounds on ``x`` and intervals of ``u``
    on that grid;
 3. :mod:`~quatplan.timing.passes`: the backward and forward passes, in closed form;
 4. :class:`~quatplan.timing.motion.Motion`: the timed path, checked at 9 points of every grid
    interval (both ends included) against every limit; an interval that exceeds one by more
-   than :data:`LIMIT_TOL` (in time) is cut (into parts halving towards a knot it touches),
-   and what a few rounds leave is taken out by stretching the time;
+   than :data:`LIMIT_TOL` (in time) is halved, and what a few rounds leave is taken out by
+   stretching the time;
 5. refinement: the duration on the grid is compared with the duration on every other point
    of it; while they differ by more than ``rtol``, the intervals where the two differ most are
    halved; that difference is the motion's :attr:`~quatplan.timing.motion.Motion.accuracy`.
@@ -336,7 +334,6 @@ def _within(curve, grid: Grid, limits, rtol):
     """The stages on a grid whose intervals have been halved where the motion exceeds a limit
     by more than LIMIT_TOL; returns (stages, motion, time stretch): 1 if within LIMIT_TOL,
     else (after LOCAL_ROUNDS halvings) the factor that takes out what is left."""
-    grid = _graded(grid)
     for _ in range(LOCAL_ROUNDS):
         st = _Stages(grid, limits)
         motion = st.motion(curve, grid.path, limits)
@@ -359,48 +356,12 @@ def _within(curve, grid: Grid, limits, rtol):
         # an excess falls as the square of the interval's length where the motion rides a
         # limit, a switch's error as its length
         with np.errstate(divide="ignore", invalid="ignore"):
-            over = np.where(factor > 1.0 + 0.5 * LIMIT_TOL, (factor - 1.0) / (0.5 * LIMIT_TOL),
-                            1.0)
-            need = np.maximum(np.sqrt(over), np.where(switching, motion._dt / allowed, 1.0))
+            need = np.maximum(np.where(factor > 1.0 + 0.5 * LIMIT_TOL,
+                                       np.sqrt((factor - 1.0) / (0.5 * LIMIT_TOL)), 1.0),
+                              np.where(switching, motion._dt / allowed, 1.0))
         need = np.where(uneven, np.maximum(need, 2.0), need)
-        pieces = np.clip(np.ceil(need), 1, 16).astype(int)
-        # beside a knot where the path's curvature jumps (SQUAD's) the excess is at the knot
-        # and falls only as the length of the interval that touches it: that one is cut to
-        # 1/over of its length by parts halving towards the knot
-        knots = grid.path.knots
-        toward = (np.isin(st.s[1:], knots).astype(int) - np.isin(st.s[:-1], knots))
-        toward = np.where((over > 1.0) & ~switching & ~uneven, toward, 0)
-        at_knot = toward != 0
-        pieces[at_knot] = np.clip(1 + np.ceil(np.log2(over[at_knot])), 2, 16).astype(int)
-        grid = st.grid_.split(pieces, toward)
+        grid = st.grid_.split(np.clip(np.ceil(need), 1, 16).astype(int))
     return st, motion, (worst if worst > 1.0 + LIMIT_TOL else 1.0)
-
-
-#: Intervals beside a knot where the path's curvature jumps are cut into this many parts that
-#: halve towards it (the one that touches it 1/16 of the interval).
-GRADE = 5
-
-
-def _graded(grid: Grid) -> Grid:
-    """The grid with the intervals beside every knot where the path's curvature jumps (by more
-    than 1e-3 of itself, in any channel) cut into :data:`GRADE` parts halving towards it: there
-    the motion's error falls only as the length of the interval that touches the knot."""
-    at = np.flatnonzero(np.isin(grid.s, grid.path.knots[1:-1]))
-    if not at.size:
-        return grid
-    jump = np.zeros(len(at), bool)
-    for g in grid.points.values():
-        sides = []
-        for w, a in ((g.w_left[at], g.a_left[at]), (g.w_right[at], g.a_right[at])):
-            speed = np.linalg.norm(w, axis=1)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                sides.append(np.where(speed > 0, np.linalg.norm(np.cross(w, a), axis=1)
-                                      / np.where(speed > 0, speed, 1.0) ** 3, 0.0))
-        jump |= np.abs(sides[0] - sides[1]) > 1e-3 * np.maximum(sides[0], sides[1])
-    knot = np.zeros(len(grid.s), bool)
-    knot[at[jump]] = True
-    toward = knot[1:].astype(int) - knot[:-1]
-    return grid.split(np.where(toward != 0, GRADE, 1), toward)
 
 
 def time_optimal(curve, omega_max, alpha_max, *, per_axis=False, grid=None,
