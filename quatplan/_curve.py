@@ -400,9 +400,9 @@ def angular_acceleration(keys, u, method: str | None = None, frame: str = "world
                          side: str = "right", *, times=None, **options) -> np.ndarray:
     r"""Angular acceleration :math:`d\omega/du` (per unit of time squared with ``times``).
 
-    Closed form for ``"slerp"``, ``"spline"``, ``"c2"`` and ``"log_bspline"``; for the SQUAD
-    methods a one-sided 5-point difference of the closed-form angular velocity inside the
-    segment that ``side`` selects (step :data:`ALPHA_STEP`), so no stencil straddles a knot.
+    Closed form for every method in :data:`quatplan.METHODS` (a method registered without one
+    gets a one-sided 5-point difference of its closed-form angular velocity inside the segment
+    that ``side`` selects, step :data:`ALPHA_STEP`, so that no stencil straddles a knot).
 
     Parameters
     ----------
