@@ -372,7 +372,8 @@ def _timed(check: MethodCheck, omega_max: float, alpha_max: float) -> None:
 
 
 def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
-                  alpha_max=None, progress=None, spacing="keys") -> CheckAnalysis:
+                  alpha_max=None, progress=None, spacing="keys",
+                  hold_tol=None) -> CheckAnalysis:
     """Everything ``python -m quatplan check`` reports, for each method.
 
     Parameters
@@ -394,6 +395,10 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
         made them), named in the text and on the page. Unless "centripetal", a method whose path
         is more than :data:`LONG_PATH_RATIO` times SLERP's is also built on centripetal times,
         and its warning says whether those give a path close to SLERP's.
+    hold_tol : float, optional
+        Consecutive keys closer than this rotation angle (rad) are a hold (default
+        :data:`quatplan.HOLD_TOL`, 0.001 deg): ``c2`` stops at both, and every method's
+        excursion there is measured and warned about (``check --hold-tol``, in degrees).
 
     Returns
     -------
@@ -441,10 +446,12 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
         check = MethodCheck(method=m)
         out[m] = check
         try:
-            curve = reference if m == "slerp" else Curve(keys, m, times)
+            curve = (reference if m == "slerp" else
+                     Curve(keys, m, times, **({"hold_tol": hold_tol}
+                                              if m == "c2" and hold_tol is not None else {})))
             check.curve = curve
-            check.smoothness = knot_smoothness(curve)
-            check.swings = segment_swings(curve)
+            check.smoothness = knot_smoothness(curve, hold_tol=hold_tol)
+            check.swings = segment_swings(curve, hold_tol=hold_tol)
             check.metrics = path_metrics(curve, per_segment=per)
             check.drawing = _drawing(curve)
         except ValueError as exc:

@@ -335,7 +335,9 @@ def run_check(args) -> int:
                                  omega_max=None if limits is None else limits[0],
                                  alpha_max=None if limits is None else limits[1],
                                  progress=lambda line: _say(line, flush=True),
-                                 spacing=args.spacing)
+                                 spacing=args.spacing,
+                                 hold_tol=None if args.hold_tol is None
+                                 else float(np.radians(args.hold_tol)))
     except ValueError as exc:
         return _check_error(f"{args.poses}: {exc}")
     if not analysis.usable:
@@ -385,6 +387,16 @@ def _positive_float(text: str) -> float:
         raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
     if not (np.isfinite(value) and value > 0):
         raise argparse.ArgumentTypeError(f"expected a finite number > 0, got {text!r}")
+    return value
+
+
+def _nonnegative_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (np.isfinite(value) and value >= 0):
+        raise argparse.ArgumentTypeError(f"expected a finite number >= 0, got {text!r}")
     return value
 
 
@@ -464,6 +476,11 @@ def main(argv=None) -> int:
     chk.add_argument("--max-poses", type=_at_least_2, default=MAX_CHECK_POSES, metavar="N",
                      help=f"read at most N poses (default: {MAX_CHECK_POSES:,}, about 1.15 GB "
                           "for all methods; about 25 MB per 1,000 poses); more are refused")
+    chk.add_argument("--hold-tol", type=_nonnegative_float, default=None, metavar="DEG",
+                     help="consecutive poses closer than DEG degrees are a hold: c2 stops at "
+                          "both, and every method's excursion there is warned about (default: "
+                          "0.001, above the rounding of every robot export read; 0: exact "
+                          "repeats only)")
     chk.add_argument("--max-samples", type=_positive_int, default=MAX_SAMPLE_ROWS, metavar="N",
                      help=f"write at most N rows of --samples (default: {MAX_SAMPLE_ROWS:,}, "
                           "about 170 bytes a row on disk); more are refused before any work "

@@ -306,7 +306,7 @@ def curve_scales(curve, per_segment: int = 9, peaks=None):
 
 
 def knot_smoothness(keys, method=None, rtol: float = SMOOTH_RTOL, *, times=None,
-                    **options) -> SmoothnessReport:
+                    hold_tol=None, **options) -> SmoothnessReport:
     r"""Measure the smoothness of a planned curve at each interior knot, and its holds.
 
     Parameters
@@ -323,6 +323,9 @@ def knot_smoothness(keys, method=None, rtol: float = SMOOTH_RTOL, *, times=None,
     times, **options
         As in :func:`quatplan.interpolate`. With ``times`` the jumps are in real time (rad/s,
         rad/s^2) and the knots are the interior key times.
+    hold_tol : float, optional
+        The holds' tolerance (rad), as in :func:`hold_excursions` (default the curve's own,
+        else :data:`quatplan.HOLD_TOL`).
 
     Returns
     -------
@@ -342,7 +345,7 @@ def knot_smoothness(keys, method=None, rtol: float = SMOOTH_RTOL, *, times=None,
         raise ValueError(f"Expected rtol to be a finite number >= 0, got {rtol!r}")
     curve = as_curve(keys, method, times, **options)
     n = curve.n_keys
-    holds = hold_excursions(curve)
+    holds = hold_excursions(curve, hold_tol=hold_tol)
     peaks = segment_peaks(curve)
     scale_w, scale_a = curve_scales(curve, peaks=peaks)
     if n < 3:

@@ -605,3 +605,21 @@ def test_check_says_which_column_holds_the_times_in_which_unit_and_what_it_did_n
     assert "at times 0 to 4 s (column time (ms), read in ms)" in first
     assert "; column(s) foo not read (not in format kuka)" in first
     assert "rad/s" in out and "rad/t" not in out and "rad/u" not in out
+
+
+def test_hold_tol_sets_which_poses_are_a_hold(capsys, tmp_path):
+    # KUKA rows 90,0,0 / 90.0001,0,0: a hold by default (0.001 deg), so c2 stops there; with
+    # --hold-tol 0 only exact repeats are holds, and c2's 22.7 deg swing is warned about
+    path = tmp_path / "near.csv"
+    path.write_text("A,B,C\n0,0,0\n90,0,0\n90.0001,0,0\n0,0,45\n", encoding="utf-8")
+    code, out, err = run(capsys, path, "--method", "c2", "--out", tmp_path / "a.html")
+    assert code == 0, err
+    assert "Verdict: c2 (" in out and "swings" not in out
+    code, out, err = run(capsys, path, "--method", "c2", "--out", tmp_path / "b.html",
+                         "--hold-tol", "0")
+    assert code == 0, err
+    assert "0.0001 deg apart, the curve swings up to 22.7 deg away from both" in out
+    with pytest.raises(SystemExit) as exit_:
+        run(capsys, path, "--hold-tol", "-1")
+    assert exit_.value.code == 2
+    assert "--hold-tol: expected a finite number >= 0, got '-1'" in capsys.readouterr().err
