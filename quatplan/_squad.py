@@ -79,11 +79,6 @@ def _squad_timed_controls(keys: np.ndarray, times: np.ndarray):
     return a, b
 
 
-def _squad(qi, qn, si, sn, h) -> np.ndarray:
-    """Eq. (9), first line, for broadcastable arrays. No validation."""
-    return _slerp(_slerp(qi, qn, h), _slerp(si, sn, h), 2.0 * h * (1.0 - h))
-
-
 def _refuse_opposite(c: np.ndarray, s: np.ndarray, segments=None) -> None:
     """Raise where the outer arc's ends are exactly opposite (``s = 0``, ``c < 0``)."""
     bad = (s == 0) & (c < 0)

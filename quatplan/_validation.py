@@ -29,7 +29,6 @@ def first_bad_index(mask: np.ndarray) -> str:
     return "" if idx.size == 0 else "[" + ", ".join(str(int(i)) for i in idx) + "]"
 
 
-_first_bad_index = first_bad_index  # the name used by older modules
 
 
 def _describe(value) -> str:

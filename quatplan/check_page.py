@@ -647,10 +647,6 @@ def _esc(text) -> str:
     return html.escape(str(text), quote=True)
 
 
-def _num(x: float, fmt: str = ".4g") -> str:
-    return format(x, fmt)
-
-
 def _table(head, rows, bad=None) -> str:
     """An HTML table; ``rows`` of cell strings (already escaped); ``bad`` marks rows."""
     out = [f'<div class="qp-scroll"><table class="{_TABLE_RE}"><thead><tr>'

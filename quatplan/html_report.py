@@ -53,6 +53,7 @@ from nbconvert.preprocessors import CoalesceStreamsPreprocessor
 from . import html_page
 from ._files import atomic_file, temporary_name
 from .claims import CLAIMS, PAPERS
+from .sameness import PLOTLY_MIME
 
 TEMPLATE_DIR = Path(__file__).resolve().parent / "templates"
 TEMPLATE_NAME = "quatplan_report"
@@ -61,7 +62,6 @@ CELL_TIMEOUT = 600
 #: Notebooks executed at the same time (the build machine has 2 cores; a kernel spends much of
 #: its start-up waiting on imports).
 JOBS = 3
-PLOTLY_MIME = "application/vnd.plotly.v1+json"
 _CONTENTS = "<!--quatplan:contents-->"
 
 #: Remote scripts that outputs may carry (plotly adds MathJax from a CDN to HTML figures).

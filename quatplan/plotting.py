@@ -15,6 +15,7 @@ import numpy as np
 
 from ._files import atomic_file
 from ._validation import as_float_array
+from .sameness import PLOTLY_MIME
 
 #: Colours of the report, one per curve, in order (colour-blind safe, Okabe-Ito).
 COLOURS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000")
@@ -600,7 +601,6 @@ def hopf_and_axes_figure(hopf_points, axes_traces, title: str = "", marks: dict 
     return fig
 
 
-PLOTLY_MIME = "application/vnd.plotly.v1+json"
 
 
 def plotly_json(fig) -> dict:
