@@ -203,6 +203,39 @@ def _relative(jump: np.ndarray, reference: np.ndarray) -> np.ndarray:
     return np.where(jump > 0, jump / np.where(reference > 0, reference, 1.0), 0.0)
 
 
+def _curve_and_steps(keys, method, times, hold_tol, options):
+    """The curve, its hold tolerance (the given one, the curve's own, else HOLD_TOL) and the
+    rotation angle of every step between consecutive keys."""
+    curve = as_curve(keys, method, times, **options)
+    tol = getattr(curve, "hold_tol", HOLD_TOL) if hold_tol is None else check_positive(
+        hold_tol, "hold_tol", minimum=0.0)
+    k = curve.keys
+    return curve, tol, _rotation_angle(k[:-1], k[1:])
+
+
+def _excursions(curve, segments, steps, samples: int) -> list:
+    """For each of ``segments``, the largest angle of the curve inside it to the nearer of its
+    two keys, where it is, and the keys' own distance: HoldExcursion records. Sampled at
+    ``samples`` points of each segment (ends included), a bounded number of samples at a
+    time; a loop over those blocks and over the records, not over samples."""
+    k, knots = curve.keys, curve.knots
+    h = np.linspace(0.0, 1.0, samples)
+    worst = np.zeros(len(segments))
+    where = np.zeros(len(segments), int)
+    per_block = max(1, 2_000_000 // samples)
+    for lo in range(0, len(segments), per_block):
+        seg = segments[lo:lo + per_block]
+        i = np.repeat(seg, samples)
+        q = curve.on_segments(i, np.tile(h, seg.size), 0)
+        away = np.minimum(_rotation_angle(q, k[i]), _rotation_angle(q, k[i + 1]))
+        away = away.reshape(seg.size, samples)
+        worst[lo:lo + seg.size], where[lo:lo + seg.size] = away.max(axis=1), away.argmax(axis=1)
+    return [HoldExcursion(segment=int(j), u_start=float(knots[j]), u_end=float(knots[j + 1]),
+                          max_angle=float(a), at=float(knots[j] + h[w] * (knots[j + 1] - knots[j])),
+                          step=float(steps[j]))
+            for j, a, w in zip(segments, worst, where, strict=True)]
+
+
 def hold_excursions(keys, method=None, *, times=None, samples: int = HOLD_SAMPLES,
                     hold_tol=None, **options) -> list:
     """Where two consecutive keys are the same pose (within ``hold_tol`` rad: by default the
@@ -217,29 +250,8 @@ def hold_excursions(keys, method=None, *, times=None, samples: int = HOLD_SAMPLE
     -------
     list of HoldExcursion
     """
-    curve = as_curve(keys, method, times, **options)
-    tol = getattr(curve, "hold_tol", HOLD_TOL) if hold_tol is None else check_positive(
-        hold_tol, "hold_tol", minimum=0.0)
-    k = curve.keys
-    steps = _rotation_angle(k[:-1], k[1:])
-    held = np.flatnonzero(steps <= tol)
-    if held.size == 0:
-        return []
-    h = np.linspace(0.0, 1.0, samples)
-    i = np.repeat(held, samples)
-    hh = np.tile(h, held.size)
-    q = curve.on_segments(i, hh, 0)
-    angle = np.minimum(_rotation_angle(q, k[i]), _rotation_angle(q, k[i + 1]))
-    angle = angle.reshape(held.size, samples)
-    out = []
-    # a loop over held segments; samples are vectorised
-    for row, seg in zip(angle, held, strict=True):
-        j = int(np.argmax(row))
-        lo, hi = float(curve.knots[seg]), float(curve.knots[seg + 1])
-        out.append(HoldExcursion(segment=int(seg), u_start=lo, u_end=hi,
-                                 max_angle=float(row[j]), at=float(lo + h[j] * (hi - lo)),
-                                 step=float(steps[seg])))
-    return out
+    curve, tol, steps = _curve_and_steps(keys, method, times, hold_tol, options)
+    return _excursions(curve, np.flatnonzero(steps <= tol), steps, samples)
 
 
 #: Samples per segment when looking for swings (:func:`segment_swings`).
@@ -249,7 +261,7 @@ SWING_SAMPLES = 17
 def segment_swings(keys, method=None, *, times=None, samples: int = SWING_SAMPLES,
                    hold_tol=None, **options) -> list:
     """The segments (not holds) along which the curve goes farther from both of its keys than
-    they are from each other: it swings away where the keys barely move (``"c2"`` by 22.7 deg
+    they are from each other: it swings away where the keys barely move (``"c2"`` by 22.4 deg
     between two poses 1 deg apart, on KUKA rows 90,0,0 / 91,0,0 between 0,0,0 and 0,0,45),
     which SLERP never does.
 
@@ -260,30 +272,10 @@ def segment_swings(keys, method=None, *, times=None, samples: int = SWING_SAMPLE
         the angle between the keys. Holds (keys within ``hold_tol``, as in
         :func:`hold_excursions`) are left to that function.
     """
-    curve = as_curve(keys, method, times, **options)
-    tol = getattr(curve, "hold_tol", HOLD_TOL) if hold_tol is None else check_positive(
-        hold_tol, "hold_tol", minimum=0.0)
     check_positive(samples, "samples", integer=True, minimum=2)
-    k = curve.keys
-    steps = _rotation_angle(k[:-1], k[1:])
-    h = np.linspace(0.0, 1.0, samples)
-    worst = np.zeros(len(steps))
-    where = np.zeros(len(steps), int)
-    per_block = max(1, 2_000_000 // samples)           # segments at a time: bounded memory
-    for lo in range(0, len(steps), per_block):
-        seg = np.arange(lo, min(lo + per_block, len(steps)))
-        i = np.repeat(seg, samples)
-        q = curve.on_segments(i, np.tile(h, seg.size), 0)
-        away = np.minimum(_rotation_angle(q, k[i]), _rotation_angle(q, k[i + 1]))
-        away = away.reshape(seg.size, samples)
-        worst[seg], where[seg] = away.max(axis=1), away.argmax(axis=1)
-    swung = np.flatnonzero((steps > tol) & (worst > steps))
-    knots = curve.knots
-    return [HoldExcursion(segment=int(j), u_start=float(knots[j]), u_end=float(knots[j + 1]),
-                          max_angle=float(worst[j]),
-                          at=float(knots[j] + h[where[j]] * (knots[j + 1] - knots[j])),
-                          step=float(steps[j]))
-            for j in swung]
+    curve, tol, steps = _curve_and_steps(keys, method, times, hold_tol, options)
+    moving = np.flatnonzero(steps > tol)
+    return [x for x in _excursions(curve, moving, steps, samples) if x.max_angle > x.step]
 
 
 def segment_peaks(curve, per_segment: int = 9):
