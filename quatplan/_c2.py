@@ -40,6 +40,7 @@ import numpy as np
 from ._algebra import HOLD_TOL, _conjugate, _multiply, _rotate, _rotation_angle
 from ._curve import ChartCurve
 from ._so3 import jr_dot, jr_inv, quaternion_to_rotvec, rotvec_to_quaternion
+from ._spline import slope_system
 from ._validation import check_choice, check_positive
 
 ENDS = ("rest", "natural")
@@ -62,15 +63,8 @@ def _knot_rates(v: np.ndarray, dt: np.ndarray, ends: str, stops=None):
     (n,) is True get ``m = alpha = 0``. No validation."""
     from scipy.linalg import solve_banded
 
-    nseg = len(dt)
-    n = nseg + 1
-    ab = np.zeros((3, n))  # solve_banded layout: upper, diagonal, lower
-    rhs = np.zeros((n, 3))
-    k = np.arange(1, n - 1)
-    ab[1, k] = 2.0 * (dt[k - 1] + dt[k])
-    ab[0, k + 1] = dt[k - 1]          # coefficient of m_(k+1) in row k
-    ab[2, k - 1] = dt[k]              # coefficient of m_(k-1) in row k
-    rhs[k] = 3.0 * (dt[k, None] * v[k - 1] + dt[k - 1, None] * v[k])
+    n = len(dt) + 1
+    ab, rhs = slope_system(v, dt)      # the interior knots; the ends and stops below
     if ends == "rest":
         ab[1, 0] = ab[1, -1] = 1.0
     else:

@@ -61,7 +61,7 @@ from ._algebra import (
 )
 from ._curve import ChartCurve
 from ._so3 import rotvec_to_quaternion
-from ._spline import cubic_pieces
+from ._spline import cubic_pieces, slope_system
 from ._validation import check_choice
 
 #: |w| of a step's relative rotation below which the step is a half turn (a tie: both signs of
@@ -99,20 +99,11 @@ def _repeated_end_pieces(p: np.ndarray, dt: np.ndarray) -> np.ndarray:
     :math:`m` at the knots; then each segment's Hermite cubic."""
     from scipy.linalg import solve_banded
 
-    n = len(p)
     s = np.diff(p, axis=0) / dt[:, None]                     # chord slopes (n - 1, 3)
-    ab = np.zeros((3, n))                                     # upper, main, lower diagonals
-    rhs = np.empty((n, 3))
+    ab, rhs = slope_system(s, dt)                             # the interior knots
     # the ends: 3 m0 + m1 = 3 s0 and m_{n-2} + 3 m_{n-1} = 3 s_{n-2}
     ab[1, 0], ab[0, 1], rhs[0] = 3.0, 1.0, 3.0 * s[0]
     ab[1, -1], ab[2, -2], rhs[-1] = 3.0, 1.0, 3.0 * s[-1]
-    if n > 2:
-        # continuity of the second derivative at the interior knots
-        j = np.arange(1, n - 1)
-        ab[2, j - 1] = dt[j]                                  # m_{j-1}
-        ab[1, j] = 2.0 * (dt[j - 1] + dt[j])                  # m_j
-        ab[0, j + 1] = dt[j - 1]                              # m_{j+1}
-        rhs[j] = 3.0 * (dt[j, None] * s[j - 1] + dt[j - 1, None] * s[j])
     m = solve_banded((1, 1), ab, rhs)
     d = dt[:, None]
     c3 = (m[:-1] + m[1:] - 2.0 * s) / d**2

@@ -42,6 +42,23 @@ SPLINE_MAX_ITER = 100
 SPLINE_KEY_TOL = 1e-9
 
 
+def slope_system(s: np.ndarray, dt: np.ndarray):
+    """The banded matrix (``scipy.linalg.solve_banded`` layout: upper, main, lower diagonal)
+    and right-hand side of a C2 cubic spline's conditions on its slopes ``m`` at the n knots,
+    from the chords' slopes ``s`` (n - 1, 3) over the intervals ``dt``: at each interior knot
+    ``dt_j m_(j-1) + 2 (dt_(j-1) + dt_j) m_j + dt_(j-1) m_(j+1) = 3 (dt_j s_(j-1) + dt_(j-1)
+    s_j)``. The two end rows are zero: the caller's end conditions."""
+    n = len(dt) + 1
+    ab = np.zeros((3, n))
+    rhs = np.zeros((n, 3))
+    j = np.arange(1, n - 1)
+    ab[1, j] = 2.0 * (dt[j - 1] + dt[j])
+    ab[0, j + 1] = dt[j - 1]              # coefficient of m_(j+1) in row j
+    ab[2, j - 1] = dt[j]                  # coefficient of m_(j-1) in row j
+    rhs[j] = 3.0 * (dt[j, None] * s[j - 1] + dt[j - 1, None] * s[j])
+    return ab, rhs
+
+
 def cubic_pieces(coef: np.ndarray, i: np.ndarray, tau: np.ndarray):
     """Value and first two derivatives of piecewise cubics: ``coef`` (m, 4, 3) in powers
     ``tau^3 .. tau^0`` of each piece ``i`` at local ``tau``. No validation."""
