@@ -42,7 +42,7 @@ import numpy as np
 
 from ._files import atomic_file
 from ._registry import METHODS
-from .tables import _cell, accuracy_text
+from .tables import UNIFORM_NOTE, _cell, accuracy_text
 
 #: A path longer than this times SLERP's (the shortest path through the keys) is warned about.
 LONG_PATH_RATIO = 1.5
@@ -553,8 +553,8 @@ def recommendation(analysis: CheckAnalysis):
         best, ties = fastest(timed)
         pick = "c2" if "c2" in timed and (best == "c2" or "c2" in ties) else best
         t = timed[pick]
-        timing = (f", {t.duration:.4g} s within the limits (within "
-                  f"{accuracy_text(t.accuracy)} of the optimum"
+        timing = (f", {t.duration:.4g} s within the limits ("
+                  f"{accuracy_text(t.accuracy)} from the optimum"
                   + (", as fast as " + ", ".join(m for m in [best, *ties] if m != pick)
                      if len(ties) else "") + ")")
     else:
@@ -961,12 +961,8 @@ def build_check_page(analysis: CheckAnalysis, title: str, source: str = "",
             "change when the grid is halved). The motion stops only where the direction of "
             "travel jumps (a corner) or reverses (a cusp). "
             "L/W: path length over the speed limit, a lower bound. "
-            "Uniform scaling: the same path at one constant time scale (* it starts and ends "
-            "at rest, so it bounds the optimum from above; "
-            "without *, it is the curve's own timing played faster or slower: it need not "
-            "start or end at rest, and it counts no impulse where the angular velocity jumps "
-            "(SLERP's kinks), so it can be shorter than the optimum and is no rest-to-rest "
-            "timing).</p>")
+            "Uniform scaling: the same path at one constant time scale (* "
+            f"{_esc(UNIFORM_NOTE)}).</p>")
         body.append(_timing_table(analysis))
         timed = {m: c.timing for m, c in analysis.usable.items() if c.timing is not None}
         if timed:

@@ -5,6 +5,8 @@ Used by the command line (``python -m quatplan example``) and by the notebooks.
 
 from __future__ import annotations
 
+import textwrap
+
 import numpy as np
 
 from .paper import PRINT_HALF_ULP
@@ -250,6 +252,15 @@ def accuracy_text(accuracy: float) -> str:
     return "< 0.01%" if pct < 0.01 else f"{pct:.2g}%"
 
 
+#: What the uniform-scaling column of a timing table is, and is not (the text table and the
+#: check page say it in these words).
+UNIFORM_NOTE = ("the path starts and ends at rest, so its uniform scaling is itself a "
+                "rest-to-rest timing and bounds the optimum from above; without *, it is the "
+                "curve's own timing played faster or slower: it need not start or end at rest, "
+                "and it counts no impulse where the angular velocity jumps (SLERP's kinks), so "
+                "it can be shorter than the optimum and is no rest-to-rest timing")
+
+
 def format_timings(timings: dict) -> str:
     """A table, one row per method: the time-optimal duration of its path under the limits,
     how far it may be above the converged optimum, the bounds it must respect, the peaks of
@@ -277,12 +288,7 @@ def format_timings(timings: dict) -> str:
     lines.append("within: how far the duration may be above the converged optimum (its change "
                  "when the\ntiming's grid is halved); stops: the knots where the motion comes "
                  "to rest")
-    lines.append("* the path starts and ends at rest, so its uniform scaling is itself a "
-                 "rest-to-rest\ntiming and bounds the optimum from above; without *, it is "
-                 "the curve's own timing played\nfaster or slower: it need not start or end at "
-                 "rest, and it counts no impulse where the\nangular velocity jumps (SLERP's "
-                 "kinks), so it can be shorter than the optimum and is no\nrest-to-rest "
-                 "timing")
+    lines.append(textwrap.fill("* " + UNIFORM_NOTE, 90, break_on_hyphens=False))
     return "\n".join(lines)
 
 

@@ -429,6 +429,7 @@ def test_the_verdict_with_limits_gives_the_duration_and_its_accuracy():
     pick, line = cp.recommendation(a)
     t = a.methods["c2"].timing
     assert pick == "c2"
-    assert f", {t.duration:.4g} s within the limits (within " in line
+    assert (f", {t.duration:.4g} s within the limits ({cp.accuracy_text(t.accuracy)} from the "
+            "optimum") in line
     page = cp.build_check_page(a, "seam")
     assert f'<p class="qp-verdict">{html.escape(line, quote=True)}</p>' in page
