@@ -290,7 +290,7 @@ def _warnings(check: MethodCheck, analysis_lines, slerp_length: float,
         out.append(f"between keys {h.segment} and {h.segment + 1}{where}, "
                    f"{np.degrees(h.step):.3g} deg apart, the curve swings up to "
                    f"{h.max_angle_deg:.3g} deg away from both (at {p} = {h.at:.4g}): it "
-                   "detours where the keys barely move (SLERP does not).")
+                   "detours between them (SLERP does not).")
     if len(swings) > LISTED:
         out.append(f"... and {len(swings) - LISTED:,} more segments where the curve swings "
                    "farther from both keys than they are apart.")

@@ -261,9 +261,8 @@ SWING_SAMPLES = 17
 def segment_swings(keys, method=None, *, times=None, samples: int = SWING_SAMPLES,
                    hold_tol=None, **options) -> list:
     """The segments (not holds) along which the curve goes farther from both of its keys than
-    they are from each other: it swings away where the keys barely move (``"c2"`` by 22.4 deg
-    between two poses 1 deg apart, on KUKA rows 90,0,0 / 91,0,0 between 0,0,0 and 0,0,45),
-    which SLERP never does.
+    they are from each other, a detour SLERP never makes (``"c2"`` swings 22.4 deg away
+    between two poses 1 deg apart, on KUKA rows 90,0,0 / 91,0,0 between 0,0,0 and 0,0,45).
 
     Returns
     -------
