@@ -353,19 +353,82 @@ UNEVEN_TIMES = [0.0, 0.001, 1.001, 1.002, 1000.0]
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("method", [
-    pytest.param(m, marks=pytest.mark.xfail(
-        strict=True, reason="a turn sharper than the grid resolves: squad_timed's path turns "
-        "within 1e-13 of its arc of the knot at 1.002 s (curvature 8e12 /rad), where the "
-        "intervals are too short to halve and the acceleration exceeds its limit by 0.36% "
-        "for 1e-7 s")) if m == "squad_timed" else m
-    for m in METHODS])
+@pytest.mark.parametrize("method", METHODS)
 def test_within_the_limits_in_every_grid_interval_on_uneven_times(method):
     # sampled interval by interval (33 points each, however short the interval), so that a
     # sharp turn the motion crosses in microseconds is not stepped over; log_bspline's peak
     # was 8725 rad/s^2 before its s(sigma) was solved on the path's speed across a minimum
-    # of that speed inside an interval
+    # of that speed inside an interval. squad_timed's path turns within 1e-13 of its arc of
+    # the knot at 1.002 s (curvature 8e12 /rad), in intervals too short to halve: it was
+    # 0.36% over for 1e-7 s (a strict xfail) before such intervals were slowed on their own
     motion = qp.time_optimal(qp.Curve(UNEVEN, method, times=UNEVEN_TIMES), 1.0, 2.0)
+    _, w, a = motion.sampled(32)
+    assert np.linalg.norm(w, axis=1).max() <= 1 + WITHIN
+    assert np.linalg.norm(a, axis=1).max() <= 2 * (1 + WITHIN)
+
+
+#: Six random poses at 0, 1 us, 1 ms, 1 s, 1000 s and 1000.001 s: squad_timed's timing did
+#: not return (after 420 s): its intervals beside the knot at 1000 s were too short to halve,
+#: and the refinement went on halving nothing
+SIX = np.array([[0.6245375361916958, -0.009617611414231427, -0.16535602963229007,
+                 -0.7632285050379972],
+                [0.7334610494390518, 0.32829432173548506, 0.32863677490225185,
+                 0.4962414709129511],
+                [0.2594847981645881, -0.47497753067460835, -0.5946008874666318,
+                 -0.5945702393322662],
+                [0.6481187185521761, -0.6908397200362993, -0.28211520814748375,
+                 -0.15196584226185392],
+                [0.10111543596703727, 0.2590016770036262, -0.5622987119791965,
+                 -0.7787900605587119],
+                [-0.0030516377865637697, 0.8389583292960308, 0.5233677466100981,
+                 0.14908323520738476]])
+SIX_TIMES = [0.0, 1e-6, 1e-3, 1.0, 1000.0, 1000.001]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("method", [
+    pytest.param(m, marks=pytest.mark.xfail(
+        strict=True, reason="c2 detours by 3e11 rad through these keys; beside a cusp 600 s "
+        "along its parameter, halving the intervals moves the excess outwards (1.0009, 1.30, "
+        "1.17, 1.14, 1.004) instead of removing it, and the motion is stretched by 0.085%: "
+        "within the limits, 0.085% above the grid's optimum (motion.accuracy says so)"))
+    if m == "c2" else m for m in METHODS])
+def test_a_grid_that_cannot_be_cut_further_ends_the_refinement(method):
+    if method == "spline":
+        with pytest.raises(ValueError, match="scipy's RotationSpline cannot be built"):
+            qp.Curve(SIX, method, times=SIX_TIMES)
+        return
+    motion = qp.time_optimal(qp.Curve(SIX, method, times=SIX_TIMES), 1.0, 2.0)
+    _, w, a = motion.sampled(32)
+    assert np.linalg.norm(w, axis=1).max() <= 1 + WITHIN
+    assert np.linalg.norm(a, axis=1).max() <= 2 * (1 + WITHIN)
+    assert motion.scale == 1.0 and motion.accuracy <= EXACT
+
+
+def _spread_times(rng, n):
+    return np.cumsum(np.r_[0, 10.0 ** rng.uniform(-7, 3, n - 1)])
+
+
+@pytest.mark.slow
+@settings(max_examples=12, deadline=None)
+@given(seed=st.integers(0, 10_000), method=st.sampled_from(METHODS))
+def test_within_the_limits_on_key_times_from_1e7_to_1e3_s(seed, method):
+    # every method, 2 to 6 random keys, intervals from 1e-7 to 1e3 s in one file: before the
+    # acceleration limit's speed was bounded at the grid points, log_bspline ran through a
+    # near-cusp (curvature 3.3e9 at a grid point, 1e-7 of its parameter wide) at full speed,
+    # 1.7e9 times its limit, and c2, spline and squad_timed by 2.4e6, 7.2e7 and 10 times;
+    # a grid point the pilot placed on the next segment's first (squad_timed, a 2e-7 s
+    # interval at 849 s) failed with a numpy shape error
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(2, 7))
+    keys, times = random_keys(rng, n), _spread_times(rng, n)
+    try:
+        curve = qp.Curve(keys, method, times=times)
+    except ValueError:                  # scipy's spline refuses some keys: named elsewhere
+        if method != "spline":
+            raise
+        return
+    motion = qp.time_optimal(curve, 1.0, 2.0)
     _, w, a = motion.sampled(32)
     assert np.linalg.norm(w, axis=1).max() <= 1 + WITHIN
     assert np.linalg.norm(a, axis=1).max() <= 2 * (1 + WITHIN)

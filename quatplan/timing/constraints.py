@@ -132,18 +132,39 @@ class AccelerationLimit:
     per_axis: bool = False
 
     def xmax(self, geo) -> np.ndarray:
-        """Where the rate vanishes at a grid point (a rest end) the acceleration is
-        :math:`a_\\sigma x` alone: a bound on ``x``; elsewhere none (the stages hold it)."""
-        w, a = geo.w_right, geo.a_right
-        if self.per_axis:
+        """The largest ``x`` at every grid point for which some path acceleration ``u`` keeps
+        :math:`w u + a x` within the limit (both one-sided geometries): the maximum-velocity
+        curve of the limit, :math:`x \\le A |w| / |w \\times a|` on the norm (:math:`A / |a|`
+        where the rate vanishes, a rest end), and per axis the least over pairs of axes of
+        :math:`(A_k / |w_k| + A_l / |w_l|) / |a_k / w_k - a_l / w_l|` (an axis that does not
+        move: :math:`A_k / |a_k|`). A sharp turn the collocation points on either side do not
+        see (a near-cusp of log_bspline, curvature 3.3e9 at a grid point) is met at rest
+        speed there, not at full speed."""
+        return np.minimum(self._xmax(geo.w_right, geo.a_right),
+                          self._xmax(geo.w_left, geo.a_left))
+
+    def _xmax(self, w, a) -> np.ndarray:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            if not self.per_axis:
+                A = float(self.limit)
+                nw = np.sqrt(_norm_sq(w))
+                turn = np.where(nw > 0, np.sqrt(_norm_sq(np.cross(w, a))) / np.where(
+                    nw > 0, nw, 1), np.sqrt(_norm_sq(a)))
+                return np.where(turn > 0, A / np.where(turn > 0, turn, 1), np.inf)
             A = np.asarray(self.limit, dtype=float)
-            with np.errstate(divide="ignore"):
-                bound = np.where((w == 0) & (a != 0), A / np.where(a != 0, np.abs(a), 1), np.inf)
-            return bound.min(axis=1)
-        na = np.sqrt(_norm_sq(a))
-        with np.errstate(divide="ignore"):
-            return np.where((_norm_sq(w) == 0) & (na > 0), float(self.limit) / np.where(
-                na > 0, na, 1), np.inf)
+            moving = w != 0
+            ws = np.where(moving, w, 1.0)
+            # an axis that does not move: |a_k| x <= A_k
+            still = np.where(~moving & (a != 0), A / np.where(a != 0, np.abs(a), 1), np.inf)
+            bound = still.min(axis=1)
+            centre, half = a / ws, A / np.abs(ws)
+            for k, m in ((0, 1), (0, 2), (1, 2)):
+                both = moving[:, k] & moving[:, m]
+                gap = np.abs(centre[:, k] - centre[:, m])
+                pair = np.where(both & (gap > 0), (half[:, k] + half[:, m]) / np.where(
+                    gap > 0, gap, 1), np.inf)
+                bound = np.minimum(bound, pair)
+            return bound
 
     def rows(self, mid, lam, delta):
         """At the collocation points: :math:`|P x + Q y| \\le A` (see the module docstring)."""

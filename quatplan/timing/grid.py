@@ -55,16 +55,19 @@ class Grid:
             lam = np.where(self.delta > 0, half / np.where(self.delta > 0, self.delta, 1), 0.5)
         self.lam = np.clip(lam, 1e-6, 1.0 - 1e-6)
 
+    def room(self) -> np.ndarray:
+        """Whether each interval can be cut: an interval too short to cut in its parameter's
+        floating point (1e-12 of the parameter's size) cannot."""
+        width = self.s[1:] - self.s[:-1]
+        return width > 1e-12 * np.maximum(np.abs(self.s[1:]), np.abs(self.s[:-1]))
+
     def split(self, pieces) -> Grid:
         """A new grid with interval ``j`` cut into ``pieces[j]`` equal parts (1: as it is; a
         bool array: halved where True). Only the new points are evaluated."""
         pieces = np.asarray(pieces)
         pieces = np.where(pieces.astype(bool), np.maximum(pieces.astype(int), 2), 1) \
             if pieces.dtype == bool else np.maximum(pieces.astype(int), 1)
-        # an interval too short to cut in its parameter's floating point stays
-        width = self.s[1:] - self.s[:-1]
-        room = width > 1e-12 * np.maximum(np.abs(self.s[1:]), np.abs(self.s[:-1]))
-        pieces = np.where(room, pieces, 1)
+        pieces = np.where(self.room(), pieces, 1)
         j = np.flatnonzero(pieces > 1)
         if not j.size:
             return self

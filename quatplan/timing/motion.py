@@ -186,10 +186,13 @@ class Motion:
         self._sigma = np.asarray(sigma, float)
         self._delta = np.diff(self._sigma)
         x = np.maximum(np.asarray(x, float), 0.0)
-        a0, a1 = (np.asarray(e, float) for e in ends)
+        a0, a1 = (np.asarray(e, float) for e in ends[:2])
         x0, x1 = x[:-1], x[1:]
         d = self._delta
         m0, m1 = 2.0 * a0 * d, 2.0 * a1 * d                 # slopes per unit of r
+        # the path accelerations the limits allow at each end (where the motion meets a
+        # sharp turn at its limit's speed, only one): what the slopes are kept within
+        lo0, hi0, lo1, hi1 = ends[2] if len(ends) > 2 else (-np.inf, np.inf) * 2
         # a cubic that would dip below 0 (or stop inside) keeps the constant acceleration
         r = np.linspace(0.0, 1.0, 17)[1:-1]
         xr, _ = _cubic(r[None, :], x0[:, None], x1[:, None], m0[:, None], m1[:, None])
@@ -201,8 +204,15 @@ class Motion:
         secant = x1 - x0
         bad |= np.abs(0.5 * (m0 + m1) - secant) > 0.25 * (np.abs(m0) + np.abs(m1)
                                                           + np.abs(secant))
-        m0 = np.where(bad, x1 - x0, m0)
-        m1 = np.where(bad, x1 - x0, m1)
+        def per_r(u, free):           # a path acceleration as a slope per unit of r
+            return np.where(np.isfinite(u), 2.0 * np.where(np.isfinite(u), u, 0.0) * d, free)
+
+        c0 = np.clip(x1 - x0, per_r(lo0, -np.inf), per_r(hi0, np.inf))
+        c1 = np.clip(x1 - x0, per_r(lo1, -np.inf), per_r(hi1, np.inf))
+        xr, _ = _cubic(r[None, :], x0[:, None], x1[:, None], c0[:, None], c1[:, None])
+        dips = (xr <= floor).any(axis=1) & (d > 0)
+        m0 = np.where(bad, np.where(dips, x1 - x0, c0), m0)
+        m1 = np.where(bad, np.where(dips, x1 - x0, c1), m1)
         self._x0, self._x1, self._m0, self._m1 = x0, x1, m0, m1
         tiny = 1e-14 * np.maximum(x0, x1)
         self._kind = np.where(x0 <= tiny, 1, np.where(x1 <= tiny, 2, 0))
@@ -261,6 +271,10 @@ class Motion:
     def _state(self, i, tau):
         """Path parameter ``s`` and its time derivatives on intervals ``i`` at times ``tau``
         (seconds) after each interval's start."""
+        return self._reached(i, tau)[0]
+
+    def _reached(self, i, tau):
+        """``(s, s_dot, s_ddot), sigma_dot, sigma_ddot`` on intervals ``i`` at ``tau``."""
         moved, sig_dot, sig_ddot = self._sigma_state(i, tau)
         delta = self._delta[i]
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -286,7 +300,7 @@ class Motion:
             s_ddot = np.where(flat, 0.0, (sig_ddot - h2 * s_dot**2) / np.where(flat, 1.0, h1))
         s_dot = np.where(delta > 0, s_dot, 0.0)
         s_ddot = np.where(delta > 0, s_ddot, 0.0)
-        return s, s_dot, s_ddot
+        return (s, s_dot, s_ddot), sig_dot, sig_ddot
 
     def _exact_s(self, i, r, s):
         """``s`` where the arc length from the start of interval ``i`` is the fraction ``r``
@@ -377,14 +391,17 @@ class Motion:
         r"""Velocity (order 1) or acceleration (2) of a channel, in the arc-length form
         :math:`w_\sigma \dot\sigma` and :math:`w_\sigma \ddot\sigma + a_\sigma
         \dot\sigma^2`, with the geometry at the point the motion has reached."""
-        s, _, _ = self._state(i, tau)
+        return self._both_rates(i, tau, [channel])[0][order - 1]
+
+    def _both_rates(self, i, tau, channels):
+        """``[(velocity, acceleration)]`` of each of ``channels`` (indices), one evaluation."""
+        (s, _, _), sig_dot, sig_ddot = self._reached(i, tau)
         seg = self._seg[i]
         s = np.clip(s, self._knots[seg], self._knots[seg + 1])
-        _, sig_dot, sig_ddot = self._sigma_state(i, tau)
-        w, a = self._path.unit_rates(s, seg)[channel]
-        if order == 1:
-            return w * sig_dot[:, None]
-        return w * sig_ddot[:, None] + a * (sig_dot**2)[:, None]
+        geo = self._path.unit_rates(s, seg)
+        return [(geo[c][0] * sig_dot[:, None],
+                 geo[c][0] * sig_ddot[:, None] + geo[c][1] * (sig_dot**2)[:, None])
+                for c in channels]
 
     def path_parameter(self, t):
         r"""The curve's own parameter and its time derivatives at times ``t``.

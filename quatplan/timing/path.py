@@ -200,8 +200,7 @@ class PathGeometry:
             same = seg[1:] == seg[:-1]
             # a sample where the speed vanishes (a rest end: its direction is rounding noise)
             # is not compared
-            top = np.maximum.reduceat(speed, np.flatnonzero(np.r_[True, seg[1:] != seg[:-1]]))
-            alive = speed > 1e-9 * top[seg]
+            alive = _alive(speed, s, seg, knots)
             turn = np.where(alive[:-1] & alive[1:], _angle(v[:-1], v[1:]), 0.0)
             wide = (s[1:] - s[:-1]) > CUSP_WIDTH * width[seg[:-1]]
             split = same & (turn > PILOT_TURN) & wide
@@ -226,8 +225,7 @@ class PathGeometry:
         dsig = np.where(same, 0.5 * (speed[1:] + speed[:-1]) * np.diff(s), 0.0)
         # (the direction where the speed vanishes, a rest end, is rounding noise: not counted,
         # or the grid would move with the last bits of another CPU)
-        top = np.maximum.reduceat(speed, np.flatnonzero(np.r_[True, seg[1:] != seg[:-1]]))
-        alive = speed > 1e-9 * top[seg]
+        alive = _alive(speed, s, seg, knots)
         dpsi = np.where(same & alive[:-1] & alive[1:], _angle(v[:-1], v[1:]), 0.0)
         self._dsig, self._dpsi = dsig, dpsi
         self.segment_lengths = np.bincount(seg[:-1], weights=dsig, minlength=nseg)
@@ -338,7 +336,7 @@ class PathGeometry:
                 pts = np.interp(targets, cum, sj)
                 pts[0] = knots[j]
             inside = self.cusps[(self.cusps > knots[j]) & (self.cusps < knots[j + 1])]
-            pts = np.unique(np.concatenate([pts, inside]))
+            pts = _thin(np.unique(np.concatenate([pts, inside])), knots[j + 1], inside)
             out_s.append(pts)
             out_seg.append(np.full(len(pts), j))
         out_s.append(knots[-1:])
@@ -424,3 +422,29 @@ class PathGeometry:
             out.append((np.where(moving[:, None], w_sig, 0.0),
                         np.where(moving[:, None], a_sig, 0.0)))
         return speed, out
+
+
+def _thin(pts, end, keep):
+    """A segment's grid points (from its start, which stays, to before ``end``) without
+    those closer to the point before them, or to ``end``, than a grid interval can be cut
+    (:meth:`~quatplan.timing.grid.Grid.room`: 1e-12 of the parameter's size), except
+    ``keep`` (the cusps). Where the pilot bisected a sharp turn to the last bit of the
+    parameter (squad_timed in a 2e-7 s segment at 849 s: points 1e-13 apart), the geometry
+    at such points is the rounding of the parameter, not the path's."""
+    tol = 1e-12 * max(abs(pts[0]), abs(end))
+    gap = np.diff(np.append(pts, end))
+    ok = np.r_[True, gap[:-1] > tol] & (end - pts > tol)
+    ok[0] = True
+    ok |= np.isin(pts, keep)
+    return pts[ok]
+
+
+def _alive(speed, s, seg, knots):
+    """Pilot samples whose direction of travel counts: at a segment's ends (where the speed
+    may vanish, a rest end, and the direction is rounding noise that would move the grid with
+    the last bits of another CPU) a speed above 1e-9 of the segment's highest; inside it, above
+    1e-12 (a near-cusp of c2's, where the speed falls to 2.7e-3 between samples at 1e2 and a
+    peak of 1e7, reverses there: its direction is good to 1e-6 rad and its turn is a stop)."""
+    top = np.maximum.reduceat(speed, np.flatnonzero(np.r_[True, seg[1:] != seg[:-1]]))
+    end = (s == knots[seg]) | (s == knots[np.minimum(seg + 1, len(knots) - 1)])
+    return speed > np.where(end, 1e-9, 1e-12) * top[seg]

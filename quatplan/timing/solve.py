@@ -25,7 +25,7 @@ from .constraints import AccelerationLimit, VelocityLimit
 from .grid import Grid, coarsened
 from .motion import Motion
 from .passes import controllable, forward, stage_bounds
-from .path import Channel, PathGeometry, sided
+from .path import Channel, PathGeometry, PointGeometry, sided
 
 #: The limits time_optimal accepts (rad/s and rad/s^2): far beyond any arm's, where the
 #: squared speeds of the timing stay well inside double precision.
@@ -145,7 +145,7 @@ def _stop_points(path: PathGeometry, s: np.ndarray) -> np.ndarray:
 class _Stages:
     """The timing problem on one grid: bounds, and the passes' solution."""
 
-    def __init__(self, grid: Grid, limits):
+    def __init__(self, grid: Grid, limits, caps: _Caps | None = None):
         path = grid.path
         flag = np.zeros(len(grid.s), bool)
         flag[_stop_points(path, grid.s)] = True
@@ -158,15 +158,51 @@ class _Stages:
         self.delta, self.lam = grid.delta, grid.lam
         self.grid, self.mids = grid.points, grid.mids
         xmax = np.full(len(self.s), np.inf)
+        xmax_acc = xmax.copy()
         rows, acc_rows, vel_rows = [], [], []
+        slow = np.ones(len(self.delta)) if caps is None else caps.at(self.s[:-1])
         for lim in limits:
             xmax = np.minimum(xmax, lim.xmax(self.grid[lim.channel]))
-            rows.append(lim.rows(self.mids[lim.channel], self.lam, self.delta))
+            if isinstance(lim, AccelerationLimit):
+                xmax_acc = np.minimum(xmax_acc, lim.xmax(self.grid[lim.channel]))
+            mid = self.mids[lim.channel]
+            if caps is not None and caps.s.size:
+                # an interval slowed by g: its velocity limit g times, its acceleration
+                # limit g^2 times tighter at its collocation point (the same as rates that
+                # many times larger)
+                g = slow if isinstance(lim, VelocityLimit) else slow**2
+                mid = PointGeometry(w=mid.w * g[:, None], a=mid.a * g[:, None])
+            rows.append(lim.rows(mid, self.lam, self.delta))
             (acc_rows if isinstance(lim, AccelerationLimit) else vel_rows).append(rows[-1])
+        # and its ends no faster than the velocity limit slowed by g allows
+        xmax = xmax / np.maximum(np.append(slow, 1.0), np.insert(slow, 0, 1.0))**2
         xmax[self.stops] = 0.0
         self.rows, self.acc_rows, self.vel_rows, self.xmax = rows, acc_rows, vel_rows, xmax
         K = controllable(self.delta.tolist(), xmax.tolist(), rows)
         self.x = np.asarray(forward(self.delta.tolist(), K, rows))
+        # grid points where the motion meets an acceleration limit's speed (the largest x at
+        # which some path acceleration keeps it within: a sharp turn there), not at rest
+        self.touch = (self.x >= xmax_acc * (1.0 - 1e-9)) & (xmax_acc > 0)
+
+    def sharp_turns(self, limits) -> np.ndarray:
+        """How far the direction of travel turns across every interval (from its start to its
+        collocation point and on to its end, rad), where the curvature term of an acceleration
+        limit is at least a tenth of the limit at one of those points; else 0."""
+        from .path import _angle
+
+        turn = np.zeros(len(self.delta))
+        x0, x1 = self.x[:-1], self.x[1:]
+        xm = (1.0 - self.lam) * x0 + self.lam * x1
+        for lim in limits:
+            if not isinstance(lim, AccelerationLimit):
+                continue
+            g, mid = self.grid[lim.channel], self.mids[lim.channel]
+            big = ((_ratios(lim, g.a_right[:-1] * x0[:, None]) > 0.1)
+                   | (_ratios(lim, mid.a * xm[:, None]) > 0.1)
+                   | (_ratios(lim, g.a_left[1:] * x1[:, None]) > 0.1))
+            t = _angle(g.w_right[:-1], mid.w) + _angle(mid.w, g.w_left[1:])
+            turn = np.maximum(turn, np.where(big, t, 0.0))
+        return turn
 
     def interval_times(self) -> np.ndarray:
         """The time of every interval at its constant path acceleration (s)."""
@@ -181,7 +217,8 @@ class _Stages:
         """The path acceleration at both ends of every interval: on the limit that binds in
         the interval (an interval whose end speed is the highest, or lowest, its collocation
         point allows rides that limit, so it is taken at both ends), else the interval's
-        constant one; within the limits at each end."""
+        constant one; within the limits at each end. Returns ``(a0, a1, bounds)``, bounds
+        ``(lo0, hi0, lo1, hi1)``: the path accelerations the limits allow at the two ends."""
         x0, x1 = self.x[:-1], self.x[1:]
         with np.errstate(divide="ignore", invalid="ignore"):
             u = np.where(self.delta > 0, (x1 - x0) / (2.0 * np.where(self.delta > 0,
@@ -217,7 +254,13 @@ class _Stages:
         a1 = np.where(up & np.isfinite(hi1), hi1, np.where(down & np.isfinite(lo1), lo1, u))
         a0 = np.minimum(np.maximum(a0, np.minimum(lo0, hi0)), hi0)
         a1 = np.minimum(np.maximum(a1, np.minimum(lo1, hi1)), hi1)
-        return np.where(self.delta > 0, a0, 0.0), np.where(self.delta > 0, a1, 0.0)
+        moving = self.delta > 0
+        # at a point where the motion meets an acceleration limit's speed (a sharp turn
+        # there) the path acceleration is pinned to one value: the motion keeps it there
+        t0, t1 = self.touch[:-1], self.touch[1:]
+        return (np.where(moving, a0, 0.0), np.where(moving, a1, 0.0),
+                (np.where(t0, np.minimum(lo0, hi0), -np.inf), np.where(t0, hi0, np.inf),
+                 np.where(t1, np.minimum(lo1, hi1), -np.inf), np.where(t1, hi1, np.inf)))
 
     def motion(self, curve, path, limits) -> Motion:
         sigma = np.concatenate([[0.0], np.cumsum(self.delta)])
@@ -237,17 +280,37 @@ class _Stages:
         exact = _exact_geometry(self, motion, r)
         if exact is not None:
             r[exact[0]] = exact[1]
+            r[exact[0], 0], r[exact[0], 1] = 0.0, 1.0
         x, acc = motion._at_fraction(i, r)
         vel = np.sqrt(x)
+        # intervals too short to halve where the geometry changes fast (a sharp turn, a
+        # minimum of the path's speed, a point where the motion meets an acceleration
+        # limit's speed): the motion itself is checked at 33 times, in up to OWN_CHECKS of
+        # them (where a path turns below the rounding of its parameter throughout, as c2's
+        # swing through a 3e-7 s interval at 84 s, 49,000 such intervals; the rest keep the
+        # interpolated check)
+        own = np.flatnonzero(~self.grid_.room() & (self.delta > 0) & (
+            motion._exact | self.touch[:-1] | self.touch[1:]
+            | (self.sharp_turns(limits) > SHARP_TURN)))
+        if own.size > OWN_CHECKS:
+            own = np.sort(own[np.argsort(self.delta[own])[-OWN_CHECKS:]])
+        if own.size:
+            ii = np.repeat(own, 33)
+            tau = np.tile(np.linspace(0.0, 1.0, 33), own.size) * motion._dt[ii] * motion.scale
+            names = [c.name for c in self.grid_.path.channels]
+            evaluated = dict(zip(names, motion._both_rates(ii, tau, range(len(names))),
+                                 strict=True))
         # Lagrange weights of the nodes r = 0, lam_m, 1 at r
         m = self.lam[:, None]
         l0 = (r - m) * (r - 1.0) / m
         l1 = r * (r - 1.0) / (m * (m - 1.0))
         l2 = r * (r - m) / (1.0 - m)
         factor = np.ones(n)
-        # an interval shorter than TINY_ARC of the path (beside a rest end, where the
-        # path's curvature is the rounding noise of a vanishing speed) is not judged
-        resolved = self.delta > TINY_ARC * self.grid_.path.length
+        # an interval shorter than TINY_ARC of the path (beside a cusp of a path that
+        # detours by 1e6 rad, where halving it follows the rounding of the geometry) is not
+        # judged, unless it is too short to halve in its parameter (a turn there is slowed
+        # instead, not halved)
+        resolved = self.delta > 0
         for lim in limits:
             g, mid = self.grid[lim.channel], self.mids[lim.channel]
 
@@ -259,14 +322,23 @@ class _Stages:
             a = at(g.a_right[:-1], mid.a, g.a_left[1:])
             if exact is not None:
                 # beside a point where the path's speed vanishes (a rest end, a cusp) its
-                # curvature does not interpolate: there the geometry at the points themselves
+                # curvature does not interpolate: there the geometry at the points themselves,
+                # and at the two ends the grid's own (the stages' geometry: a turn at a grid
+                # point, where the motion meets its acceleration limit's speed, is checked)
                 rows, (we, ae) = exact[0], exact[2][lim.channel]
                 w[rows], a[rows] = we, ae
+                w[rows, 0], a[rows, 0] = g.w_right[rows], g.a_right[rows]
+                w[rows, 1], a[rows, 1] = g.w_left[rows + 1], g.a_left[rows + 1]
             if isinstance(lim, VelocityLimit):
                 values = w * vel[..., None]
             else:
                 values = w * acc[..., None] + a * x[..., None]
             f = _ratios(lim, values.reshape(-1, 3)).reshape(n, -1).max(axis=1)
+            if own.size:
+                # an interval too short to halve: the motion itself at 33 times, where a
+                # turn sharper than the interpolation follows may lie between those points
+                got = evaluated[lim.channel][0 if isinstance(lim, VelocityLimit) else 1]
+                f[own] = np.maximum(f[own], _ratios(lim, got).reshape(own.size, -1).max(axis=1))
             if isinstance(lim, AccelerationLimit):
                 f = np.sqrt(f)
             factor = np.maximum(factor, np.where(resolved, f, 1.0))
@@ -281,7 +353,8 @@ def _exact_geometry(stages, motion, r):
     shape (len(rows), k, 3)."""
     from .motion import _GAUSS_W, _GAUSS_X
 
-    rows = np.flatnonzero(motion._exact)
+    # (and in intervals too short to halve: a turn there is not interpolated either)
+    rows = np.flatnonzero(motion._exact | ~stages.grid_.room())
     if not rows.size:
         return None
     k, g = r.shape[1], len(_GAUSS_X)
@@ -317,8 +390,9 @@ def _ratios(lim, values) -> np.ndarray:
     return np.linalg.norm(values, axis=1) / float(lim.limit)
 
 
-#: Intervals shorter than this fraction of the path's arc length are not checked against the
-#: limits (nor halved): the time the motion spends in them is of the order of its square root.
+#: Intervals shorter than this fraction of the path's arc length are not halved (beside a cusp
+#: of a path that detours by 1e6 rad, halving them follows the rounding of the geometry): the
+#: time the motion spends in them is of the order of the square root of their length.
 TINY_ARC = 1e-13
 
 #: The motion is within every limit to this time factor (an acceleration within twice this,
@@ -326,31 +400,83 @@ TINY_ARC = 1e-13
 #: taken out by stretching the time.
 LIMIT_TOL = 2.5e-4
 LOCAL_ROUNDS = 24
+#: Where the path's curvature is at least a tenth of an acceleration limit (at the motion's
+#: speed), no interval turns by more than this (rad).
+SHARP_TURN = 0.05
+#: At most this many intervals too short to halve are checked on the motion itself.
+OWN_CHECKS = 256
 #: Across an interval that neither starts nor ends at rest, x changes by at most this factor.
 X_RATIO = 2.5
 
 
-def _within(curve, grid: Grid, limits, rtol):
+class _Caps:
+    """Time factors by which intervals too short to cut (:meth:`Grid.room`) are slowed, by the
+    parameter value of their start (grid points keep their values when the grid is refined,
+    and such an interval is never cut): where one exceeds a limit, the motion is slowed inside
+    it by the factor it needs, instead of the whole motion being stretched by it."""
+
+    def __init__(self):
+        self.s, self.g = np.empty(0), np.empty(0)
+
+    def at(self, s) -> np.ndarray:
+        out = np.ones(len(s))
+        if self.s.size:
+            i = np.minimum(np.searchsorted(self.s, s), self.s.size - 1)
+            hit = self.s[i] == s
+            out[hit] = self.g[i[hit]]
+        return out
+
+    def tighten(self, s, g) -> None:
+        """Slow the intervals starting at ``s`` by ``g`` more (factors multiply)."""
+        old = self.at(s)
+        self.s, inverse = np.unique(np.concatenate([self.s, s]), return_inverse=True)
+        factor = np.ones(self.s.size)
+        np.maximum.at(factor, inverse, np.concatenate([self.g, old * g]))
+        self.g = factor
+
+
+def _within(curve, grid: Grid, limits, rtol, caps: _Caps):
     """The stages on a grid whose intervals have been halved where the motion exceeds a limit
-    by more than LIMIT_TOL; returns (stages, motion, time stretch): 1 if within LIMIT_TOL,
-    else (after LOCAL_ROUNDS halvings) the factor that takes out what is left."""
+    by more than LIMIT_TOL (or, where an interval is too short to halve, slowed at its ends:
+    ``caps`` is tightened in place); returns (stages, motion, time stretch): 1 if within
+    LIMIT_TOL, else (after LOCAL_ROUNDS rounds) the factor that takes out what is left."""
+    history = []
     for _ in range(LOCAL_ROUNDS):
-        st = _Stages(grid, limits)
+        st = _Stages(grid, limits, caps)
         motion = st.motion(curve, grid.path, limits)
         factor = st.excess(motion, limits)
         worst = float(factor.max(initial=1.0))
+        history.append((len(st.s), worst))
+        room = st.grid_.room()
+        if _stalled(history) or room.mean() < 0.5:
+            # (a grid most of whose intervals are too short to halve is as fine as the
+            # curve's parameter allows)
+            break
+        stuck = np.flatnonzero((factor > 1.0 + LIMIT_TOL) & ~room)
+        if stuck.size:
+            # a little more than the factor, so that the next round is within
+            caps.tighten(st.s[stuck], factor[stuck] * (1.0 + 0.5 * LIMIT_TOL))
         # an interval where the motion switches (from a limit to cruising, say) holds an error
         # of up to its own duration: halved until the switches together hold at most a
         # quarter of rtol
         allowed = 0.25 * rtol * motion._t[-1] / max(1, int(st.transition.sum()))
-        switching = st.transition & (motion._dt > allowed)
+        switching = st.transition & (motion._dt > allowed) & room
         # an interval over which the speed changes by a large factor (beside a rest, where
         # x grows from 0 as the arc length) holds a time law that its 9 nodes do not follow
         # to 1e-6: halved until x changes by at most X_RATIO across every interval that does
         # not start or end at rest
         lo_x, hi_x = np.minimum(st.x[:-1], st.x[1:]), np.maximum(st.x[:-1], st.x[1:])
-        uneven = (lo_x > 0) & (hi_x > X_RATIO * lo_x) & (st.delta > TINY_ARC * grid.path.length)
-        if worst <= 1.0 + LIMIT_TOL and not switching.any() and not uneven.any():
+        uneven = ((lo_x > 0) & (hi_x > X_RATIO * lo_x) & (st.delta > TINY_ARC * grid.path.length)
+                  & room)
+        # an interval across which the path turns sharply where its curvature is a good part
+        # of an acceleration limit: the geometry inside it, interpolated from its ends and
+        # its middle, is not what the check needs (SQUAD on 200 random keys: an interval that
+        # turned by 1.9 rad, its curvature peaking at 29 /rad between 17 and 11 at its nodes,
+        # hid an acceleration 64% over the limit): halved until it turns by SHARP_TURN at most
+        turn = st.sharp_turns(limits) * room
+        sharp = turn > SHARP_TURN
+        if (worst <= 1.0 + LIMIT_TOL and not switching.any() and not uneven.any()
+                and not sharp.any()):
             return st, motion, 1.0
         # cut each interval into as many parts as its error needs, at most 16 at a time:
         # an excess falls as the square of the interval's length where the motion rides a
@@ -360,8 +486,23 @@ def _within(curve, grid: Grid, limits, rtol):
                                        np.sqrt((factor - 1.0) / (0.5 * LIMIT_TOL)), 1.0),
                               np.where(switching, motion._dt / allowed, 1.0))
         need = np.where(uneven, np.maximum(need, 2.0), need)
+        need = np.where(sharp, np.maximum(need, turn / SHARP_TURN), need)
         grid = st.grid_.split(np.clip(np.ceil(need), 1, 16).astype(int))
+        if grid is st.grid_ and not stuck.size:    # nothing left to cut, nor to slow
+            break
     return st, motion, (worst if worst > 1.0 + LIMIT_TOL else 1.0)
+
+
+def _stalled(history, rounds: int = 4) -> bool:
+    """Whether the last ``rounds`` rounds of :func:`_within` neither grew the grid by 1% nor
+    brought the excess down by a tenth of itself: where a path turns below the rounding of
+    its parameter (c2's swing through a 3e-7 s interval at 84 s: 50,000 intervals, 49,000
+    too short to halve, 4 s a round) more rounds would not help; what is left is taken out
+    by stretching the time."""
+    if len(history) <= rounds:
+        return False
+    (n0, w0), (n1, w1) = history[-rounds - 1], history[-1]
+    return n1 < 1.01 * n0 and (w1 - 1.0) > 0.9 * (w0 - 1.0)
 
 
 def time_optimal(curve, omega_max, alpha_max, *, per_axis=False, grid=None,
@@ -420,12 +561,10 @@ def time_optimal(curve, omega_max, alpha_max, *, per_axis=False, grid=None,
     - A held pose (a stretch that does not turn) takes no time.
     - The motion is within every limit wherever it is sampled, to 0.1% (tested; 0.05% in
       practice): it was checked at 9 points of every grid interval, intervals beyond
-      :data:`LIMIT_TOL` were halved, and any excess left was taken out by stretching the time
-      (the factor is :attr:`Motion.scale`). Not inside a turn sharper than the grid can
-      resolve (within :data:`TINY_ARC` of the path's arc, too short to halve): ``squad_timed``
-      with a 1 ms interval beside a 998 s one turns so within 1e-13 of its arc beside a knot,
-      and exceeds its acceleration limit there by up to 0.36% for 1e-7 s (a known failure,
-      tested as such).
+      :data:`LIMIT_TOL` were halved, an interval too short to halve in its parameter's
+      floating point (a turn within 1e-13 of the path's arc: ``squad_timed`` with a 1 ms
+      interval beside a 998 s one) was slowed inside itself by the factor it needed, and any
+      excess left was taken out by stretching the time (the factor is :attr:`Motion.scale`).
 
     Examples
     --------
@@ -461,8 +600,9 @@ def solve_path(curve, channels, knots, limits, start: int, rtol: float) -> Motio
         raise ValueError(f"curve does not turn (its path is {path.length:.3g} long in all, "
                          f"less than {STILL_ANGLE:g}): there is nothing to time")
     grid = Grid(path, *path.grid(int(start)))
+    caps = _Caps()
     while True:
-        st, motion, stretch = _within(curve, grid, limits, rtol)
+        st, motion, stretch = _within(curve, grid, limits, rtol, caps)
         duration = motion.duration * stretch
         # the same problem with every other grid point left out (no new evaluation): the
         # change of the duration bounds its error from above (the error is of the second
@@ -472,16 +612,20 @@ def solve_path(curve, channels, knots, limits, start: int, rtol: float) -> Motio
         protect[np.isin(st.s, path.knots)] = True
         protect[1:-1] |= protect[:-2] & protect[2:]     # a point between two stops stays
         cgrid, starts, merged = coarsened(st.grid_, protect)
-        coarse = _Stages(cgrid, limits)
+        coarse = _Stages(cgrid, limits, caps)
         # plus what the intervals into a stop may still hold (up to their own duration)
         change = (abs(duration - coarse.duration()) / duration
                   + float(motion._dt[st.transition].sum()) / motion._t[-1])
-        if change <= rtol or len(st.s) > max(MAX_INTERVALS, 100 * (len(knots) - 1)):
+        if (change <= rtol or len(st.s) > max(MAX_INTERVALS, 100 * (len(knots) - 1))
+                or st.grid_.room().mean() < 0.5):
             break
         grid = st.grid_.split(_where_to_halve(st, coarse, starts, merged, rtol))
+        if grid is st.grid_:                           # too short to cut anywhere it would
+            break
     if stretch > 1.0:
         motion = motion.scaled(stretch)
-    motion.accuracy = float(change)
+    # (the stretch is above the grid's optimum by its own factor: an estimate says so)
+    motion.accuracy = float(change) + (stretch - 1.0)
     return motion
 
 
