@@ -31,6 +31,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._algebra import _cross
+
 
 @dataclass(frozen=True)
 class NormRows:
@@ -148,7 +150,7 @@ class AccelerationLimit:
             if not self.per_axis:
                 A = float(self.limit)
                 nw = np.sqrt(_norm_sq(w))
-                turn = np.where(nw > 0, np.sqrt(_norm_sq(np.cross(w, a))) / np.where(
+                turn = np.where(nw > 0, np.sqrt(_norm_sq(_cross(w, a))) / np.where(
                     nw > 0, nw, 1), np.sqrt(_norm_sq(a)))
                 return np.where(turn > 0, A / np.where(turn > 0, turn, 1), np.inf)
             A = np.asarray(self.limit, dtype=float)
@@ -175,7 +177,7 @@ class AccelerationLimit:
             A = float(self.limit)
             # P x Q = -(w x a) / 2 Delta, and P + Q = a: no cancellation
             return NormRows(pp=_norm_sq(P), qq=_norm_sq(Q), pq=np.einsum("ij,ij->i", P, Q),
-                            aa=A * A, dd=_norm_sq(np.cross(mid.w, mid.a)) / two[:, 0]**2,
+                            aa=A * A, dd=_norm_sq(_cross(mid.w, mid.a)) / two[:, 0]**2,
                             qa=np.einsum("ij,ij->i", Q, mid.a))
         A = np.asarray(self.limit, dtype=float)[:, None]
         P, Q = P.T, Q.T                                      # (3, stages)
