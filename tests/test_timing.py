@@ -434,6 +434,20 @@ def test_within_the_limits_on_key_times_from_1e7_to_1e3_s(seed, method):
     assert np.linalg.norm(a, axis=1).max() <= 2 * (1 + WITHIN)
 
 
+def test_per_axis_limits_hold_at_a_rest_end():
+    # c2 through two keys 191 s apart, per axis: at its last point the geometry was taken
+    # "a little to the right", outside the segment, where the direction of a rest is rounding
+    # noise: its components were 1.36 times the x limit at the end of the motion
+    rng = np.random.default_rng(11)
+    n = int(rng.integers(2, 7))
+    keys, times = random_keys(rng, n), _spread_times(rng, n)
+    W, A = np.array([1.0, 0.7, 1.3]), np.array([2.0, 2.5, 1.5])
+    motion = qp.time_optimal(qp.Curve(keys, "c2", times=times), W, A, per_axis=True)
+    _, w, a = motion.sampled(32)
+    assert (np.abs(w) / W).max() <= 1 + WITHIN
+    assert (np.abs(a) / A).max() <= 1 + WITHIN
+
+
 @pytest.mark.slow
 def test_limits_far_beyond_any_arm_are_timed_and_beyond_those_refused():
     lo, hi = LIMIT_RANGE

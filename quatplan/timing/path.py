@@ -405,8 +405,14 @@ class PathGeometry:
         scale = np.maximum(self.segment_lengths[seg] / width, 1e-300)
         small = speed <= 1e-9 * scale
         if small.any():
-            at = s[small] + (1 if side == "right" else -1) * NUDGE * width[small]
-            at = np.clip(at, self.knots[seg[small]], self.knots[seg[small] + 1])
+            # inside the segment: to the given side, or to the other at the segment's own end
+            # (the right of a segment's last point is outside it: c2's direction there, at
+            # its rest end, was rounding noise, its components 1.36 times a per-axis limit)
+            step = (1 if side == "right" else -1) * NUDGE * width[small]
+            lo, hi = self.knots[seg[small]], self.knots[seg[small] + 1]
+            at = s[small] + step
+            at = np.where((at > hi) | (at < lo), s[small] - step, at)
+            at = np.clip(at, lo, hi)
             n1, n2 = channel_rates_both(self.channels, at, seg[small], self.knots)
             for v, n in zip(v1 + v2, n1 + n2, strict=True):
                 v[small] = n
