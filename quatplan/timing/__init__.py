@@ -11,7 +11,9 @@ have closed forms. One module per idea:
 - :mod:`~quatplan.timing.constraints`: limits as bounds of the phase plane;
 - :mod:`~quatplan.timing.passes`: the backward and forward passes;
 - :mod:`~quatplan.timing.motion`: the timed path, :class:`Motion`;
-- :mod:`~quatplan.timing.solve`: :func:`time_optimal` (check, refine).
+- :mod:`~quatplan.timing.stages`: the problem on one grid, its solution and the check of its
+  motion;
+- :mod:`~quatplan.timing.solve`: :func:`time_optimal` (check the arguments, refine the grid).
 """
 
 from .constraints import AccelerationLimit, VelocityLimit
