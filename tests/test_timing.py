@@ -434,6 +434,19 @@ def test_within_the_limits_on_key_times_from_1e7_to_1e3_s(seed, method):
     assert np.linalg.norm(a, axis=1).max() <= 2 * (1 + WITHIN)
 
 
+@pytest.mark.slow
+def test_the_motion_keeps_its_limits_into_a_rest_end_of_a_long_path():
+    # c2 through six random keys, intervals from 1e-7 to 1e3 s: a 1.7e8 s motion. Sampled evenly
+    # in time it read 5,993 rad/s^2 at its end, where its speed was 1e-8 short of the stop
+    # and the curvature of the rest end's point, rounding over a vanishing speed, was 1e19
+    rng = np.random.default_rng(0)
+    n = int(rng.integers(2, 7))
+    keys, times = random_keys(rng, n), _spread_times(rng, n)
+    motion = qp.time_optimal(qp.Curve(keys, "c2", times=times), 1.0, 2.0)
+    rw, ra = ratios(motion, 1.0, 2.0)
+    assert rw <= 1 + WITHIN and ra <= 1 + WITHIN
+
+
 def test_per_axis_limits_hold_at_a_rest_end():
     # c2 through two keys 191 s apart, per axis: at its last point the geometry was taken
     # "a little to the right", outside the segment, where the direction of a rest is rounding

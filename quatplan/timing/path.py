@@ -422,11 +422,16 @@ class PathGeometry:
         sp = np.where(moving, sp_at, 1.0)
         sig_ss = np.einsum("ij,ij->i", V1, V2) / sp
         out = []
+        # where the speed vanishes (a rest end, a cusp) the curvature of the point a little
+        # inside is rounding over a vanishing speed squared (1e19 /rad at c2's rest end, read
+        # as 6,000 rad/s^2 where the motion's speed is 1e-8 short of its stop); the motion
+        # is at rest there, and its curvature term vanishes with its speed: taken as 0
+        curved = moving & ~small
         for w, a in zip(v1, v2, strict=True):
             w_sig = w / sp[:, None]
             a_sig = (a - w_sig * sig_ss[:, None]) / (sp**2)[:, None]
             out.append((np.where(moving[:, None], w_sig, 0.0),
-                        np.where(moving[:, None], a_sig, 0.0)))
+                        np.where(curved[:, None], a_sig, 0.0)))
         return speed, out
 
 
