@@ -186,13 +186,13 @@ class Motion:
         self._sigma = np.asarray(sigma, float)
         self._delta = np.diff(self._sigma)
         x = np.maximum(np.asarray(x, float), 0.0)
-        a0, a1 = (np.asarray(e, float) for e in ends[:2])
+        a0, a1, (lo0, hi0, lo1, hi1) = ends
+        a0, a1 = np.asarray(a0, float), np.asarray(a1, float)
         x0, x1 = x[:-1], x[1:]
         d = self._delta
         m0, m1 = 2.0 * a0 * d, 2.0 * a1 * d                 # slopes per unit of r
-        # the path accelerations the limits allow at each end (where the motion meets a
-        # sharp turn at its limit's speed, only one): what the slopes are kept within
-        lo0, hi0, lo1, hi1 = ends[2] if len(ends) > 2 else (-np.inf, np.inf) * 2
+        # (lo0 .. hi1: the path accelerations the limits allow at each end; where the motion
+        # meets a sharp turn at its limit's speed, only one: what the slopes are kept within)
         # a cubic that would dip below 0 (or stop inside) keeps the constant acceleration
         r = np.linspace(0.0, 1.0, 17)[1:-1]
         xr, _ = _cubic(r[None, :], x0[:, None], x1[:, None], m0[:, None], m1[:, None])

@@ -150,9 +150,11 @@ X_RATIO = 2.5
 
 def _within(curve, grid: Grid, limits, rtol, caps: Caps):
     """The stages on a grid whose intervals have been halved where the motion exceeds a limit
-    by more than LIMIT_TOL (or, where an interval is too short to halve, slowed at its ends:
-    ``caps`` is tightened in place); returns (stages, motion, time stretch): 1 if within
-    LIMIT_TOL, else (after LOCAL_ROUNDS rounds) the factor that takes out what is left."""
+    by more than LIMIT_TOL, turns sharply, switches or changes speed fast (or, where an
+    interval is too short to halve, slowed inside itself: ``caps`` is tightened in place);
+    returns (stages, motion, time stretch): 1 if within LIMIT_TOL, else (after LOCAL_ROUNDS
+    rounds, or when the rounds stall or most of the grid cannot be cut) the factor that takes
+    out what is left."""
     history = []
     for _ in range(LOCAL_ROUNDS):
         st = Stages(grid, limits, caps)
@@ -186,7 +188,7 @@ def _within(curve, grid: Grid, limits, rtol, caps: Caps):
         # its middle, is not what the check needs (SQUAD on 200 random keys: an interval that
         # turned by 1.9 rad, its curvature peaking at 29 /rad between 17 and 11 at its nodes,
         # hid an acceleration 64% over the limit): halved until it turns by SHARP_TURN at most
-        turn = st.sharp_turns(limits) * room
+        turn = st.turn * room
         sharp = turn > SHARP_TURN
         if (worst <= 1.0 + LIMIT_TOL and not switching.any() and not uneven.any()
                 and not sharp.any()):

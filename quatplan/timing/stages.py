@@ -15,9 +15,9 @@ import numpy as np
 
 from .constraints import AccelerationLimit, VelocityLimit
 from .grid import Grid
-from .motion import Motion
+from .motion import _GAUSS_W, _GAUSS_X, Motion
 from .passes import controllable, forward, stage_bounds
-from .path import PathGeometry, PointGeometry
+from .path import PathGeometry, PointGeometry, _angle
 
 #: Where the path's curvature is at least a tenth of an acceleration limit (at the motion's
 #: speed), no interval turns by more than this (rad).
@@ -76,13 +76,13 @@ class Stages:
         # grid points where the motion meets an acceleration limit's speed (the largest x at
         # which some path acceleration keeps it within: a sharp turn there), not at rest
         self.touch = (self.x >= xmax_acc * (1.0 - 1e-9)) & (xmax_acc > 0)
+        #: per interval, its turn where the curvature matters (:meth:`_sharp_turns`)
+        self.turn = self._sharp_turns(limits)
 
-    def sharp_turns(self, limits) -> np.ndarray:
+    def _sharp_turns(self, limits) -> np.ndarray:
         """How far the direction of travel turns across every interval (from its start to its
         collocation point and on to its end, rad), where the curvature term of an acceleration
         limit is at least a tenth of the limit at one of those points; else 0."""
-        from .path import _angle
-
         turn = np.zeros(len(self.delta))
         x0, x1 = self.x[:-1], self.x[1:]
         xm = (1.0 - self.lam) * x0 + self.lam * x1
@@ -165,8 +165,10 @@ class Stages:
         """The time factor each interval of ``motion`` needs to be within every limit (1:
         within): at its two ends (one-sided) and at 7 points inside, with the geometry
         interpolated (quadratically in arc length) from its ends and its collocation point;
-        beside a point where the path's speed vanishes, at 7 points even in the curve's own
-        parameter with the geometry there (:func:`_exact_geometry`)."""
+        beside a point where the path's speed vanishes, and in an interval too short to
+        halve, at 7 points even in the curve's own parameter with the geometry there
+        (:func:`_exact_geometry`); and in up to :data:`OWN_CHECKS` intervals too short to
+        halve where the geometry changes fast, on the motion itself at 33 times."""
         n = len(self.delta)
         r = np.concatenate([[0.0, 1.0], np.arange(1, 8) / 8.0])[None, :] * np.ones((n, 1))
         i = np.repeat(np.arange(n), r.shape[1]).reshape(n, -1)
@@ -184,7 +186,7 @@ class Stages:
         # interpolated check)
         own = np.flatnonzero(~self.grid_.room() & (self.delta > 0) & (
             motion._exact | self.touch[:-1] | self.touch[1:]
-            | (self.sharp_turns(limits) > SHARP_TURN)))
+            | (self.turn > SHARP_TURN)))
         if own.size > OWN_CHECKS:
             own = np.sort(own[np.argsort(self.delta[own])[-OWN_CHECKS:]])
         if own.size:
@@ -243,8 +245,6 @@ def _exact_geometry(stages, motion, r):
     fractions of the arc length follow by Gauss-Legendre quadrature of the speed. ``None``, or
     ``(rows, r_arc, {channel: (w, a)})``, ``r_arc`` of shape (len(rows), k) and ``w``, ``a`` of
     shape (len(rows), k, 3)."""
-    from .motion import _GAUSS_W, _GAUSS_X
-
     # (and in intervals too short to halve: a turn there is not interpolated either)
     rows = np.flatnonzero(motion._exact | ~stages.grid_.room())
     if not rows.size:
