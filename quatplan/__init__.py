@@ -94,6 +94,7 @@ from .smoothness import (
     segment_swings,
 )
 from .timing import Motion, time_optimal, uniform_scaling_duration
+from .toolpath import ToolPath
 
 __version__ = "0.2.0"
 
@@ -118,6 +119,7 @@ __all__ = [
     "SplineCurve",
     "SquadCurve",
     "SquadTimedCurve",
+    "ToolPath",
     "angular_acceleration",
     "angular_velocity",
     "angular_velocity_segments",

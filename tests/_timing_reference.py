@@ -26,7 +26,7 @@ def _profile(curve, W, A, n):
     knots = np.asarray(curve.knots, float)
     nseg = len(knots) - 1
     per = max(200, int(4 * n / nseg))
-    pieces, theta0, seg_th = [], 0.0, []
+    pieces = []
     for j in range(nseg):
         s = np.linspace(knots[j], knots[j + 1], per + 1)
         side = np.where(s >= knots[j + 1], "left", "right")
@@ -35,25 +35,8 @@ def _profile(curve, W, A, n):
             m = side == sd
             if m.any():
                 w[m] = curve(s[m], 1, frame="world", side=sd)
-        sp = np.linalg.norm(w, axis=1)
-        cum = theta0 + np.concatenate([[0.0], np.cumsum(0.5 * (sp[1:] + sp[:-1]) * np.diff(s))])
-        pieces.append((s, cum))
-        seg_th.append(cum[-1] - theta0)
-        theta0 = cum[-1]
-    total = theta0
-    grid_s, grid_seg, grid_th = [], [], []
-    for j, (s, cum) in enumerate(pieces):
-        count = max(2, int(math.ceil(n * seg_th[j] / total))) if seg_th[j] > 1e-12 * total else 1
-        targets = np.linspace(cum[0], cum[-1], count + 1)[:-1]
-        grid_s.append(np.interp(targets, cum, s))
-        grid_th.append(targets)
-        grid_seg.append(np.full(count, j))
-    grid_s.append(knots[-1:])
-    grid_th.append(np.array([total]))
-    grid_seg.append(np.array([nseg - 1]))
-    s = np.concatenate(grid_s)
-    th = np.concatenate(grid_th)
-    seg = np.concatenate(grid_seg)
+        pieces.append((s, np.linalg.norm(w, axis=1)))
+    s, th, seg, seg_th, total = _even_grid(pieces, knots, n)
     end = s >= knots[seg + 1]
     w = np.empty((len(s), 3))
     a = np.empty((len(s), 3))
@@ -111,6 +94,31 @@ def _profile(curve, W, A, n):
     return float(dt.sum())
 
 
+def _even_grid(pieces, knots, n):
+    """A grid of about ``n`` intervals even in the arc length whose speed is sampled on each
+    segment (``pieces``: (s, speed) per segment, trapezoid rule): ``(s, arc, seg, arc of each
+    segment, total)``; a segment that does not move gets its first knot only."""
+    nseg = len(knots) - 1
+    cums, seg_len, start = [], [], 0.0
+    for s, sp in pieces:
+        cum = start + np.concatenate([[0.0], np.cumsum(0.5 * (sp[1:] + sp[:-1]) * np.diff(s))])
+        cums.append(cum)
+        seg_len.append(cum[-1] - start)
+        start = cum[-1]
+    total = start
+    gs, garc, gseg = [], [], []
+    for j, ((s, _), cum) in enumerate(zip(pieces, cums, strict=True)):
+        count = max(2, int(math.ceil(n * seg_len[j] / total))) if seg_len[j] > 1e-12 * total else 1
+        targets = np.linspace(cum[0], cum[-1], count + 1)[:-1]
+        gs.append(np.interp(targets, cum, s))
+        garc.append(targets)
+        gseg.append(np.full(count, j))
+    gs.append(knots[-1:])
+    garc.append(np.array([total]))
+    gseg.append(np.array([nseg - 1]))
+    return (np.concatenate(gs), np.concatenate(garc), np.concatenate(gseg), seg_len, total)
+
+
 def _direction(curve, knots, k, side):
     """The unit direction of w_s at knot k from one side; where it vanishes there, 1e-6 of
     the segment inside."""
@@ -128,3 +136,133 @@ def reference_duration(curve, W, A, n=20000):
     t1 = _profile(curve, W, A, n)
     t2 = _profile(curve, W, A, 2 * n)
     return 2.0 * t2 - t1, t1, t2
+
+
+# ------------------------------------------------------------------ a tool path ---------------
+
+def _tool_profile(path, W, A, V, Acc, L, n):
+    knots = np.asarray(path.knots, float)
+    nseg = len(knots) - 1
+    per = max(200, int(4 * n / nseg))
+    pieces = []
+    for j in range(nseg):
+        s = np.linspace(knots[j], knots[j + 1], per + 1)[:-1]
+        s = np.concatenate([s, [knots[j + 1]]])
+        wj, pj = _tool_rates_on(path, s, j, 1)
+        pieces.append((s, np.sqrt(np.sum(wj**2, axis=1) + np.sum(pj**2, axis=1) / L**2)))
+    s, z, seg, _, _ = _even_grid(pieces, knots, n)
+    # geometry per unit of zeta: w_z = w_s / z_s, a_z = (a_s - w_z z_ss) / z_s^2, z_ss = V.V_s
+    # / z_s over the stacked vector V = (w_s, p_s / L); where z_s vanishes (a rest end), a
+    # little inside the segment
+    width = np.diff(knots)[seg]
+    w1, p1 = _tool_rates_on(path, s, seg, 1)
+    zs = np.sqrt(np.sum(w1**2, axis=1) + np.sum(p1**2, axis=1) / L**2)
+    small = zs <= 1e-9 * max(zs.max(), 1e-300)
+    if small.any():
+        inward = np.where(s[small] >= knots[seg[small] + 1], -1e-6, 1e-6) * width[small]
+        s = s.copy()
+        s[small] += inward
+        w1, p1 = _tool_rates_on(path, s, seg, 1)
+        zs = np.sqrt(np.sum(w1**2, axis=1) + np.sum(p1**2, axis=1) / L**2)
+    w2, p2 = _tool_rates_on(path, s, seg, 2)
+    zss = (np.sum(w1 * w2, axis=1) + np.sum(p1 * p2, axis=1) / L**2) / zs
+    geo = []
+    for v1, v2, vel, acc in ((w1, w2, W, A), (p1, p2, V, Acc)):
+        vz = v1 / zs[:, None]
+        az = (v2 - vz * zss[:, None]) / zs[:, None] ** 2
+        geo.append((vz, az, vel, acc))
+    m = len(s)
+    M = np.full(m, np.inf)
+    for vz, _, vel, _ in geo:
+        e = np.sum(vz**2, axis=1)
+        M = np.minimum(M, np.where(e > 0, vel * vel / np.where(e > 0, e, 1), np.inf))
+    # corners: the stacked direction jumps at a knot
+    for k in range(1, nseg):
+        a1, b1 = _tool_rates_on(path, np.array([knots[k]]), np.array([k - 1]), 1)
+        a2, b2 = _tool_rates_on(path, np.array([knots[k]]), np.array([k]), 1)
+        u1 = np.concatenate([a1[0], b1[0] / L])
+        u2 = np.concatenate([a2[0], b2[0] / L])
+        n1, n2 = np.linalg.norm(u1), np.linalg.norm(u2)
+        if n1 == 0 or n2 == 0 or math.acos(float(np.clip(u1 @ u2 / (n1 * n2), -1, 1))) > 1e-6:
+            M[np.searchsorted(s, knots[k])] = 0.0
+    M[0] = M[-1] = 0.0
+    coeffs = [(np.sum(vz**2, axis=1).tolist(), np.sum(vz * az, axis=1).tolist(),
+               np.sum(az**2, axis=1).tolist(), acc * acc) for vz, az, _, acc in geo]
+
+    def bounds(j, x):
+        lo, hi = -math.inf, math.inf
+        for e, b, aa, AA in coeffs:
+            ej, bj = e[j], b[j]
+            if ej <= 0:
+                if aa[j] * x * x > AA:
+                    return math.inf, -math.inf
+                continue
+            r = ej * AA - (ej * aa[j] - bj * bj) * x * x
+            if r < 0:
+                return math.inf, -math.inf
+            r = math.sqrt(r)
+            lo, hi = max(lo, (-bj * x - r) / ej), min(hi, (-bj * x + r) / ej)
+        return lo, hi
+
+    d = np.diff(z).tolist()
+    Ml = M.tolist()
+    K = [0.0] * m
+    for j in range(m - 2, -1, -1):
+        if d[j] <= 0:
+            K[j] = min(Ml[j], K[j + 1])
+            continue
+
+        def ok(x, j=j):
+            lo, hi = bounds(j, x)
+            return lo <= hi and x + 2 * d[j] * lo <= K[j + 1] * (1 + 1e-12)
+
+        top = min(Ml[j], 1e30)
+        if ok(top):
+            K[j] = top
+            continue
+        a, b = 0.0, top
+        for _ in range(48):
+            mid = 0.5 * (a + b)
+            a, b = (mid, b) if ok(mid) else (a, mid)
+        K[j] = a
+    X = [0.0] * m
+    for j in range(m - 1):
+        lo, hi = bounds(j, X[j])
+        step = X[j] + 2.0 * d[j] * hi if hi > lo else X[j]
+        X[j + 1] = max(0.0, min(step, K[j + 1]))
+    v = np.sqrt(np.array(X))
+    dz = np.diff(z)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        dt = np.where(dz > 0, 2 * dz / (v[:-1] + v[1:]), 0.0)
+    return float(dt.sum())
+
+
+def _tool_rates_on(path, s, seg, order):
+    """Angular and linear rates on explicit segments (the segment of each point given)."""
+    s = np.asarray(s, float)
+    seg = np.broadcast_to(np.asarray(seg, int), s.shape)
+    knots = np.asarray(path.knots, float)
+    left = s >= knots[seg + 1]
+    w, p = np.empty((len(s), 3)), np.empty((len(s), 3))
+    for sd, m in (("right", ~left), ("left", left)):
+        if m.any():
+            w[m] = path.orientation(s[m], order, frame="world", side=sd)
+            p[m] = path.position(s[m], order, side=sd)
+    return w, p
+
+
+def reference_tool_duration(path, W, A, V, Acc, n=4000, rtol=2e-5, max_n=128_000):
+    """The time-optimal duration (s) of a tool path under norm limits W, A (angular), V, Acc
+    (linear): ``(extrapolated, on m, on 2m)``, with ``m`` doubled from ``n`` until the
+    extrapolation and the finer grid differ by less than ``rtol`` (or ``2m`` reaches
+    ``max_n``). The grid is even in a combined length with a length per radian of 0.37 V / W
+    (quatplan.timing takes V / W): another parametrisation."""
+    L = 0.37 * V / W
+    t1 = _tool_profile(path, W, A, V, Acc, L, n)
+    while True:
+        n *= 2
+        t2 = _tool_profile(path, W, A, V, Acc, L, n)
+        ext = 2.0 * t2 - t1
+        if abs(t2 - ext) < rtol * ext or n >= max_n:
+            return ext, t1, t2
+        t1 = t2

@@ -74,11 +74,13 @@ def test_the_paper_s_keys_rank_as_the_converged_optima_do():
 
 # ------------------------------------------------------ toppra, per-axis limits ---------
 
-def _toppra_duration(curve, W, A, n):
+def toppra_duration(path, W, A, n):
     """toppra's TOPP-RA on the same problem: box limits on the components of the world angular
-    velocity and acceleration, the path handed to it by its rotation angle theta (w_theta =
-    w_s / |w_s|, a_theta = (a_s - w_theta (w_theta . a_s)) / |w_s|^2: a path at rest at its ends,
-    as c2's, has a parameter in which toppra converges), on a grid of n points even in theta."""
+    velocity and acceleration (of a :class:`quatplan.ToolPath`: and of the linear ones, ``W``
+    and ``A`` of 6 numbers), the path handed to it by its arc length zeta (with V = the stacked
+    rates, V_zeta = V_s / |V_s|, V_zetazeta = (V_ss - V_zeta (V_zeta . V_ss)) / |V_s|^2 in the
+    metric that takes a length per radian of W[3] / W[0]: a path at rest at its ends, as c2's,
+    has a parameter in which toppra converges), on a grid of n points even in zeta."""
     import logging
 
     import toppra
@@ -86,29 +88,38 @@ def _toppra_duration(curve, W, A, n):
     import toppra.constraint as constraint
 
     logging.getLogger("toppra").setLevel(logging.ERROR)
+    tool = isinstance(path, qp.ToolPath)
+    curve = path.orientation if tool else path
+    metric = np.array([1.0] * 3 + ([(W[0] / W[3]) ** 2] * 3 if tool else []))
+
+    def rates(u, order):
+        w = curve(u, order)
+        return np.hstack([w, path.position(u, order)]) if tool else w
+
     lo, hi = curve.domain
     s = np.linspace(lo, hi, 200_001)
-    cum = np.concatenate([[0.0], np.cumsum(0.5 * np.diff(s) * (
-        np.linalg.norm(curve(s[1:], 1), axis=1) + np.linalg.norm(curve(s[:-1], 1), axis=1)))])
+    sp = np.sqrt(np.sum(rates(s, 1) ** 2 * metric, axis=1))
+    cum = np.concatenate([[0.0], np.cumsum(0.5 * np.diff(s) * (sp[1:] + sp[:-1]))])
     length = cum[-1]
     edge = 1e-7 * (hi - lo)   # c2's curvature grows without bound at its rest ends
+    dof = len(metric)
 
     class Path(toppra.interpolator.AbstractGeometricPath):
         def __call__(self, th, order=0):
             th = np.atleast_1d(np.asarray(th, float))
             if order == 0:
-                return np.zeros((len(th), 3))
+                return np.zeros((len(th), dof))
             u = np.clip(np.interp(th, cum, s), lo + edge, hi - edge)
-            w, a = curve(u, 1), curve(u, 2)
-            sp = np.linalg.norm(w, axis=1)[:, None]
-            wt = w / sp
+            v, a = rates(u, 1), rates(u, 2)
+            speed = np.sqrt(np.sum(v**2 * metric, axis=1))[:, None]
+            vt = v / speed
             if order == 1:
-                return wt
-            return (a - wt * np.sum(wt * a, axis=1, keepdims=True)) / sp**2
+                return vt
+            return (a - vt * np.sum(vt * a * metric, axis=1, keepdims=True)) / speed**2
 
         @property
         def dof(self):
-            return 3
+            return dof
 
         @property
         def path_interval(self):
@@ -119,8 +130,8 @@ def _toppra_duration(curve, W, A, n):
             return None
 
     grid = np.linspace(0.0, length, n)
-    vlim = np.column_stack([-W, W])
-    alim = np.column_stack([-A, A])
+    vlim = np.column_stack([-np.asarray(W), np.asarray(W)])
+    alim = np.column_stack([-np.asarray(A), np.asarray(A)])
     inst = algo.TOPPRA([constraint.JointVelocityConstraint(vlim),
                         constraint.JointAccelerationConstraint(alim)], Path(), gridpoints=grid,
                        solver_wrapper="seidel", parametrizer="ParametrizeConstAccel")
@@ -133,7 +144,7 @@ def test_per_axis_limits_agree_with_toppra(method):
     curve = qp.Curve(qp.paper_key_poses(), method)
     W, A = np.array([1.0, 0.8, 1.2]), np.array([2.0, 1.5, 2.5])
     motion = qp.time_optimal(curve, W, A, per_axis=True)
-    coarse, fine = _toppra_duration(curve, W, A, 2000), _toppra_duration(curve, W, A, 4000)
+    coarse, fine = toppra_duration(curve, W, A, 2000), toppra_duration(curve, W, A, 4000)
     ref = 2 * fine - coarse                 # toppra converges to first order
     assert abs(fine - ref) < 1e-3 * ref
     assert abs(motion.duration / ref - 1) <= EXACT + abs(fine - ref) / ref

@@ -24,6 +24,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..toolpath import ToolPath
+
 #: Nodes (Chebyshev, on [0, 1]) at which each interval's dt/drho is interpolated; and the
 #: matrix that turns the 9 values into the coefficients of t(rho), its integral from 0.
 _NODES = 0.5 - 0.5 * np.cos(np.pi * (np.arange(9) + 0.5) / 9)
@@ -161,7 +163,9 @@ class Motion:
     duration : float
         Seconds from the first key to the last.
     curve
-        The curve whose path is traversed.
+        The curve whose path is traversed (of a tool path: its orientation).
+    tool : quatplan.ToolPath or None
+        The tool path whose positions and orientations are traversed, or None for a curve.
     grid : ndarray, shape (m,)
         Path parameters (the curve's own) of the timing grid; it holds every knot.
     grid_times : ndarray, shape (m,)
@@ -178,7 +182,8 @@ class Motion:
     """
 
     def __init__(self, curve, path, s, seg, sigma, x, ends, speeds, stops, scale=1.0):
-        self.curve = curve
+        self.tool = curve if isinstance(curve, ToolPath) else None
+        self.curve = curve.orientation if self.tool is not None else curve
         self._path = path
         self._channels, self._knots = path.channels, np.asarray(path.knots, float)
         self.grid = np.asarray(s, float)
@@ -431,6 +436,23 @@ class Motion:
             2: world-frame angular acceleration (rad/s^2); at a grid point, of the interval
             that starts there.
         """
+        return self._evaluate(t, order, "orientation")
+
+    def orientation(self, t, order=0):
+        """The orientation at times ``t``: :meth:`__call__`."""
+        return self(t, order)
+
+    def position(self, t, order=0):
+        """The tool's position (order 0), linear velocity (1) or acceleration (2) at times
+        ``t`` (length units of the tool path's positions, per second and per second squared);
+        at a grid point, the acceleration of the interval that starts there. Shape
+        ``t.shape + (3,)``. Only for the motion of a :class:`quatplan.ToolPath`."""
+        if self.tool is None:
+            raise ValueError("this motion times a curve, which has no positions: time a "
+                             "quatplan.ToolPath for them")
+        return self._evaluate(t, order, "position")
+
+    def _evaluate(self, t, order, name):
         if order not in (0, 1, 2) or isinstance(order, bool):
             raise ValueError(f"Expected order to be 0, 1 or 2, got {order!r}")
         t = self._check_t(t)
@@ -439,9 +461,15 @@ class Motion:
         tau = flat - self.grid_times[i]
         if order == 0:
             s, _, _ = self._state(i, tau)
-            q = np.asarray(self.curve(np.clip(s, self._knots[0], self._knots[-1])), float)
-            return q.reshape(t.shape + (4,))
-        return self._rates(i, tau, order).reshape(t.shape + (3,))
+            if name == "orientation":
+                q = np.asarray(self.curve(np.clip(s, self._knots[0], self._knots[-1])), float)
+                return q.reshape(t.shape + (4,))
+            seg = self._seg[i]
+            s = np.clip(s, self._knots[seg], self._knots[seg + 1])
+            h = np.clip((s - self._knots[seg]) / np.diff(self._knots)[seg], 0.0, 1.0)
+            return self.tool.on_segments(seg, h, 0).reshape(t.shape + (3,))
+        channel = [c.name for c in self._channels].index(name)
+        return self._rates(i, tau, order, channel).reshape(t.shape + (3,))
 
     def sampled(self, per_interval: int = 4):
         """The motion sampled interval by interval: times ``t`` (increasing; a grid time twice,

@@ -22,6 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._validation import as_float_array, check_positive
+from ..toolpath import ToolPath
 from .constraints import AccelerationLimit, VelocityLimit
 from .grid import Grid, coarsened
 from .motion import Motion
@@ -135,6 +136,21 @@ def orientation_channel(curve, knots) -> Channel:
     return Channel("orientation", sided(call, knots), 1.0)
 
 
+def position_channel(path: ToolPath, knots, scale: float) -> Channel:
+    """A tool path's position as a channel: its velocity and acceleration per unit of the
+    parameter, ``scale`` length units to a radian in the path's metric."""
+    width = np.diff(knots)
+
+    def rates(s, seg, order):
+        h = np.clip((s - knots[seg]) / width[seg], 0.0, 1.0)
+        return path.on_segments(seg, h, order)
+
+    def both(s, seg):
+        return rates(s, seg, 1), rates(s, seg, 2)
+
+    return Channel("position", rates, scale, both)
+
+
 #: The motion is within every limit to this time factor (an acceleration within twice this,
 #: relative): intervals beyond it are halved (up to LOCAL_ROUNDS times), and what is left is
 #: taken out by stretching the time.
@@ -220,23 +236,29 @@ def _stalled(history, rounds: int = 4) -> bool:
     return n1 < 1.01 * n0 and (w1 - 1.0) > 0.9 * (w0 - 1.0)
 
 
-def time_optimal(curve, omega_max, alpha_max, *, per_axis=False, grid=None,
-                 rtol: float = RTOL) -> Motion:
-    r"""The fastest rest-to-rest traversal of a curve's path within angular velocity and
-    acceleration limits.
+def time_optimal(curve, omega_max, alpha_max, *, v_max=None, a_max=None, per_axis=False,
+                 grid=None, rtol: float = RTOL) -> Motion:
+    r"""The fastest rest-to-rest traversal of a curve's path (or a tool path's) within angular
+    velocity and acceleration limits (and linear ones, for a tool path).
 
     Parameters
     ----------
-    curve : quatplan.Curve or compatible
+    curve : quatplan.Curve, quatplan.ToolPath or compatible
         The path to time: a :class:`quatplan.Curve`, or anything with
         ``curve(u, order=0, frame="world", side="right")`` (quaternions (N, 4) for order 0,
         world angular velocity / acceleration per unit of ``u`` (N, 3) for orders 1 / 2,
-        one-sided at knots by ``side``), ``curve.domain`` ``(lo, hi)`` and ``curve.knots`` (n,).
+        one-sided at knots by ``side``), ``curve.domain`` ``(lo, hi)`` and ``curve.knots`` (n,);
+        or a :class:`quatplan.ToolPath`, whose positions and orientations are timed together.
     omega_max : float or array-like
         Angular velocity limit (rad/s): on the Euclidean norm of the world-frame angular
         velocity; with ``per_axis=True`` on each world component (a number, or 3 numbers).
     alpha_max : float or array-like
         Angular acceleration limit (rad/s^2), in the same way.
+    v_max, a_max : float or array-like
+        For a :class:`quatplan.ToolPath` (and required for one): the limits on the linear
+        velocity and acceleration of its positions (their length unit per second, per second
+        squared), on the norm or (``per_axis``) on each component, together with the angular
+        ones: the motion is within all four.
     per_axis : bool, default False
         Box limits on the three world components instead of limits on the norm.
     grid : int, optional
@@ -294,16 +316,39 @@ def time_optimal(curve, omega_max, alpha_max, *, per_axis=False, grid=None,
     >>> float(np.linalg.norm(motion(motion.duration / 2, 1))).__round__(6)  # cruising at W
     1.0
     """
-    lo, hi, knots = check_curve(curve)
+    tool = isinstance(curve, ToolPath)
+    lo, hi, knots = check_curve(curve.orientation if tool else curve)
     _check_flag(per_axis, "per_axis")
     W = check_limit(omega_max, "omega_max", per_axis)
     A = check_limit(alpha_max, "alpha_max", per_axis)
     start = START_INTERVALS if grid is None else check_positive(grid, "grid", integer=True,
                                                                   minimum=2)
     rtol = check_positive(rtol, "rtol")
-    limits = [VelocityLimit("orientation", W if per_axis else float(W), per_axis),
-              AccelerationLimit("orientation", A if per_axis else float(A), per_axis)]
-    return solve_path(curve, [orientation_channel(curve, knots)], knots, limits, start, rtol)
+
+    def pair(channel, vel, acc):
+        return [VelocityLimit(channel, vel if per_axis else float(vel), per_axis),
+                AccelerationLimit(channel, acc if per_axis else float(acc), per_axis)]
+
+    limits = pair("orientation", W, A)
+    if not tool:
+        if v_max is not None or a_max is not None:
+            raise ValueError("v_max and a_max limit a tool path's positions, and a Curve has "
+                             "none: time a quatplan.ToolPath(positions, keys, ...)")
+        return solve_path(curve, [orientation_channel(curve, knots)], knots, limits, start,
+                          rtol)
+    if v_max is None or a_max is None:
+        raise ValueError("a ToolPath is timed within limits on its positions too: pass v_max "
+                         "and a_max (its length unit per second, and per second squared)")
+    unit = "length units/s or /s^2"
+    V = check_limit(v_max, "v_max", per_axis, unit)
+    Acc = check_limit(a_max, "a_max", per_axis, unit)
+    limits += pair("position", V, Acc)
+    # the position's length per radian of the metric: a unit of path length takes as long
+    # at either velocity limit
+    scale = float(np.min(V) / np.min(W))
+    channels = [orientation_channel(curve.orientation, knots),
+                position_channel(curve, knots, scale)]
+    return solve_path(curve, channels, knots, limits, start, rtol)
 
 
 def solve_path(curve, channels, knots, limits, start: int, rtol: float) -> Motion:
@@ -312,7 +357,8 @@ def solve_path(curve, channels, knots, limits, start: int, rtol: float) -> Motio
     duration settles to ``rtol``."""
     path = PathGeometry(channels, knots)
     if path.length < STILL_ANGLE:
-        raise ValueError(f"curve does not turn (its path is {path.length:.3g} long in all, "
+        what = "tool path does not move" if len(channels) > 1 else "curve does not turn"
+        raise ValueError(f"{what} (its path is {path.length:.3g} long in all, "
                          f"less than {STILL_ANGLE:g}): there is nothing to time")
     grid = Grid(path, *path.grid(int(start)))
     caps = Caps()

@@ -1,0 +1,352 @@
+"""quatplan.ToolPath: the position curves beside the orientation, and their timing together
+(against closed forms, an independent solver of another parametrisation, and toppra)."""
+
+import numpy as np
+import pytest
+from _timing_reference import reference_tool_duration
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.interpolate import CubicSpline
+from test_timing import EXACT, WITHIN, bang_bang, random_keys, rot
+
+import quatplan as qp
+from quatplan.toolpath import COUNTERPARTS, POSITION_KINDS
+
+KINDS = POSITION_KINDS
+UNEVEN = np.array([0.0, 0.4, 2.0, 2.3, 5.0, 5.5])
+
+
+def seam_positions(n, rng):
+    """A wandering seam: n positions (mm) with steps of 20 to 200 mm."""
+    steps = rng.normal(size=(n - 1, 3)) * rng.uniform(20, 200, (n - 1, 1))
+    return np.vstack([np.zeros(3), np.cumsum(steps, axis=0)])
+
+
+def tool(kind, times=None, n=6, seed=1, method="squad", **kw):
+    rng = np.random.default_rng(seed)
+    return qp.ToolPath(seam_positions(n, rng), random_keys(rng, n), method, times,
+                       position=kind, **kw)
+
+
+# ------------------------------------------------------------- the position curves ----------
+
+@pytest.mark.parametrize("times", [None, UNEVEN])
+@pytest.mark.parametrize("kind", KINDS)
+def test_the_position_passes_through_every_key_exactly(kind, times):
+    path = tool(kind, times)
+    assert np.array_equal(path.position(path.knots), path.positions)
+    assert np.array_equal(path.position(path.knots[1:], side="left"), path.positions[1:])
+
+
+@pytest.mark.parametrize("times", [None, UNEVEN])
+@pytest.mark.parametrize("kind", KINDS)
+def test_the_rates_are_the_derivatives_of_the_position(kind, times):
+    path = tool(kind, times)
+    k = path.knots
+    u = np.concatenate([np.linspace(a, b, 7)[1:-1] for a, b in zip(k[:-1], k[1:], strict=True)])
+    h = 1e-5 * np.min(np.diff(k))
+    for order in (1, 2):
+        fd = (path.position(u + h, order - 1) - path.position(u - h, order - 1)) / (2 * h)
+        got = path.position(u, order)
+        scale = max(np.abs(got).max(), np.abs(path.position(u, 1)).max())   # (linear: a = 0)
+        assert np.allclose(got, fd, rtol=1e-6, atol=1e-6 * scale)
+
+
+#: the order up to which each kind is continuous at the knots, in the curve parameter
+CONTINUITY = {"linear": 0, "catmull_rom": 1, "catmull_rom_timed": 1, "chord_ends": 2,
+              "natural": 2, "repeated": 2, "c2": 2}
+
+
+@pytest.mark.parametrize("times", [None, UNEVEN])
+@pytest.mark.parametrize("kind", KINDS)
+def test_each_kind_is_as_smooth_as_it_says(kind, times):
+    path = tool(kind, times)
+    k = path.knots[1:-1]
+    for order in (1, 2):
+        left, right = path.position(k, order, "left"), path.position(k, order, "right")
+        scale = np.abs(right).max()
+        # SQUAD's counterpart is C1 in the local parameter h, so in time only at equal steps
+        smooth = CONTINUITY[kind] >= order and not (
+            kind == "catmull_rom" and times is not None and order == 1)
+        if smooth:
+            assert np.allclose(left, right, rtol=0, atol=1e-12 * scale)
+        else:
+            assert np.abs(left - right).max() > 1e-3 * scale
+
+
+def test_squad_s_counterpart_is_eq_9_with_straight_lines():
+    path = tool("catmull_rom")
+    p = path.positions
+    d = np.diff(p, axis=0)
+    ctrl = np.zeros_like(p)                         # S_i - P_i, with S_0 = P_0, S_n = P_n
+    ctrl[1:-1] = (d[:-1] - d[1:]) / 4.0
+    s = p + ctrl
+    h = np.linspace(0, 1, 11)
+    for i in range(len(d)):
+        outer = p[i] + h[:, None] * d[i]
+        inner = s[i] + h[:, None] * (s[i + 1] - s[i])
+        want = outer + (2 * h * (1 - h))[:, None] * (inner - outer)
+        assert np.allclose(path.position(i + h), want, atol=1e-12 * np.abs(p).max())
+
+
+@pytest.mark.parametrize("times", [None, UNEVEN])
+def test_the_cubic_splines_are_scipy_s(times):
+    for kind, bc in (("natural", "natural"), ("chord_ends", None)):
+        path = tool(kind, times)
+        k, p = path.knots, path.positions
+        if bc is None:
+            bc = ((1, (p[1] - p[0]) / (k[1] - k[0])), (1, (p[-1] - p[-2]) / (k[-1] - k[-2])))
+        ref = CubicSpline(k, p, bc_type=bc)
+        u = np.linspace(k[0], k[-1], 301)
+        for order in (0, 1, 2):
+            assert np.allclose(path.position(u, order), ref(u, order),
+                               atol=1e-10 * np.abs(ref(u, order)).max())
+
+
+def test_the_repeated_ends_relate_acceleration_and_velocity():
+    path = tool("repeated", UNEVEN)
+    dt = np.diff(UNEVEN)
+    v0, a0 = path.position(UNEVEN[0], 1), path.position(UNEVEN[0], 2)
+    v1, a1 = path.position(UNEVEN[-1], 1), path.position(UNEVEN[-1], 2)
+    assert np.allclose(a0, 2 * v0 / dt[0]) and np.allclose(a1, -2 * v1 / dt[-1])
+
+
+@pytest.mark.parametrize("times", [None, UNEVEN])
+def test_c2_positions_rest_at_the_ends_and_are_the_clamped_spline_inside(times):
+    path = tool("c2", times, method="c2")
+    k, p = path.knots, path.positions
+    scale = np.abs(p).max() / np.diff(k).min() ** 2
+    for end in (k[0], k[-1]):
+        assert np.allclose(path.position(end, 1), 0, atol=1e-14 * scale)
+        assert np.allclose(path.position(end, 2), 0, atol=1e-14 * scale)
+    # a quintic Hermite with a cubic spline's data reproduces the cubic: inside, the segments
+    # are the clamped spline's (the end segments differ: zero acceleration at the ends)
+    ref = CubicSpline(k, p, bc_type="clamped")
+    u = np.linspace(k[1], k[-2], 201)
+    assert np.allclose(path.position(u), ref(u), atol=1e-10 * np.abs(p).max())
+
+
+def test_c2_through_two_positions_is_the_minimum_jerk_line():
+    keys = np.array([[1.0, 0, 0, 0], rot((0, 0, 1), 1.0)])
+    path = qp.ToolPath([[0, 0, 0], [10.0, 20, 30]], keys, "c2")
+    h = np.linspace(0, 1, 11)
+    want = (10 * h**3 - 15 * h**4 + 6 * h**5)[:, None] * np.array([10.0, 20, 30])
+    assert np.allclose(path.position(h), want, atol=1e-12)
+
+
+def test_c2_positions_stop_at_a_held_position_and_stay_there():
+    rng = np.random.default_rng(3)
+    keys = random_keys(rng, 5)
+    p = seam_positions(5, rng)
+    p[2] = p[1]
+    path = qp.ToolPath(p, keys, "c2")
+    u = np.linspace(1, 2, 51)
+    assert np.array_equal(path.position(u), np.broadcast_to(p[1], (51, 3)))
+    assert np.abs(path.position(u, 1)).max() == 0
+    swings = qp.ToolPath(p, keys, "c2", holds="pass").position(u)
+    assert np.linalg.norm(swings - p[1], axis=1).max() > 1.0      # "pass" leaves the hold
+    # a robot export's rounding (1e-3 mm) is a hold with hold_length: the position stops at
+    # both keys and stays within their distance in between, instead of swinging away
+    p2 = p.copy()
+    p2[2] += 1e-3
+    gap = np.linalg.norm(p2[2] - p2[1])
+    held = qp.ToolPath(p2, keys, "c2", hold_length=0.01)
+    assert np.abs(held.position([1.0, 2.0], 1)).max() == 0
+    assert np.linalg.norm(held.position(u) - p2[1], axis=1).max() <= gap * (1 + 1e-9)
+    loose = qp.ToolPath(p2, keys, "c2").position(u)
+    assert np.linalg.norm(loose - p2[1], axis=1).max() > 1.0
+
+
+def test_every_method_has_its_counterpart_and_any_kind_can_be_chosen():
+    rng = np.random.default_rng(4)
+    keys, p = random_keys(rng, 4), seam_positions(4, rng)
+    for method in qp.METHODS:
+        path = qp.ToolPath(p, keys, method)
+        assert path.orientation.method == method
+        assert path.position_kind == COUNTERPARTS[method]
+    assert qp.ToolPath(p, keys, "log_bspline", ends="repeated").position_kind == "repeated"
+    assert qp.ToolPath(p, keys, "slerp", position="c2").position_kind == "c2"
+    assert "position='c2'" in repr(qp.ToolPath(p, keys))
+
+
+@pytest.mark.parametrize("positions, kw, match", [
+    (np.zeros((3, 3)), {}, r"positions of shape \(4, 3\)"),
+    (np.zeros((4, 2)), {}, "positions"),
+    (np.full((4, 3), np.nan), {}, "positions"),
+    ("abc", {}, "positions"),
+    (np.zeros((4, 3)), {"position": "bezier"}, "position"),
+    (np.zeros((4, 3)), {"hold_length": -1.0}, "hold_length"),
+    (np.zeros((4, 3)), {"ends": "loose"}, "ends"),
+])
+def test_bad_tool_paths_are_refused(positions, kw, match):
+    keys = random_keys(np.random.default_rng(0), 4)
+    with pytest.raises(ValueError, match=match):
+        qp.ToolPath(positions, keys, "c2", **kw)
+
+
+def test_bad_position_arguments_are_refused():
+    path = tool("c2")
+    with pytest.raises(ValueError, match="order"):
+        path.position(0.5, 3)
+    with pytest.raises(ValueError, match="side"):
+        path.position(0.5, 1, "up")
+    with pytest.raises(ValueError, match="u"):
+        path.position(99.0)
+
+
+# ------------------------------------------------------------------ the timing ----------
+
+def line_and_turn(length, angle, **kw):
+    """A straight line of ``length`` and a turn by ``angle`` about z, both linear in u."""
+    keys = np.array([[1.0, 0, 0, 0], rot((0, 0, 1), angle)])
+    return qp.ToolPath([[0, 0, 0], [length, 0, 0]], keys, "slerp", **kw)
+
+
+@pytest.mark.parametrize("length, angle, W, A, V, Acc", [
+    (100.0, 1.0, 1.0, 2.0, 100.0, 1000.0),   # both velocities bind together
+    (500.0, 0.5, 1.0, 2.0, 100.0, 1000.0),   # the linear velocity binds
+    (50.0, 2.0, 0.5, 2.0, 250.0, 500.0),     # the angular velocity binds
+    (300.0, 0.2, 3.0, 0.5, 500.0, 400.0),    # the linear acceleration and the angular ...
+    (10.0, 3.0, 10.0, 1.0, 1000.0, 5000.0),  # a triangle: the angular acceleration alone
+])
+def test_a_line_with_a_turn_is_bang_bang_under_the_tighter_limits(length, angle, W, A, V,
+                                                                  Acc):
+    motion = qp.time_optimal(line_and_turn(length, angle), W, A, v_max=V, a_max=Acc)
+    # in u in [0, 1] both move uniformly: u' <= min(V / L, W / phi), u'' <= min(Acc / L, A / phi)
+    want = bang_bang(1.0, min(V / length, W / angle), min(Acc / length, A / angle))
+    assert motion.duration == pytest.approx(want, rel=EXACT)
+    assert motion.duration >= want * (1 - 1e-9)
+
+
+def test_a_tool_path_that_does_not_turn_is_a_line():
+    keys = np.tile([1.0, 0, 0, 0], (3, 1))
+    path = qp.ToolPath([[0, 0, 0], [30.0, 40, 0], [60, 80, 0]], keys, "slerp")
+    motion = qp.time_optimal(path, 1.0, 1.0, v_max=20.0, a_max=10.0)
+    assert motion.duration == pytest.approx(bang_bang(100.0, 20.0, 10.0), rel=EXACT)
+    assert np.array_equal(motion(np.linspace(0, motion.duration, 7)),
+                          np.tile([1.0, 0, 0, 0], (7, 1)))
+
+
+@pytest.mark.parametrize("method", ["squad", "c2", "log_bspline"])
+def test_a_tool_that_stays_put_is_timed_as_its_orientation(method):
+    keys = random_keys(np.random.default_rng(5), 4)
+    path = qp.ToolPath(np.ones((4, 3)), keys, method)
+    alone = qp.time_optimal(path.orientation, 1.0, 2.0).duration
+    both = qp.time_optimal(path, 1.0, 2.0, v_max=1.0, a_max=1.0).duration
+    assert both == pytest.approx(alone, rel=EXACT)
+
+
+def four_ratios(motion, W, A, V, Acc, n=100_001):
+    t = np.union1d(np.linspace(0.0, motion.duration, n),
+                   np.clip(motion.grid_times, 0.0, motion.duration))
+    norms = [np.linalg.norm(f(t, k), axis=1).max() / lim
+             for f, k, lim in ((motion, 1, W), (motion, 2, A), (motion.position, 1, V),
+                               (motion.position, 2, Acc))]
+    return np.array(norms)
+
+
+@pytest.mark.slow
+@settings(max_examples=14, deadline=None)
+@given(seed=st.integers(0, 10_000), n=st.integers(2, 6), timed=st.booleans(),
+       method=st.sampled_from(["squad", "squad_timed", "spline", "c2", "log_bspline"]),
+       W=st.sampled_from([0.1, 1.0, 5.0]), A=st.sampled_from([0.5, 2.0, 20.0]),
+       V=st.sampled_from([10.0, 100.0, 2000.0]), Acc=st.sampled_from([50.0, 1000.0, 1e4]))
+def test_a_tool_path_is_timed_to_the_converged_optimum_within_all_four_limits(
+        seed, n, timed, method, W, A, V, Acc):
+    rng = np.random.default_rng(seed)
+    keys, p = random_keys(rng, n), seam_positions(n, rng)
+    times = np.cumsum(np.r_[0, rng.uniform(0.3, 3.0, n - 1)]) if timed else None
+    try:
+        path = qp.ToolPath(p, keys, method, times)
+    except ValueError:                  # scipy's spline refuses some keys: named elsewhere
+        return
+    motion = qp.time_optimal(path, W, A, v_max=V, a_max=Acc)
+    ref, _, t2 = reference_tool_duration(path, W, A, V, Acc)
+    spread = abs(t2 - ref)              # how far the reference itself is from converged
+    assert spread < 1e-4 * ref
+    assert abs(motion.duration / ref - 1) <= EXACT + spread / ref
+    assert motion.duration >= ref - 2 * spread - 1e-6 * ref
+    assert four_ratios(motion, W, A, V, Acc).max() <= 1 + WITHIN
+
+
+@pytest.mark.parametrize("method", ["slerp", "squad", "c2"])
+def test_the_tool_motion_is_consistent_and_rests_at_its_ends(method):
+    rng = np.random.default_rng(7)
+    path = qp.ToolPath(seam_positions(4, rng), random_keys(rng, 4), method, [0, 1, 1.5, 4])
+    motion = qp.time_optimal(path, 1.0, 2.0, v_max=200.0, a_max=800.0)
+    T = motion.duration
+    assert np.allclose(motion.position([0.0, T], 1), 0, atol=1e-9)
+    size = np.abs(path.positions).max()
+    assert np.allclose(motion.position([0.0, T]), path.positions[[0, -1]], atol=1e-12 * size)
+    # the key positions, at the times the motion passes the knots
+    at = motion.grid_times[np.isin(motion.grid, path.knots)]
+    assert np.allclose(motion.position(np.clip(at, 0, T)), path.positions, atol=1e-6)
+    t = np.linspace(0.01, 0.99, 60) * T
+    t = t[np.min(np.abs(t[:, None] - motion.grid_times[None, :]), axis=1) > 1e-4 * T]
+    h = 1e-6 * T
+    for order in (1, 2):
+        fd = (motion.position(t + h, order - 1) - motion.position(t - h, order - 1)) / (2 * h)
+        got = motion.position(t, order)
+        assert np.allclose(got, fd, rtol=1e-4, atol=1e-4 * np.abs(got).max())
+    assert np.array_equal(motion.orientation(t, 1), motion(t, 1))
+    assert motion.tool is path and motion.curve is path.orientation
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("method", ["squad", "c2"])
+def test_per_axis_tool_limits_agree_with_toppra(method):
+    from test_timing_oracles import toppra_duration
+
+    rng = np.random.default_rng(11)
+    path = qp.ToolPath(seam_positions(4, rng), random_keys(rng, 4, big=1.5), method)
+    W, A = np.array([1.0, 0.8, 1.2]), np.array([2.0, 1.5, 2.5])
+    V, Acc = np.array([100.0, 80.0, 120.0]), np.array([300.0, 250.0, 400.0])
+    motion = qp.time_optimal(path, W, A, v_max=V, a_max=Acc, per_axis=True)
+    limits = (np.r_[W, V], np.r_[A, Acc])
+    coarse, fine = (toppra_duration(path, *limits, n) for n in (2000, 4000))
+    ref = 2 * fine - coarse
+    assert abs(fine - ref) < 1e-3 * ref
+    assert abs(motion.duration / ref - 1) <= EXACT + abs(fine - ref) / ref
+    t = np.linspace(0, motion.duration, 50_001)
+    for f, vel, acc in ((motion, W, A), (motion.position, V, Acc)):
+        assert np.max(np.abs(f(t, 1)) / vel) <= 1 + WITHIN
+        assert np.max(np.abs(f(t, 2)) / acc) <= 1 + WITHIN
+
+
+def test_the_limits_of_a_tool_path_are_checked():
+    path = tool("c2", method="c2")
+    with pytest.raises(ValueError, match="v_max and a_max"):
+        qp.time_optimal(path, 1.0, 2.0)
+    with pytest.raises(ValueError, match="v_max and a_max"):
+        qp.time_optimal(path, 1.0, 2.0, v_max=1.0)
+    with pytest.raises(ValueError, match="a_max"):
+        qp.time_optimal(path, 1.0, 2.0, v_max=1.0, a_max=-2.0)
+    with pytest.raises(ValueError, match="v_max"):
+        qp.time_optimal(path, 1.0, 2.0, v_max=[1.0, 2.0, 3.0], a_max=1.0)
+    with pytest.raises(ValueError, match="Curve has none"):
+        qp.time_optimal(path.orientation, 1.0, 2.0, v_max=1.0, a_max=1.0)
+    with pytest.raises(ValueError, match="no positions"):
+        qp.time_optimal(path.orientation, 1.0, 2.0).position(0.0)
+    keys = np.tile([1.0, 0, 0, 0], (3, 1))
+    with pytest.raises(ValueError, match="tool path does not move"):
+        qp.time_optimal(qp.ToolPath(np.zeros((3, 3)), keys, "slerp"), 1.0, 1.0, v_max=1.0,
+                        a_max=1.0)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_slerp_with_straight_lines_stops_at_every_key_and_is_bang_bang_between(seed):
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(2, 7))
+    keys, p = random_keys(rng, n), seam_positions(n, rng)
+    W, A, V, Acc = rng.choice([0.2, 1.0, 4.0]), rng.choice([0.5, 2.0, 10.0]), \
+        rng.choice([20.0, 200.0]), rng.choice([100.0, 2000.0])
+    path = qp.ToolPath(p, keys, "slerp", np.cumsum(np.r_[0, rng.uniform(0.1, 5, n - 1)]))
+    motion = qp.time_optimal(path, W, A, v_max=V, a_max=Acc)
+    want = 0.0
+    for j in range(n - 1):
+        length = np.linalg.norm(p[j + 1] - p[j])
+        angle = float(qp.rotation_angle(path.orientation.keys[j], path.orientation.keys[j + 1]))
+        want += bang_bang(1.0, min(V / length, W / angle), min(Acc / length, A / angle))
+    assert motion.duration == pytest.approx(want, rel=EXACT)
+    assert motion.duration >= want * (1 - 1e-9)
+    assert four_ratios(motion, W, A, V, Acc, 20_001).max() <= 1 + WITHIN
