@@ -79,6 +79,14 @@ def _knot_rates(v: np.ndarray, dt: np.ndarray, ends: str, stops=None):
                 ab[0, j + 1] = 0.0       # a[j, j+1]
             rhs[j] = 0.0
     m = solve_banded((1, 1), ab, rhs)
+    # the rows m_j = 0 hold exactly: the solver's row pivoting (an end row's 1 beside a
+    # neighbour's interval of 680 s) leaves rounding of the other rows there (2.8e-11 mm/s in
+    # a tool path's positions), a speed that is not zero and sets the direction of travel
+    # within 1e-7 of the segment's start
+    if ends == "rest":
+        m[0] = m[-1] = 0.0
+    if stops is not None:
+        m[stops] = 0.0
     alpha = np.zeros((n, 3))
     if n > 2:
         j = np.arange(1, n - 1)
