@@ -25,6 +25,19 @@ WELD_SEAM_POSES = (
 #: Times of the seam's keys in seconds: the torch slows down round the corner (notebook 08).
 WELD_SEAM_TIMES = (0.0, 1.0, 1.6, 3.6, 5.6, 6.2, 7.2)
 
+#: Where the torch's tip is at each of the seam's keys (mm, in the robot's base frame): 200 mm
+#: along x, round a corner of about 130 mm radius in four steps of 73 to 80 mm while it climbs
+#: 50 mm, and 200 mm along y (notebook 11; examples/weld-seam-tool.csv).
+WELD_SEAM_POSITIONS = (
+    (0.0, 0.0, 0.0),
+    (200.0, 0.0, 0.0),
+    (270.0, 20.0, 10.0),
+    (330.0, 70.0, 25.0),
+    (380.0, 130.0, 40.0),
+    (400.0, 200.0, 50.0),
+    (400.0, 400.0, 50.0),
+)
+
 
 def keys(poses=None, keys=None, normalize: bool = False):
     """The key quaternions of a notebook's parameters: ``keys`` (rows ``w, x, y, z``) when given,

@@ -350,3 +350,28 @@ def test_slerp_with_straight_lines_stops_at_every_key_and_is_bang_bang_between(s
     assert motion.duration == pytest.approx(want, rel=EXACT)
     assert motion.duration >= want * (1 - 1e-9)
     assert four_ratios(motion, W, A, V, Acc, 20_001).max() <= 1 + WITHIN
+
+
+def test_the_motion_says_which_limit_binds_where():
+    seam = qp.ToolPath(qp.examples.WELD_SEAM_POSITIONS,
+                       qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES), "c2",
+                       qp.examples.WELD_SEAM_TIMES)
+    motion = qp.time_optimal(seam, 1.0, 2.0, v_max=250.0, a_max=1000.0)
+    t, sampled = motion.sampled_ratios(8)
+    names = ["angular velocity", "angular acceleration", "linear velocity",
+             "linear acceleration"]
+    assert list(sampled) == names
+    at = motion.limit_ratios(np.linspace(0, motion.duration, 5001))
+    for name in names:
+        assert sampled[name].shape == t.shape and at[name].shape == (5001,)
+        # each binds somewhere on this seam (to the motion's accuracy), none is exceeded
+        assert 1 - 1e-3 <= sampled[name].max() <= 1 + WITHIN
+        assert at[name].max() <= 1 + WITHIN
+    # a time-optimal motion rides one limit or another nearly all the time (here all but
+    # where it turns from one to the next)
+    binding = np.array([sampled[n] > 0.999 for n in names])
+    assert binding.any(axis=0).mean() > 0.9
+    curve_only = qp.time_optimal(seam.orientation, 1.0, 2.0)
+    assert list(curve_only.limit_ratios([0.0, 1.0])) == names[:2]
+    with pytest.raises(ValueError, match="channel"):
+        curve_only.sampled(4, "position")

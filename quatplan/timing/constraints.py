@@ -80,6 +80,16 @@ def _squares(w, limit, per_axis):
     return np.where(w2 > 0, float(limit)**2 / np.where(w2 > 0, w2, 1), np.inf)
 
 
+#: What a channel's rates are called in a limit's name.
+_KIND = {"orientation": "angular", "position": "linear"}
+
+
+def _ratios(v, limit, per_axis):
+    if per_axis:
+        return np.max(np.abs(v) / np.asarray(limit), axis=-1, initial=0.0)
+    return np.linalg.norm(v, axis=-1) / float(limit)
+
+
 @dataclass(frozen=True)
 class VelocityLimit:
     """A limit on a channel's velocity: on its norm, or on each world component (``per_axis``,
@@ -118,11 +128,19 @@ class VelocityLimit:
         n = len(x)
         return np.full(n, -np.inf), np.full(n, np.inf)
 
+    @property
+    def name(self) -> str:
+        """``"angular velocity"`` or ``"linear velocity"``."""
+        return f"{_KIND[self.channel]} velocity"
+
+    def ratios(self, velocity: np.ndarray) -> np.ndarray:
+        """|velocity| / limit of samples (..., 3) (per axis: the largest component over its
+        own limit), shape velocity.shape[:-1]."""
+        return _ratios(velocity, self.limit, self.per_axis)
+
     def ratio(self, velocity: np.ndarray) -> float:
-        """The largest of |velocity| / limit over samples (N, 3) (per axis: of each component)."""
-        if self.per_axis:
-            return float((np.abs(velocity) / np.asarray(self.limit)).max(initial=0.0))
-        return float((np.linalg.norm(velocity, axis=-1) / float(self.limit)).max(initial=0.0))
+        """The largest of :meth:`ratios` over samples (N, 3)."""
+        return float(self.ratios(velocity).max(initial=0.0))
 
 
 @dataclass(frozen=True)
@@ -210,7 +228,14 @@ class AccelerationLimit:
         hi = np.where(moving, A / np.abs(ws) - a / ws * x[:, None], np.inf).min(axis=1)
         return lo, hi
 
+    @property
+    def name(self) -> str:
+        """``"angular acceleration"`` or ``"linear acceleration"``."""
+        return f"{_KIND[self.channel]} acceleration"
+
+    def ratios(self, acceleration: np.ndarray) -> np.ndarray:
+        """As :meth:`VelocityLimit.ratios`."""
+        return _ratios(acceleration, self.limit, self.per_axis)
+
     def ratio(self, acceleration: np.ndarray) -> float:
-        if self.per_axis:
-            return float((np.abs(acceleration) / np.asarray(self.limit)).max(initial=0.0))
-        return float((np.linalg.norm(acceleration, axis=-1) / float(self.limit)).max(initial=0.0))
+        return float(self.ratios(acceleration).max(initial=0.0))

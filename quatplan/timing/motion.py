@@ -25,6 +25,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..toolpath import ToolPath
+from .constraints import VelocityLimit
 
 #: Nodes (Chebyshev, on [0, 1]) at which each interval's dt/drho is interpolated; and the
 #: matrix that turns the 9 values into the coefficients of t(rho), its integral from 0.
@@ -179,6 +180,8 @@ class Motion:
     scale : float
         The factor (at least 1) by which the times of the grid's optimum were stretched so that
         the motion, sampled densely, is within every limit.
+    limits : tuple of VelocityLimit and AccelerationLimit
+        The limits it was timed within (:meth:`limit_ratios` says where each binds).
     """
 
     def __init__(self, curve, path, s, seg, sigma, x, ends, speeds, stops, scale=1.0):
@@ -240,6 +243,7 @@ class Motion:
         self.stops = np.asarray(stops, float)
         self.scale = float(scale)
         self.accuracy = float("nan")
+        self.limits = ()
 
     # ---- time --------------------------------------------------------------------------------
 
@@ -452,6 +456,25 @@ class Motion:
                              "quatplan.ToolPath for them")
         return self._evaluate(t, order, "position")
 
+    def limit_ratios(self, t) -> dict:
+        """How close the motion is to each of its limits at times ``t``: per limit, named
+        ``"angular velocity"``, ``"angular acceleration"`` (and, for a tool path, ``"linear
+        velocity"``, ``"linear acceleration"``), the norm over the limit (per axis: the
+        largest component over its limit), shape ``t.shape``. A limit binds where its ratio
+        is 1 (to the motion's accuracy); at a grid point, the acceleration is the interval's
+        that starts there."""
+        return {lim.name: lim.ratios(self._evaluate(
+            t, 1 if isinstance(lim, VelocityLimit) else 2, lim.channel)) for lim in self.limits}
+
+    def sampled_ratios(self, per_interval: int = 4):
+        """:meth:`limit_ratios` on the samples of :meth:`sampled` (both one-sided values at
+        every grid point, for drawing): ``(t, {name: ratio})``."""
+        out, t = {}, None
+        for lim in self.limits:
+            t, w, a = self.sampled(per_interval, lim.channel)
+            out[lim.name] = lim.ratios(w if isinstance(lim, VelocityLimit) else a)
+        return t, out
+
     def _evaluate(self, t, order, name):
         if order not in (0, 1, 2) or isinstance(order, bool):
             raise ValueError(f"Expected order to be 0, 1 or 2, got {order!r}")
@@ -471,14 +494,20 @@ class Motion:
         channel = [c.name for c in self._channels].index(name)
         return self._rates(i, tau, order, channel).reshape(t.shape + (3,))
 
-    def sampled(self, per_interval: int = 4):
+    def sampled(self, per_interval: int = 4, channel: str = "orientation"):
         """The motion sampled interval by interval: times ``t`` (increasing; a grid time twice,
         with the values of the interval that ends there and of the one that starts there),
-        angular velocities and accelerations (world frame), shapes (N,) and (N, 3). Where the
-        acceleration jumps (at a grid point, where the limit that binds changes) both values
-        are there, whatever the last bits of the times: for drawing it."""
+        angular velocities and accelerations (world frame; with ``channel="position"``, of a
+        tool path: linear ones), shapes (N,) and (N, 3). Where the acceleration jumps (at a
+        grid point, where the limit that binds changes) both values are there, whatever the
+        last bits of the times: for drawing it."""
+        names = [c.name for c in self._channels]
+        if channel not in names:
+            raise ValueError(f"Expected channel to be one of {', '.join(names)}, got "
+                             f"{channel!r}")
         i, tau = self.samples(per_interval)
-        return (self.grid_times[i] + tau, self._rates(i, tau, 1), self._rates(i, tau, 2))
+        (w, a), = self._both_rates(i, tau, [names.index(channel)])
+        return self.grid_times[i] + tau, w, a
 
     def samples(self, per_interval: int = 4):
         """Times covering every grid interval at ``per_interval`` + 1 evenly spaced points, its
@@ -490,3 +519,4 @@ class Motion:
         i = np.repeat(moving, len(lam))
         tau = (np.tile(lam, len(moving)) * self._dt[i]) * self.scale
         return i, tau
+

@@ -387,6 +387,7 @@ def solve_path(curve, channels, knots, limits, start: int, rtol: float) -> Motio
         motion = motion.scaled(stretch)
     # (the stretch is above the grid's optimum by its own factor: an estimate says so)
     motion.accuracy = float(change) + (stretch - 1.0)
+    motion.limits = tuple(limits)
     return motion
 
 

@@ -1,0 +1,106 @@
+"""A tool path timed three ways: its orientation alone, its position alone, and both together.
+
+What notebook 11 and the check page compare: what each set of limits costs, and which limit
+binds where (:func:`compare_tool_timings`, :func:`format_tool_timings`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .timing import Motion, time_optimal
+from .toolpath import ToolPath
+
+#: A limit binds where the motion is within this fraction of it.
+BINDS = 1e-3
+
+
+@dataclass(frozen=True)
+class ToolTiming:
+    """One tool path, timed three ways.
+
+    Attributes
+    ----------
+    path : ToolPath
+    both : Motion
+        Within all four limits.
+    orientation : Motion
+        The orientation's path alone, within the angular limits (the positions not timed).
+    position : Motion
+        The positions' path alone, within the linear limits (the orientation held at its
+        first key).
+    shares : dict of name -> float
+        The fraction of ``both``'s duration during which each limit binds.
+    """
+
+    path: ToolPath
+    both: Motion
+    orientation: Motion
+    position: Motion
+    shares: dict
+
+    @property
+    def cost_of_positions(self) -> float:
+        """How much longer the tool takes than its orientation alone, relative."""
+        return self.both.duration / self.orientation.duration - 1.0
+
+    @property
+    def cost_of_orientation(self) -> float:
+        """How much longer the tool takes than its position alone, relative."""
+        return self.both.duration / self.position.duration - 1.0
+
+
+def binding_shares(t, ratios: dict, binds: float = BINDS) -> dict:
+    """The fraction of the time from ``t[0]`` to ``t[-1]`` during which each limit binds (its
+    ratio at least ``1 - binds``), from increasing samples ``t`` and ``ratios`` (name -> array
+    like ``t``) as :meth:`quatplan.Motion.sampled_ratios` gives them (a sample interval counts
+    where the limit binds at both its ends)."""
+    t = np.asarray(t, float)
+    dt = np.diff(t)
+    span = float(t[-1] - t[0])
+    return {name: float(dt[(r[:-1] >= 1 - binds) & (r[1:] >= 1 - binds)].sum() / span)
+            for name, r in ((n, np.asarray(v)) for n, v in ratios.items())}
+
+
+def time_tool(path: ToolPath, omega_max, alpha_max, v_max, a_max, *, per_axis=False,
+              grid=None) -> ToolTiming:
+    """``path`` timed within all four limits, and its orientation and position alone."""
+    both = time_optimal(path, omega_max, alpha_max, v_max=v_max, a_max=a_max,
+                        per_axis=per_axis, grid=grid)
+    alone = time_optimal(path.orientation, omega_max, alpha_max, per_axis=per_axis, grid=grid)
+    o = path.orientation
+    held = ToolPath(path.positions, np.tile(o.keys[0], (o.n_keys, 1)), o.method, o.times,
+                    position=path.position_kind, hold_length=path.hold_length)
+    moving = time_optimal(held, omega_max, alpha_max, v_max=v_max, a_max=a_max,
+                          per_axis=per_axis, grid=grid)
+    t, ratios = both.sampled_ratios(8)
+    return ToolTiming(path, both, alone, moving, binding_shares(t, ratios))
+
+
+def compare_tool_timings(positions, keys, methods, omega_max, alpha_max, v_max, a_max, *,
+                         times=None, per_axis=False, grid=None) -> dict:
+    """:func:`time_tool` for each method's :class:`ToolPath` through the same key poses:
+    method -> :class:`ToolTiming`."""
+    return {m: time_tool(ToolPath(positions, keys, m, times), omega_max, alpha_max, v_max,
+                         a_max, per_axis=per_axis, grid=grid) for m in methods}
+
+
+def format_tool_timings(timings: dict, length_unit: str = "mm") -> str:
+    """A text table: per method the three durations (s), what the positions and the
+    orientation cost, and the share of the time each limit binds."""
+    head = (f"{'method':12s} {'both':>8s} {'orient.':>8s} {'position':>8s} {'+pos.':>7s} "
+            f"{'+orient.':>8s}  binds (share of the time): w  alpha  v  a")
+    lines = [head, "-" * len(head)]
+    for m, x in timings.items():
+        s = x.shares
+        lines.append(
+            f"{m:12s} {x.both.duration:8.3f} {x.orientation.duration:8.3f} "
+            f"{x.position.duration:8.3f} {100 * x.cost_of_positions:6.1f}% "
+            f"{100 * x.cost_of_orientation:7.1f}%  {s['angular velocity']:5.0%} "
+            f"{s['angular acceleration']:5.0%} {s['linear velocity']:5.0%} "
+            f"{s['linear acceleration']:5.0%}")
+    lines.append(f"durations in s; limits on |omega|, |alpha| (rad/s, rad/s^2) and on |v|, |a| "
+                 f"({length_unit}/s, {length_unit}/s^2)")
+    return "\n".join(lines)
