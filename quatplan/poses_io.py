@@ -4,28 +4,37 @@ A pose file is CSV text: a header row naming the columns, then one key pose per 
 that are blank or start with ``#`` are skipped; line numbers in messages are those of the file.
 The orientation columns decide the format (or ``--format NAME`` / ``format=`` names it):
 
-============  ===============================  =======  ===========================================
-format        columns (documented order)       units    convention
-============  ===============================  =======  ===========================================
-quaternion    ``w,x,y,z`` or ``qw,qx,qy,qz``   --       unit quaternion, scalar ``w``; any column
-                                                        order, so ROS's ``x,y,z,w`` reads too
-abb           ``q1,q2,q3,q4``                  --       ABB RAPID ``orient``: q1..q4 = w,x,y,z
-axis-angle    ``axis_x,axis_y,axis_z,          degrees  rotation by ``angle_deg`` about the axis
-              angle_deg``                               (any length but zero), right-handed
-rotvec        ``rx,ry,rz``                     radians  rotation vector = unit axis * angle
-                                                        (Universal Robots)
-kuka          ``a,b,c``                        degrees  R = Rz(A) Ry(B) Rx(C): intrinsic Z-Y'-X''
-                                                        (= extrinsic: C about fixed x, then B
-                                                        about fixed y, then A about fixed z)
-fanuc         ``w,p,r``                        degrees  R = Rz(R) Ry(P) Rx(W): extrinsic x-y-z
-                                                        (W about fixed x first; = intrinsic
-                                                        Z-Y'-X'' with R, P, W)
-staubli       ``rx,ry,rz``                     degrees  R = Rx(rx) Ry(ry) Rz(rz): intrinsic
-                                                        X-Y'-Z'' (= extrinsic: rz about fixed z,
-                                                        then ry about fixed y, then rx about x)
-rpy           ``roll,pitch,yaw``               radians  R = Rz(yaw) Ry(pitch) Rx(roll): extrinsic
-                                                        x-y-z (ROS, tf2 ``setRPY``)
-============  ===============================  =======  ===========================================
+============  ===============================  =======  ======  ==================================
+format        columns (documented order)       units    x,y,z   convention
+============  ===============================  =======  ======  ==================================
+quaternion    ``w,x,y,z`` or ``qw,qx,qy,qz``   --       m (not  unit quaternion, scalar ``w``; any
+                                                        beside  column order, so ROS's ``x,y,z,w``
+                                                        w,x,y,z reads too
+abb           ``q1,q2,q3,q4``                  --       mm      ABB RAPID ``orient``: q1..q4 =
+                                                                w,x,y,z
+axis-angle    ``axis_x,axis_y,axis_z,          degrees  m       rotation by ``angle_deg`` about the
+              angle_deg``                                       axis (any length but zero)
+rotvec        ``rx,ry,rz``                     radians  m       rotation vector = unit axis * angle
+                                                                (Universal Robots)
+kuka          ``a,b,c``                        degrees  mm      R = Rz(A) Ry(B) Rx(C): intrinsic
+                                                                Z-Y'-X'' (= extrinsic: C about
+                                                                fixed x, then B about fixed y, then
+                                                                A about fixed z)
+fanuc         ``w,p,r``                        degrees  mm      R = Rz(R) Ry(P) Rx(W): extrinsic
+                                                                x-y-z (W about fixed x first; =
+                                                                intrinsic Z-Y'-X'' with R, P, W)
+staubli       ``rx,ry,rz``                     degrees  mm      R = Rx(rx) Ry(ry) Rz(rz): intrinsic
+                                                                X-Y'-Z'' (= extrinsic: rz about
+                                                                fixed z, then ry about fixed y,
+                                                                then rx about x)
+rpy           ``roll,pitch,yaw``               radians  m       R = Rz(yaw) Ry(pitch) Rx(roll):
+                                                                extrinsic x-y-z (ROS, tf2
+                                                                ``setRPY``)
+============  ===============================  =======  ======  ==================================
+
+The ``x,y,z`` column is the default unit of the position columns (what the robot writes;
+:data:`DEFAULT_LENGTH_UNITS`); ``read_poses(length_unit="m")`` (``check --length-unit m``) names
+another. The unit only labels the positions: they are returned as written, never converted.
 
 ``R = Rz(A) Ry(B) Rx(C)`` is a product of rotation matrices acting on column vectors (``v' = R
 v``), with ``Rz(A)`` the right-handed rotation by A about z. All conversions are done by
@@ -39,10 +48,13 @@ Header rules
   ``sep=,`` line before the header is skipped (another separator is refused, and so is a KUKA
   controller file, ``.dat``/``.src``, named as such).
 - An optional ``time`` column holds the key times (finite, strictly increasing).
-- Position columns ``x, y, z`` (any of them) are allowed beside every format except the
-  quaternion written ``w,x,y,z`` (where x, y, z are the quaternion); they must hold finite
-  numbers and are otherwise ignored. So ``w,x,y,z`` is a quaternion, ``x,y,z,a,b,c`` is kuka
-  with a position, ``x,y,z,qw,qx,qy,qz`` a quaternion with a position, ``w,p,r`` fanuc.
+- Position columns ``x, y, z`` are allowed beside every format except the quaternion written
+  ``w,x,y,z`` (where x, y, z are the quaternion), and read as :attr:`Poses.positions` when all
+  three are there. So ``w,x,y,z`` is a quaternion, ``x,y,z,a,b,c`` is kuka with a position,
+  ``x,y,z,qw,qx,qy,qz`` a quaternion with a position, ``w,p,r`` fanuc. Some of them only
+  (``a,b,c,x``) still read, as files did before positions were read: their cells must hold
+  finite numbers, they give no position (``positions`` None) and are named in
+  :attr:`Poses.partial_position` (``check`` says so).
 - Without a format named, the header must fit exactly one format: its orientation columns, and
   nothing but ``time`` and position columns besides. ``rx,ry,rz`` fits both rotvec and staubli
   and is refused with both candidates; a header that fits none is refused with the closest
@@ -111,6 +123,7 @@ class _Format:
     alternatives: tuple     # other spellings of the same columns, in the same order
     position: bool          # x, y, z position columns may sit beside (not for w,x,y,z)
     description: str
+    length_unit: str        # the unit of its x, y, z unless read_poses(length_unit=) says
 
     def variants(self):
         """(columns, position allowed) for each spelling of the columns."""
@@ -123,27 +136,34 @@ _FORMATS = {
     f.name: f for f in (
         _Format("quaternion", ("w", "x", "y", "z"), (("qw", "qx", "qy", "qz"),), False,
                 "w,x,y,z (or qw,qx,qy,qz), any column order: unit quaternion, scalar w "
-                "(ROS's x,y,z,w order reads too)"),
+                "(ROS's x,y,z,w order reads too)", "m"),
         _Format("abb", ("q1", "q2", "q3", "q4"), (), True,
-                "q1,q2,q3,q4 = w,x,y,z: ABB RAPID orient, unit quaternion"),
+                "q1,q2,q3,q4 = w,x,y,z: ABB RAPID orient, unit quaternion", "mm"),
         _Format("axis-angle", ("axis_x", "axis_y", "axis_z", "angle_deg"), (), True,
-                "axis_x,axis_y,axis_z,angle_deg: rotation axis (not zero) and angle in degrees"),
+                "axis_x,axis_y,axis_z,angle_deg: rotation axis (not zero) and angle in degrees",
+                "m"),
         _Format("rotvec", ("rx", "ry", "rz"), (), True,
-                "rx,ry,rz in radians: rotation vector, unit axis times angle (Universal Robots)"),
+                "rx,ry,rz in radians: rotation vector, unit axis times angle (Universal Robots)",
+                "m"),
         _Format("kuka", ("a", "b", "c"), (), True,
-                "a,b,c in degrees: R = Rz(A) Ry(B) Rx(C), intrinsic Z-Y'-X''"),
+                "a,b,c in degrees: R = Rz(A) Ry(B) Rx(C), intrinsic Z-Y'-X''", "mm"),
         _Format("fanuc", ("w", "p", "r"), (), True,
-                "w,p,r in degrees: R = Rz(R) Ry(P) Rx(W), extrinsic x-y-z"),
+                "w,p,r in degrees: R = Rz(R) Ry(P) Rx(W), extrinsic x-y-z", "mm"),
         _Format("staubli", ("rx", "ry", "rz"), (), True,
-                "rx,ry,rz in degrees: R = Rx(rx) Ry(ry) Rz(rz), intrinsic X-Y'-Z''"),
+                "rx,ry,rz in degrees: R = Rx(rx) Ry(ry) Rz(rz), intrinsic X-Y'-Z''", "mm"),
         _Format("rpy", ("roll", "pitch", "yaw"), (), True,
                 "roll,pitch,yaw in radians: R = Rz(yaw) Ry(pitch) Rx(roll), extrinsic x-y-z "
-                "(ROS)"),
+                "(ROS)", "m"),
     )
 }
 
 #: The pose formats: name -> description (columns, units, convention). Read-only.
 POSE_FORMATS = MappingProxyType({name: f.description for name, f in _FORMATS.items()})
+#: The units a position may be read in (``read_poses(length_unit=)``, ``check --length-unit``).
+LENGTH_UNITS = ("mm", "m")
+#: The unit of each format's ``x, y, z`` unless another is named: what the robot writes
+#: (KUKA, ABB, FANUC, Staubli: mm; Universal Robots, ROS: m; m for the plain formats). Read-only.
+DEFAULT_LENGTH_UNITS = MappingProxyType({name: f.length_unit for name, f in _FORMATS.items()})
 
 # scipy's from_euler: upper case = intrinsic (rotating axes), lower case = extrinsic (fixed).
 # "ZYX" with (A, B, C) is Rz(A) Ry(B) Rx(C); "xyz" with (W, P, R) is Rz(R) Ry(P) Rx(W);
@@ -210,6 +230,16 @@ class Poses:
         ``times`` are in seconds whatever it is.
     ignored : tuple of str
         Columns of the file that a forced ``format`` does not read.
+    positions : ndarray, shape (n, 3), or None
+        The ``x, y, z`` columns (float64, read-only) in the file's own length unit, not
+        converted; None when the file has not all three of them.
+    length_unit : str or None
+        The unit of ``positions``: ``"mm"`` or ``"m"`` (the format's default,
+        :data:`DEFAULT_LENGTH_UNITS`, unless ``read_poses(length_unit=)`` named one); None
+        without positions.
+    partial_position : tuple of str
+        Position columns of the file (lower case) that were checked as numbers but are
+        no position, since a position needs all of ``x, y, z``: ``("x",)`` for ``a,b,c,x``.
     """
 
     keys: np.ndarray
@@ -221,6 +251,9 @@ class Poses:
     time_column: str | None = None
     time_unit: str = "s"
     ignored: tuple = ()
+    positions: np.ndarray | None = None
+    length_unit: str | None = None
+    partial_position: tuple = ()
 
     def __len__(self) -> int:
         return len(self.keys)
@@ -391,6 +424,95 @@ def keys_from_format(values, format, normalize: bool = False) -> np.ndarray:
         raise ValueError(f"values{where} ({spec.name}: {','.join(spec.columns)}): "
                          f"{exc.reason}") from None
     return keys.reshape(arr.shape[:-1] + (4,))
+
+
+#: The Euler formats as extrinsic Tait-Bryan axes (0 = x) and whether their angles are in the
+#: reverse order: intrinsic "ZYX" (A, B, C) is extrinsic x-y-z with (C, B, A).
+_TAIT_BRYAN = {"ZYX": ((0, 1, 2), True), "xyz": ((0, 1, 2), False), "XYZ": ((2, 1, 0), True)}
+
+
+def _tait_bryan(q, seq):
+    """Angles (n, 3), radians, of unit quaternions (n, 4) ``(w, x, y, z)`` for a scipy Euler
+    sequence of :data:`_TAIT_BRYAN`: scipy's half-sum / half-difference formula with no
+    gimbal-lock case, so near the lock the ill-determined combination of the outer angles
+    (error about eps over the distance to the lock) moves the rotation only by rounding."""
+    (i, j, k), reverse = _TAIT_BRYAN[seq]
+    v = q[:, 1:]
+    sign = (i - j) * (j - k) * (k - i) // 2
+    a = q[:, 0] - v[:, j]
+    b = v[:, i] + sign * v[:, k]
+    c = v[:, j] + q[:, 0]
+    d = sign * v[:, k] - v[:, i]
+    middle = 2 * np.arctan2(np.hypot(c, d), np.hypot(a, b)) - np.pi / 2
+    half_sum, half_diff = np.arctan2(b, a), np.arctan2(d, c)
+    out = np.column_stack([half_sum - half_diff, middle, sign * (half_sum + half_diff)])
+    out[:, [0, 2]] = (out[:, [0, 2]] + np.pi) % (2 * np.pi) - np.pi
+    return out[:, ::-1] if reverse else out
+
+
+def format_from_keys(q, format) -> np.ndarray:
+    """Rows of a pose format's columns from unit quaternions: the inverse of
+    :func:`keys_from_format`.
+
+    Parameters
+    ----------
+    q : array-like, shape (..., 4)
+        Unit quaternions ``(w, x, y, z)``.
+    format : str
+        A key of :data:`POSE_FORMATS`.
+
+    Returns
+    -------
+    values : ndarray, shape (..., k)
+        The format's columns in its documented order and units (degrees or radians as the
+        format defines them). ``"quaternion"`` and ``"abb"``: ``q`` itself (renormalised),
+        its sign kept (a motion's samples stay continuous). ``"rotvec"``: scipy's rotation
+        vector, angle in [0, pi]. ``"axis-angle"``: its unit axis and angle in degrees,
+        [0, 180]; the identity gets the axis (1, 0, 0) (the reader needs an axis). Euler
+        formats: scipy's canonical
+        range, the first and last angle in [-180, 180) (radians for ``"rpy"``: [-pi, pi)), the
+        middle one in [-90, 90], by scipy's quaternion formula (Bernardes and Viollet 2022)
+        but without its gimbal-lock threshold: scipy's ``as_euler`` sets the last angle to 0
+        within 1e-7 rad of the lock (middle angle +-90 deg) and so misses the rotation by up
+        to about 1e-7 rad there; here every rotation is kept to rounding. At the lock itself
+        the turn about the common axis is split between the first and last angle as the
+        formula gives (any split is the same rotation).
+
+    Raises
+    ------
+    ValueError
+        Naming ``q``: an unknown format, a wrong last axis, NaN or inf, zero or not unit norm.
+
+    Examples
+    --------
+    >>> format_from_keys([0.7071067811865476, 0, 0, 0.7071067811865476], "kuka").round(9)
+    array([90.,  0.,  0.])
+    >>> format_from_keys([1.0, 0, 0, 0], "axis-angle")
+    array([1., 0., 0., 0.])
+    """
+    from scipy.spatial.transform import Rotation
+
+    spec = _check_format_name(format)
+    arr = check_quaternion(q, "q")
+    flat = arr.reshape(-1, 4)
+    if spec.name in ("quaternion", "abb"):
+        out = flat.copy()
+    else:
+        rot = Rotation.from_quat(flat, scalar_first=True)
+        if spec.name in ("rotvec", "axis-angle"):
+            out = rot.as_rotvec()
+            if spec.name == "axis-angle":
+                angle = np.linalg.norm(out, axis=-1)
+                axis = np.where(angle[:, None] > 0, out / np.where(angle > 0, angle, 1.0)[:, None],
+                                np.array([1.0, 0.0, 0.0]))
+                # degrees(pi) is 180.00000000000003: kept within [0, 180]
+                out = np.column_stack([axis, np.minimum(np.degrees(angle), 180.0)])
+        else:
+            seq, degrees = _EULER[spec.name]
+            out = _tait_bryan(flat, seq)
+            if degrees:
+                out = np.degrees(out)
+    return np.asarray(out, dtype=np.float64).reshape(arr.shape[:-1] + (len(spec.columns),))
 
 
 def to_scipy(q, normalize: bool = False):
@@ -720,7 +842,7 @@ def _number_problem(cell, encoding):
 
 
 def read_poses(path, format: str | None = None, normalize: bool = False,
-               max_poses: int = MAX_POSES) -> Poses:
+               max_poses: int = MAX_POSES, length_unit: str | None = None) -> Poses:
     """Read key poses from a CSV file in any of the :data:`POSE_FORMATS`.
 
     Parameters
@@ -738,12 +860,16 @@ def read_poses(path, format: str | None = None, normalize: bool = False,
     max_poses : int
         At most this many poses are read; one more is refused (:class:`TooManyPosesError`) at
         its line, before the rest is read. Default :data:`MAX_POSES`.
+    length_unit : {"mm", "m"}, optional
+        The unit of the ``x, y, z`` columns; default the format's
+        (:data:`DEFAULT_LENGTH_UNITS`). It labels the positions: they are not converted.
 
     Returns
     -------
     Poses
         ``keys`` (n, 4) unit quaternions ``(w, x, y, z)``, ``times`` (n,) or None, ``format``,
-        ``lines`` (the file line of each pose), ``source`` (``path`` as given), ``encoding``.
+        ``lines`` (the file line of each pose), ``source`` (``path`` as given), ``encoding``,
+        ``positions`` (n, 3) or None and their ``length_unit``.
 
     Raises
     ------
@@ -752,7 +878,7 @@ def read_poses(path, format: str | None = None, normalize: bool = False,
         the module docstring; nothing else escapes for any file content. More than
         ``max_poses`` poses: its subclass :class:`TooManyPosesError`.
     ValueError
-        For a bad ``format`` or ``normalize`` argument.
+        For a bad ``format``, ``normalize`` or ``length_unit`` argument.
 
     Examples
     --------
@@ -763,12 +889,18 @@ def read_poses(path, format: str | None = None, normalize: bool = False,
     >>> poses = read_poses(path)
     >>> poses.format, poses.lines.tolist(), poses.keys.round(4).tolist()
     ('kuka', [3, 4], [[0.7071, 0.0, 0.0, 0.7071], [0.7071, 0.7071, 0.0, 0.0]])
+    >>> poses.positions.tolist(), poses.length_unit
+    ([[500.0, 0.0, 300.0], [550.0, 0.0, 300.0]], 'mm')
     >>> import shutil; shutil.rmtree(path.parent)
     """
     if format is not None:
         _check_format_name(format)
     if not isinstance(normalize, (bool, np.bool_)):
         raise ValueError(f"Expected normalize to be True or False, got {normalize!r}")
+    if length_unit is not None and (not isinstance(length_unit, str)
+                                    or length_unit not in LENGTH_UNITS):
+        raise ValueError(f"Expected length_unit to be one of {', '.join(LENGTH_UNITS)} or "
+                         f"None, got {length_unit!r}")
     try:
         source = os.fspath(path)
     except TypeError:
@@ -781,7 +913,7 @@ def read_poses(path, format: str | None = None, normalize: bool = False,
     data = _read_bytes(path, source)
     text, encoding = _decode(data, source)
     return _parse(text, source, format, bool(normalize), encoding, original=path,
-                  max_poses=int(max_poses))
+                  max_poses=int(max_poses), length_unit=length_unit)
 
 
 def _time_header(name):
@@ -873,7 +1005,8 @@ def _before_header(stripped, source, lineno) -> bool:
     return False
 
 
-def _parse(text, source, format, normalize, encoding, original=None, max_poses=MAX_POSES):
+def _parse(text, source, format, normalize, encoding, original=None, max_poses=MAX_POSES,
+           length_unit=None):
     """Poses from decoded text; ``source`` names the file in messages."""
     spec = wanted = None
     width = header_line = 0
@@ -951,10 +1084,22 @@ def _parse(text, source, format, normalize, encoding, original=None, max_poses=M
                              f"the times span from {times[0]:g} (line {line_arr[0]}) to "
                              f"{times[-1]:g}: the span overflows (over 1.8e308)")
         times.setflags(write=False)
+    # a position is x, y and z; fewer were checked as numbers above and are named, not used
+    at = [k + j for j, c in enumerate(names[k:]) if c in POSITION_COLUMNS]
+    positions = partial = None
+    if len(at) == len(POSITION_COLUMNS):
+        order = [at[[names[j] for j in at].index(c)] for c in POSITION_COLUMNS]
+        positions = arr[:, order].copy()
+        positions.setflags(write=False)
+    else:
+        partial = tuple(names[j] for j in at)
     keys.setflags(write=False)
     line_arr.setflags(write=False)
     return Poses(keys=keys, times=times, format=spec.name, lines=line_arr,
                  source=source if original is None else original, encoding=encoding,
                  time_column=None if timing is None else timing[0],
-                 time_unit="s" if timing is None else timing[1], ignored=ignored)
+                 time_unit="s" if timing is None else timing[1], ignored=ignored,
+                 positions=positions,
+                 length_unit=None if positions is None else (length_unit or spec.length_unit),
+                 partial_position=partial or ())
 

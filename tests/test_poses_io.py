@@ -867,3 +867,122 @@ def test_a_near_miss_header_gets_a_hint(tmp_path, header, hint):
     with pytest.raises(qp.PosesError) as info:
         qp.read_poses(path)
     assert hint in str(info.value)
+
+
+# ---- positions (issue 18): read beside the orientation, labelled with their unit ------------
+
+@pytest.mark.parametrize("fmt", ALL_FORMATS)
+def test_positions_are_read_in_the_formats_own_unit(tmp_path, rng, fmt):
+    rows = random_rows(rng, fmt, 5)
+    xyz = rng.normal(size=(5, 3)) * 400
+    spelled = ["qw", "qx", "qy", "qz"] if fmt == "quaternion" else \
+        list(poses_io._FORMATS[fmt].columns)
+    names = ["Z", "x", *spelled, "y"]                 # any order, any case
+    table = np.column_stack([xyz[:, 2], xyz[:, 0], rows, xyz[:, 1]])
+    p = write(tmp_path, csv_text(names, table))
+    given_format = fmt if fmt in ("rotvec", "staubli") else None
+    poses = qp.read_poses(p, format=given_format)
+    assert poses.format == fmt
+    np.testing.assert_array_equal(poses.positions, xyz)   # as written, not converted
+    assert poses.positions.dtype == np.float64 and not poses.positions.flags.writeable
+    expected = {"kuka": "mm", "abb": "mm", "fanuc": "mm", "staubli": "mm"}.get(fmt, "m")
+    assert poses.length_unit == expected == qp.poses_io.DEFAULT_LENGTH_UNITS[fmt]
+    other = "m" if expected == "mm" else "mm"
+    again = qp.read_poses(p, format=given_format, length_unit=other)
+    assert again.length_unit == other
+    np.testing.assert_array_equal(again.positions, xyz)
+
+
+def test_no_position_columns_give_none(tmp_path):
+    poses = qp.read_poses(write(tmp_path, "a,b,c\n0,0,0\n0,0,90\n"), length_unit="m")
+    assert poses.positions is None and poses.length_unit is None
+    assert poses.partial_position == ()
+    # w,x,y,z: x, y, z are the quaternion, no position
+    poses = qp.read_poses(write(tmp_path, "w,x,y,z\n1,0,0,0\n0,1,0,0\n"))
+    assert poses.positions is None and poses.partial_position == ()
+
+
+@pytest.mark.parametrize("header, partial", [("a,b,c,x", ("x",)), ("z,a,b,c,X", ("x", "z")),
+                                             ("q1,q2,q3,q4,y,time", ("y",))])
+def test_some_position_columns_still_read_without_a_position(tmp_path, header, partial):
+    # files read before positions were: they still do, and say which columns are no position
+    n = len(header.split(","))
+    p = write(tmp_path, header + "\n" + ",".join(["1"] + ["0"] * (n - 1)) + "\n"
+              + ",".join(["1"] + ["0"] * (n - 2) + ["2"]) + "\n")
+    poses = qp.read_poses(p, normalize=True)
+    assert poses.positions is None and poses.length_unit is None
+    assert poses.partial_position == partial
+
+
+@pytest.mark.parametrize("text, message", [
+    ("x,y,z,a,b,c\n0,0,0,0,0,0\n1,nan,0,0,0,0\n", r"poses\.csv line 3: column y: 'nan' is not "
+                                                  r"a finite number"),
+    ("x,y,z,a,b,c\n0,0,0,0,0,0\n1,0,1e999,0,0,0\n", r"line 3: column z: '1e999' is not a finite"),
+    ("x,y,z,a,b,c\n0,0,0,0,0,0\n1,0,abc,0,0,0\n", r"line 3: column z: 'abc' is not a number$"),
+    ("x,y,z,a,b,c\n0,0,0,0,0,0\n,0,0,0,0,0\n", r"line 3: column x is empty"),
+    ("a,b,c,x\n0,0,0,0\n0,0,0,inf\n", r"line 3: column x: 'inf' is not a finite number"),
+])
+def test_bad_position_cells_are_refused_with_file_and_line(tmp_path, text, message):
+    with pytest.raises(qp.PosesError, match=message):
+        qp.read_poses(write(tmp_path, text))
+
+
+@pytest.mark.parametrize("unit", ["cm", "MM", "", 1])
+def test_a_bad_length_unit_is_refused(tmp_path, unit):
+    p = write(tmp_path, "x,y,z,a,b,c\n0,0,0,0,0,0\n1,0,0,0,0,0\n")
+    with pytest.raises(ValueError, match=r"Expected length_unit to be one of mm, m or None, "
+                                         rf"got {unit!r}"):
+        qp.read_poses(p, length_unit=unit)
+
+
+# ---- format_from_keys: the inverse of keys_from_format --------------------------------------
+
+def diverse_keys(rng):
+    """Random orientations, near-identity, 180-degree turns, and rotations at and near the
+    gimbal lock of every Euler format (middle angle +-90 deg, and 1e-7 deg off it)."""
+    sets = [random_unit_quaternions(rng, 200),
+            qp.keys_from_format(np.column_stack([rng.normal(size=(20, 3)),
+                                                 rng.choice([1e-9, 1e-5, 179.9999, 180.0], 20)]),
+                                "axis-angle")]
+    for fmt, (_, deg) in poses_io._EULER.items():
+        mid = 90.0 if deg else np.pi / 2
+        tiny = 1e-7 if deg else np.radians(1e-7)
+        angles = rng.uniform(-1, 1, size=(24, 3)) * (180.0 if deg else np.pi)
+        angles[:, 1] = np.repeat([mid, -mid, mid - tiny, -mid + tiny, mid + tiny, 0.0], 4)
+        sets.append(qp.keys_from_format(angles, fmt))
+    return np.concatenate(sets)
+
+
+@pytest.mark.parametrize("fmt", ALL_FORMATS)
+def test_format_from_keys_inverts_keys_from_format(rng, fmt):
+    keys = diverse_keys(rng)
+    values = qp.format_from_keys(keys, fmt)
+    assert values.shape == (len(keys), len(poses_io._FORMATS[fmt].columns))
+    back = qp.keys_from_format(values, fmt)
+    assert qp.rotation_angle(back, keys).max() < 1e-12
+    # written to 12 significant digits (check --samples) the rotation is kept to 1e-9 rad
+    printed = np.char.mod("%.12g", values).astype(float)
+    assert qp.rotation_angle(qp.keys_from_format(printed, fmt, normalize=True),
+                                  keys).max() < 1e-9
+
+
+def test_format_from_keys_ranges_and_signs(rng):
+    keys = diverse_keys(rng)
+    # the sign kept (renormalised to rounding)
+    np.testing.assert_allclose(qp.format_from_keys(-keys, "abb"), -keys, rtol=0, atol=1e-15)
+    for fmt, (_, deg) in poses_io._EULER.items():
+        half = 180.0 if deg else np.pi
+        v = qp.format_from_keys(keys, fmt)
+        assert np.all(np.abs(v[:, [0, 2]]) <= half) and np.all(np.abs(v[:, 1]) <= half / 2 + 1e-9)
+    aa = qp.format_from_keys(keys, "axis-angle")
+    np.testing.assert_allclose(np.linalg.norm(aa[:, :3], axis=1), 1.0, atol=1e-15)
+    assert np.all((aa[:, 3] >= 0) & (aa[:, 3] <= 180))
+    np.testing.assert_array_equal(qp.format_from_keys([1.0, 0, 0, 0], "axis-angle"), [1, 0, 0, 0])
+    assert qp.format_from_keys(keys.reshape(-1, 2, 4)[:3], "kuka").shape == (3, 2, 3)
+
+
+def test_format_from_keys_refuses_bad_input():
+    with pytest.raises(ValueError, match="Expected format to be one of quaternion"):
+        qp.format_from_keys([1.0, 0, 0, 0], "euler")
+    with pytest.raises(ValueError, match="q"):
+        qp.format_from_keys([2.0, 0, 0, 0], "kuka")
