@@ -143,6 +143,11 @@ class CheckAnalysis:
     spacing : str
         Where the key times come from: "keys" (the file's own, or none), "uniform", "chord" or
         "centripetal" (``check --spacing``).
+    positions : ndarray, shape (n, 3), or None
+        The key positions (:attr:`quatplan.Poses.positions`, read-only) in ``length_unit``, or
+        None without them. They are carried, not timed: the timing is the orientation's.
+    length_unit : str or None
+        ``"mm"`` or ``"m"`` with positions, else None.
     """
 
     keys: np.ndarray
@@ -153,6 +158,8 @@ class CheckAnalysis:
     per_segment: int
     limits: tuple | None = None
     spacing: str = "keys"
+    positions: np.ndarray | None = None
+    length_unit: str | None = None
 
     @property
     def param(self) -> str:
@@ -371,9 +378,29 @@ def _timed(check: MethodCheck, omega_max: float, alpha_max: float) -> None:
                 "densely, beyond the 0.1% quatplan.time_optimal promises.")
 
 
+def _checked_positions(positions, length_unit, n):
+    """(positions (n, 3) read-only float64, unit), or (None, None); ValueError otherwise."""
+    from ._validation import as_float_array
+    from .poses_io import LENGTH_UNITS
+
+    if positions is None:
+        if length_unit is not None:
+            raise ValueError(f"Expected no length_unit without positions, got {length_unit!r}")
+        return None, None
+    if not isinstance(length_unit, str) or length_unit not in LENGTH_UNITS:
+        raise ValueError(f"Expected length_unit to be one of {', '.join(LENGTH_UNITS)} with "
+                         f"positions, got {length_unit!r}")
+    arr = as_float_array(positions, "positions", last=3)
+    if arr.shape != (n, 3):
+        raise ValueError(f"Expected positions of shape ({n}, 3), one per key, got {arr.shape}")
+    arr = arr.copy()
+    arr.setflags(write=False)
+    return arr, length_unit
+
+
 def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
                   alpha_max=None, progress=None, spacing="keys",
-                  hold_tol=None) -> CheckAnalysis:
+                  hold_tol=None, positions=None, length_unit=None) -> CheckAnalysis:
     """Everything ``python -m quatplan check`` reports, for each method.
 
     Parameters
@@ -399,6 +426,11 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
         Consecutive keys closer than this rotation angle (rad) are a hold (default
         :data:`quatplan.HOLD_TOL`, 0.001 deg): ``c2`` stops at both, and every method's
         excursion there is measured and warned about (``check --hold-tol``, in degrees).
+    positions : array-like, shape (n, 3), optional
+        The key positions (:attr:`quatplan.Poses.positions`), finite, carried into the
+        analysis (not timed); with ``length_unit``.
+    length_unit : {"mm", "m"}, optional
+        The unit of ``positions``; required with them, refused without.
 
     Returns
     -------
@@ -437,6 +469,7 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
                   float(check_limit(alpha_max, "alpha_max", False)))
     # SLERP: the shortest path through the keys, and the check of the keys and times
     reference = Curve(keys, "slerp", times)
+    positions, length_unit = _checked_positions(positions, length_unit, reference.n_keys)
     k = reference.keys
     slerp_length = float(_rotation_angle(k[:-1], k[1:]).sum())
     lines = None if lines is None else np.asarray(lines)
@@ -464,7 +497,7 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
         check.warnings.extend(_warnings(check, lines, slerp_length, geometric))
     analysis = CheckAnalysis(keys=k, times=reference.times, lines=lines, methods=out,
                              slerp_length=slerp_length, per_segment=per, limits=limits,
-                             spacing=spacing)
+                             spacing=spacing, positions=positions, length_unit=length_unit)
     if limits is not None:
         for m, check in analysis.usable.items():
             if progress is not None:
@@ -1080,40 +1113,149 @@ def _shortest(values: np.ndarray) -> np.ndarray:
     return out
 
 
+#: ``check --samples-format``: a pose format of :data:`quatplan.POSE_FORMATS` (the input's by
+#: default), or this: :data:`SAMPLE_COLUMNS`, the rates beside the quaternion.
+RATES = "rates"
+#: The angle units of ``check --angle-unit`` (rates in rad/s or deg/s).
+ANGLE_UNITS = ("rad", "deg")
+#: Formats whose header is written in capitals, as their controllers write it.
+_UPPER_CASE = ("kuka", "fanuc")
+
+
+def sample_formats() -> tuple:
+    """What ``check --samples-format`` takes: every pose format, then :data:`RATES`."""
+    from .poses_io import POSE_FORMATS
+
+    return (*POSE_FORMATS, RATES)
+
+
+def sample_columns(format: str = RATES, positions: bool = False, angle_unit: str = "rad",
+                   length_unit: str | None = None) -> tuple:
+    """The header of a samples file (:func:`write_samples`).
+
+    Parameters
+    ----------
+    format : str
+        A pose format: ``t_s``, then ``x, y, z`` with ``positions``, then the format's
+        documented columns (``t_s,X,Y,Z,A,B,C`` for ``"kuka"``, ``t_s,x,y,z,q1,q2,q3,q4`` for
+        ``"abb"``; ``"quaternion"`` is ``w,x,y,z``, or ``qw,qx,qy,qz`` beside a position, so
+        that the file reads back). :data:`RATES`: :data:`SAMPLE_COLUMNS`, their rates named in
+        ``angle_unit`` (``wx_deg_s``, ``ax_deg_s2``), then with ``positions``
+        ``x_<unit>, y_<unit>, z_<unit>`` (after the others, so that the rate columns keep
+        their places).
+    positions : bool
+        Whether the samples carry positions.
+    angle_unit : {"rad", "deg"}
+        The unit of the rate columns of :data:`RATES` (the pose formats keep their own units).
+    length_unit : {"mm", "m"}, optional
+        The unit of the positions, named in the :data:`RATES` header.
+    """
+    from .poses_io import _FORMATS, POSITION_COLUMNS
+
+    if format == RATES:
+        rates = tuple(c.replace("_rad_", f"_{angle_unit}_") for c in SAMPLE_COLUMNS)
+        return rates + (tuple(f"{c}_{length_unit}" for c in POSITION_COLUMNS)
+                        if positions else ())
+    spec = _FORMATS[format]
+    cols = spec.alternatives[0] if positions and not spec.position else spec.columns
+    cols = (POSITION_COLUMNS if positions else ()) + tuple(cols)
+    if format in _UPPER_CASE:
+        cols = tuple(c.upper() for c in cols)
+    return ("t_s",) + cols
+
+
+@dataclass(frozen=True)
+class SampleSource:
+    """What a samples file is sampled from: ``orientation(t, order)`` (quaternions ``(..., 4)``
+    for order 0, world angular velocity and acceleration ``(..., 3)`` for orders 1 and 2) and
+    ``position(t, order)`` (``(..., 3)``) or None; ``t`` on the time base of
+    :func:`time_base`. ``note`` says why positions are missing where the keys have them."""
+
+    orientation: object
+    position: object = None
+    note: str = ""
+
+    def __call__(self, t, order: int = 0):
+        """``(orientation, position or None)`` of ``order`` at the times ``t``."""
+        return (self.orientation(t, order),
+                None if self.position is None else self.position(t, order))
+
+
+def sample_source(analysis: CheckAnalysis, method: str) -> SampleSource:
+    """The :class:`SampleSource` of one method: its time-optimal motion with limits, else its
+    curve on the key times (:func:`time_base`). Positions: those of the timed motion where it
+    has them (``motion.position``), else of a position curve through the key positions on the
+    same parameter; without either, none, and ``note`` says so."""
+    base = time_base(analysis, method)
+    c = analysis.methods[method]
+    if base.kind == "motion":
+        motion = c.timing.motion
+        position = getattr(motion, "position", None)
+        note = ("" if analysis.positions is None or position is not None else
+                "the timed motion has no positions yet (quatplan.ToolPath's timing)")
+        return SampleSource(motion, position, note)
+    curve = c.curve
+
+    def orientation(t, order):
+        return curve(t, order)
+
+    if analysis.positions is None:
+        return SampleSource(orientation)
+    return SampleSource(orientation, None, "no position curve yet (quatplan.ToolPath)")
+
+
+def sample_values(q, format: str, positions=None, rates=None, angle_unit: str = "rad"):
+    """The cells (n, k) of samples in ``format`` (:func:`sample_columns`, without ``t_s``):
+    ``positions`` (n, 3) or None as they are; ``q`` (n, 4) through
+    :func:`quatplan.poses_io.format_from_keys` for a pose format; for :data:`RATES` the
+    quaternion, ``rates`` = (angular velocity, acceleration) (rad) in ``angle_unit``, then the
+    positions."""
+    from .poses_io import format_from_keys
+
+    if format == RATES:
+        scale = 1.0 if angle_unit == "rad" else 180.0 / np.pi
+        parts = [q, scale * rates[0], scale * rates[1]]
+        return np.column_stack(parts + ([] if positions is None else [positions]))
+    return np.column_stack(([] if positions is None else [positions])
+                           + [format_from_keys(q, format)])
+
+
 def write_samples(path, analysis: CheckAnalysis, method: str, rate: float,
-                  block: int = 65536, max_rows: int | None = None) -> int:
+                  block: int = 65536, max_rows: int | None = None, format: str = RATES,
+                  angle_unit: str = "rad", source: SampleSource | None = None) -> int:
     """Write the sampled trajectory of one method as CSV; return the number of rows.
 
-    Columns :data:`SAMPLE_COLUMNS`: time (s), the unit quaternion ``w, x, y, z``, the
-    world-frame angular velocity (rad/s) and acceleration (rad/s^2), at ``rate`` Hz from the
-    first key to the last, every row on the rate's grid, the last the first at or after the
-    end, holding the end pose (:func:`sample_times`). Time base: :func:`time_base`. Written through
-    a temporary file beside ``path`` (replaced at the end), block by block. More than
-    ``max_rows`` rows (default :data:`MAX_SAMPLE_ROWS`) are refused with a ``ValueError``.
+    Columns :func:`sample_columns`: time ``t_s`` (s), then in ``format``. A pose format of
+    :data:`quatplan.POSE_FORMATS`: the positions (where the source has them), then the
+    orientation in the format's columns and units (:func:`quatplan.format_from_keys`: Euler
+    angles in scipy's canonical range, quaternions with the motion's own continuous sign), so
+    that :func:`quatplan.read_poses` reads the file back (``rx,ry,rz`` with ``format=``).
+    :data:`RATES` (:data:`SAMPLE_COLUMNS`): the unit quaternion ``w, x, y, z``, the
+    world-frame angular velocity and acceleration in ``angle_unit`` (rad/s, rad/s^2 or deg/s,
+    deg/s^2), then the positions. Rows at ``rate`` Hz from the first key to the last, every
+    row on the rate's grid, the last the first at or after the end, holding the end pose
+    (:func:`sample_times`). Time base: :func:`time_base`; values from ``source`` (default
+    :func:`sample_source`). Written through a temporary file beside ``path`` (replaced at the
+    end), block by block. More than ``max_rows`` rows (default :data:`MAX_SAMPLE_ROWS`) are
+    refused with a ``ValueError``. The header is ``sample_columns(format, source.position is
+    not None, angle_unit, analysis.length_unit)``.
     """
-    from ._validation import check_positive
+    from ._validation import check_choice, check_positive
 
     base = time_base(analysis, method)
     rate = check_positive(rate, "rate")
-    c = analysis.methods[method]
+    check_choice(format, "format", sample_formats())
+    check_choice(angle_unit, "angle_unit", ANGLE_UNITS)
+    source = sample_source(analysis, method) if source is None else source
     max_rows = MAX_SAMPLE_ROWS if max_rows is None else max_rows
     rows = sample_row_count(base.start, base.end, rate)
     if rows > max_rows:             # counted before the times are built
         raise ValueError(f"{rows:,} rows at {rate:g} Hz over {base.end - base.start:g} s: "
                          f"more than {max_rows:,}; lower the rate")
-    if base.kind == "motion":
-        motion = c.timing.motion
-
-        def evaluate(ts):
-            return motion(ts, 0), motion(ts, 1), motion(ts, 2)
-    else:
-        curve = c.curve
-
-        def evaluate(ts):
-            return curve(ts), curve(ts, 1), curve(ts, 2)
-
+    has_positions = source.position is not None
+    columns = sample_columns(format, has_positions, angle_unit, analysis.length_unit)
     with atomic_file(path) as f:
-        f.write(",".join(SAMPLE_COLUMNS) + "\n")
+        f.write(",".join(columns) + "\n")
         # block by block, the times too: memory does not grow with the rows
         for s in range(0, rows, block):
             ts = sample_times(base.start, base.end, rate, range(s, min(s + block, rows)))
@@ -1121,11 +1263,13 @@ def write_samples(path, analysis: CheckAnalysis, method: str, rate: float,
             at = np.minimum(ts, base.end)
             if s + block >= rows:
                 at[-1] = base.end                 # the end pose, whatever the last bits
-            q, w, a = evaluate(at)
+            q, p = source(at, 0)
+            rates = (source(at, 1)[0], source(at, 2)[0]) if format == RATES else None
+            values = sample_values(q, format, p, rates, angle_unit)
             # times to the last bit in the fewest digits (key times may be clock readings,
             # 1.7e9 s, where 12 digits would repeat samples 4 ms apart); values to 12 digits,
             # never "-0"
-            cells = np.char.mod("%.12g", np.column_stack([q, w, a]) + 0.0)
+            cells = np.char.mod("%.12g", values + 0.0)
             line = _shortest(ts)
             for j in range(cells.shape[1]):
                 line = np.char.add(np.char.add(line, ","), cells[:, j])

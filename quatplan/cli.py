@@ -101,8 +101,10 @@ def run_report(args) -> int:
     if args.poses is not None and args.no_execute:
         return _error("report", "--poses runs the notebooks on the poses; it cannot be "
                       "combined with --no-execute")
-    if args.poses is None and (args.format is not None or args.normalize):
-        return _error("report", "--format and --normalize describe the file of --poses")
+    if args.poses is None and (args.format is not None or args.normalize
+                               or args.length_unit is not None):
+        return _error("report", "--format, --normalize and --length-unit describe the file of "
+                      "--poses")
     # the output before any work: a folder that cannot be made fails now, not after the run
     out = Path(args.out) if args.out else default_report_output(root, args.poses)
     problem = _report_folder_problem(out, root, args.poses)
@@ -118,7 +120,7 @@ def run_report(args) -> int:
 
         try:
             read = read_poses(args.poses, format=args.format, normalize=args.normalize,
-                              max_poses=args.max_poses)
+                              max_poses=args.max_poses, length_unit=args.length_unit)
         except PosesError as exc:
             return _error("report", _poses_message(exc))
         problem = _times_problem(read)
@@ -258,10 +260,12 @@ def _output_problem(path: Path, option: str, inputs=(), folder: bool = False,
 def run_check(args) -> int:
     from ._spacing import spaced_times
     from .check_page import (
-        SAMPLE_COLUMNS,
+        RATES,
         analyse_poses,
         build_check_page,
         format_check_text,
+        sample_columns,
+        sample_source,
         time_base,
         write_atomically,
         write_samples,
@@ -276,6 +280,9 @@ def run_check(args) -> int:
     if (args.samples is None) != (args.rate is None):
         return _check_error("--samples FILE.csv and --rate HZ go together: pass both or "
                             "neither")
+    if args.samples is None and args.samples_format is not None:
+        return _check_error("--samples-format is the format of --samples FILE.csv: pass "
+                            "--samples and --rate too")
     problem = _limits_problem(args)
     if problem:
         return _check_error(problem)
@@ -293,7 +300,7 @@ def run_check(args) -> int:
         return _check_error(problem)
     try:
         poses = read_poses(args.poses, format=args.format, normalize=args.normalize,
-                           max_poses=args.max_poses)
+                           max_poses=args.max_poses, length_unit=args.length_unit)
     except PosesError as exc:
         return _check_error(_poses_message(exc))
     problem = _times_problem(poses)
@@ -328,7 +335,8 @@ def run_check(args) -> int:
                                             if poses.time_unit != "s" else "") + ")"
                  if poses.times is not None else "") + spacing
               + (f"; column(s) {', '.join(poses.ignored)} not read (not in format "
-                 f"{poses.format})" if poses.ignored else ""))
+                 f"{poses.format})" if poses.ignored else "")
+              + _positions_words(poses))
     _say(header, flush=True)
     try:
         analysis = analyse_poses(keys, methods, times=times, lines=poses.lines,
@@ -337,7 +345,8 @@ def run_check(args) -> int:
                                  progress=lambda line: _say(line, flush=True),
                                  spacing=args.spacing,
                                  hold_tol=None if args.hold_tol is None
-                                 else float(np.radians(args.hold_tol)))
+                                 else float(np.radians(args.hold_tol)),
+                                 positions=poses.positions, length_unit=poses.length_unit)
     except ValueError as exc:
         return _check_error(f"{args.poses}: {exc}")
     if not analysis.usable:
@@ -349,11 +358,13 @@ def run_check(args) -> int:
         return _check_error(f"{args.poses}: no method's path can be timed within the limits: "
                             + "; ".join(reasons))
     rows = 0
+    samples_format = poses.format if args.samples_format is None else args.samples_format
     if args.samples is not None:
         try:
             base = time_base(analysis, args.method)
         except ValueError as exc:
             return _check_error(f"--samples: {exc}")
+        source = sample_source(analysis, args.method)
         problem = _samples_bound_problem(base.start, base.end, args.rate, args.max_samples)
         if problem:
             return _check_error(problem)
@@ -369,15 +380,41 @@ def run_check(args) -> int:
     if args.samples is not None:
         try:
             rows = write_samples(args.samples, analysis, args.method, args.rate,
-                                 max_rows=args.max_samples)
+                                 max_rows=args.max_samples, format=samples_format,
+                                 source=source)
         except OSError as exc:
             return _check_error(f"cannot write {args.samples}: {exc.strerror or exc}")
         what = (f"keys {args.seconds_per_segment:g} s apart (--seconds-per-segment)"
                 if base.kind == "times" and args.seconds_per_segment is not None
                 and args.spacing in ("keys", "uniform") else base.what)
+        columns = sample_columns(samples_format, source.position is not None,
+                                 length_unit=analysis.length_unit)
         _say(f"wrote {args.samples}: {rows:,} samples of {args.method} at {args.rate:g} Hz "
-             f"from {what}: " + ",".join(SAMPLE_COLUMNS) + " (world frame)")
+             f"from {what}: " + ",".join(columns) + " ("
+             + ("world frame" if samples_format == RATES else _samples_words(samples_format))
+             + (f", {analysis.length_unit}" if source.position is not None else "") + ")"
+             + (f"; positions not written: {source.note}" if source.note else ""))
     return 0
+
+
+def _positions_words(poses) -> str:
+    """What the header line says of the positions read (or of some of x, y, z alone)."""
+    if poses.positions is not None:
+        return f"; positions x, y, z in {poses.length_unit}"
+    if poses.partial_position:
+        missing = [c for c in ("x", "y", "z") if c not in poses.partial_position]
+        return (f"; column(s) {', '.join(poses.partial_position)} read but no position: a "
+                f"position needs x, y and z ({', '.join(missing)} missing)")
+    return ""
+
+
+def _samples_words(name: str) -> str:
+    """The units of a pose format's samples, and how to read them back where the header is
+    another format's too."""
+    from .poses_io import POSE_FORMATS
+
+    again = (f"; read it back with --format {name}" if name in ("rotvec", "staubli") else "")
+    return f"format {name}: {POSE_FORMATS[name]}{again}"
 
 
 def _positive_float(text: str) -> float:
@@ -445,6 +482,10 @@ def main(argv=None) -> int:
                      help="the pose format of --poses (default: the one format the header fits)")
     rep.add_argument("--normalize", action="store_true",
                      help="--poses: normalise quaternions that are off unit norm")
+    rep.add_argument("--length-unit", choices=("mm", "m"), default=None,
+                     help="--poses: the unit of the x, y, z position columns (default: the "
+                          "format's, mm for kuka, abb, fanuc, staubli, m for the others); it "
+                          "labels them, nothing is converted")
     rep.add_argument("--max-poses", type=_at_least_2, default=MAX_CHECK_POSES, metavar="N",
                      help=f"--poses: read at most N poses (default: {MAX_CHECK_POSES:,}; about "
                           "25 MB of memory per 1,000 poses); more are refused")
@@ -467,10 +508,24 @@ def main(argv=None) -> int:
                           "each method's path, rest to rest (time_optimal)")
     chk.add_argument("--alpha-max", type=_positive_float, metavar="A",
                      help="angular acceleration limit (rad/s^2, on the norm); with --omega-max")
+    chk.add_argument("--length-unit", choices=("mm", "m"), default=None,
+                     help="the unit of the x, y, z position columns, read when all three are "
+                          "there (default: the format's, mm for kuka, abb, fanuc, staubli, m "
+                          "for the others); it labels them, nothing is converted")
     chk.add_argument("--samples", metavar="FILE.csv",
-                     help="write the trajectory of one --method sampled at --rate: t_s, w, x, "
-                          "y, z, world angular velocity (rad/s) and acceleration (rad/s^2); "
-                          "time: the time-optimal motion with limits, else the key times")
+                     help="write the trajectory of one --method sampled at --rate, in "
+                          "--samples-format (default the input's own, so that check reads it "
+                          "back); time: the time-optimal motion with limits, else the key "
+                          "times")
+    chk.add_argument("--samples-format", choices=(*POSE_FORMATS, "rates"), default=None,
+                     metavar="NAME",
+                     help="the columns of --samples: t_s, then a pose format (default: the "
+                          "input's): the positions x, y, z first where there are any, then its "
+                          "orientation columns in its units (t_s,X,Y,Z,A,B,C for kuka; Euler "
+                          "angles in scipy's canonical range, first and last in [-180, 180), "
+                          "middle in [-90, 90]; quaternions with the motion's continuous sign); "
+                          "or rates: t_s,w,x,y,z, world angular velocity and acceleration, then "
+                          "x_<unit>,y_<unit>,z_<unit> with positions")
     chk.add_argument("--rate", type=_positive_float, metavar="HZ",
                      help="sample rate of --samples (Hz)")
     chk.add_argument("--max-poses", type=_at_least_2, default=MAX_CHECK_POSES, metavar="N",

@@ -44,6 +44,25 @@ def random_unit_quaternions(rng, n):
     return q / np.linalg.norm(q, axis=1, keepdims=True)
 
 
+def diverse_keys(rng):
+    """Random orientations, near-identity, 180-degree turns, and rotations at and near the
+    gimbal lock of every Euler format (middle angle +-90 deg, and 1e-7 deg off it)."""
+    import quatplan as qp
+    from quatplan.poses_io import _EULER
+
+    sets = [random_unit_quaternions(rng, 200),
+            qp.keys_from_format(np.column_stack([rng.normal(size=(20, 3)),
+                                                 rng.choice([1e-9, 1e-5, 179.9999, 180.0], 20)]),
+                                "axis-angle")]
+    for fmt, (_, deg) in _EULER.items():
+        mid = 90.0 if deg else np.pi / 2
+        tiny = 1e-7 if deg else np.radians(1e-7)
+        angles = rng.uniform(-1, 1, size=(24, 3)) * (180.0 if deg else np.pi)
+        angles[:, 1] = np.repeat([mid, -mid, mid - tiny, -mid + tiny, mid + tiny, 0.0], 4)
+        sets.append(qp.keys_from_format(angles, fmt))
+    return np.concatenate(sets)
+
+
 @pytest.fixture
 def rng():
     return np.random.default_rng(20201111)

@@ -241,7 +241,7 @@ def test_non_positive_values_are_refused(tmp_path, capsys, option, value):
 def test_samples_with_key_times(tmp_path, capsys):
     s = tmp_path / "seam-samples.csv"
     status, out, _ = run(capsys, EXAMPLE, "--method", "c2", "--out", tmp_path / "p.html",
-                         "--samples", s, "--rate", "50")
+                         "--samples", s, "--rate", "50", "--samples-format", "rates")
     assert status == 0
     assert f"wrote {s}: 361 samples of c2 at 50 Hz from the key times: t_s,w,x,y,z,wx_rad_s," \
            "wy_rad_s,wz_rad_s,ax_rad_s2,ay_rad_s2,az_rad_s2 (world frame)" in out
@@ -261,7 +261,7 @@ def test_samples_keep_clock_times_to_the_last_bit(tmp_path, capsys):
                         "1,0,0,30,1718000001.0\n0,1,0,30,1718000002.5\n")
     s = tmp_path / "s.csv"
     status, out, _ = run(capsys, p, "--method", "c2", "--out", tmp_path / "p.html",
-                         "--samples", s, "--rate", "250")
+                         "--samples", s, "--rate", "250", "--samples-format", "rates")
     assert status == 0 and "at times 1718000000 to 1718000002.5" in out
     t = np.loadtxt(s.read_text(encoding="utf-8").splitlines()[1:], delimiter=",")[:, 0]
     assert t.size == 626 and t[0] == 1718000000.0 and t[-1] == 1718000002.5
@@ -278,7 +278,7 @@ def test_samples_time_optimal_and_seconds_per_segment(tmp_path, capsys):
                            "pass --omega-max and --alpha-max" in err
     assert sorted(x.name for x in tmp_path.iterdir()) == ["poses.csv"]
     status, out, _ = run(capsys, p, "--method", "squad", "--samples", s, "--rate", "100",
-                         "--seconds-per-segment", "2")
+                         "--seconds-per-segment", "2", "--samples-format", "rates")
     assert status == 0 and "3 key poses (axis-angle) from" in out and ", 2 s per segment" in out
     assert "samples of squad at 100 Hz from keys 2 s apart (--seconds-per-segment)" in out
     data = np.loadtxt(s.read_text().splitlines()[1:], delimiter=",")
@@ -289,7 +289,7 @@ def test_samples_time_optimal_and_seconds_per_segment(tmp_path, capsys):
     np.testing.assert_allclose(data[:, 5:8], qp.angular_velocity(keys, u, "squad") / 2,
                                atol=1e-10)
     status, out, _ = run(capsys, p, "--method", "squad", "--samples", s, "--rate", "100",
-                         "--omega-max", "1", "--alpha-max", "2")
+                         "--omega-max", "1", "--alpha-max", "2", "--samples-format", "rates")
     assert status == 0 and "from the time-optimal motion (" in out
     data = np.loadtxt(s.read_text().splitlines()[1:], delimiter=",")
     w = np.linalg.norm(data[:, 5:8], axis=1)

@@ -8,7 +8,7 @@ import tracemalloc
 
 import numpy as np
 import pytest
-from conftest import ROOT, assert_same_rotation, random_unit_quaternions
+from conftest import ROOT, assert_same_rotation, diverse_keys, random_unit_quaternions
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
@@ -936,22 +936,6 @@ def test_a_bad_length_unit_is_refused(tmp_path, unit):
 
 
 # ---- format_from_keys: the inverse of keys_from_format --------------------------------------
-
-def diverse_keys(rng):
-    """Random orientations, near-identity, 180-degree turns, and rotations at and near the
-    gimbal lock of every Euler format (middle angle +-90 deg, and 1e-7 deg off it)."""
-    sets = [random_unit_quaternions(rng, 200),
-            qp.keys_from_format(np.column_stack([rng.normal(size=(20, 3)),
-                                                 rng.choice([1e-9, 1e-5, 179.9999, 180.0], 20)]),
-                                "axis-angle")]
-    for fmt, (_, deg) in poses_io._EULER.items():
-        mid = 90.0 if deg else np.pi / 2
-        tiny = 1e-7 if deg else np.radians(1e-7)
-        angles = rng.uniform(-1, 1, size=(24, 3)) * (180.0 if deg else np.pi)
-        angles[:, 1] = np.repeat([mid, -mid, mid - tiny, -mid + tiny, mid + tiny, 0.0], 4)
-        sets.append(qp.keys_from_format(angles, fmt))
-    return np.concatenate(sets)
-
 
 @pytest.mark.parametrize("fmt", ALL_FORMATS)
 def test_format_from_keys_inverts_keys_from_format(rng, fmt):
