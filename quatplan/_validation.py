@@ -7,6 +7,7 @@ Private helpers elsewhere in the package (names starting with ``_``) skip these 
 
 from __future__ import annotations
 
+import math
 import numbers
 import warnings
 
@@ -18,6 +19,8 @@ import numpy as np
 #: would hide the rounding error in every interpolated sample. Accepted quaternions are divided
 #: by their norm, so every result is a unit quaternion to rounding.
 UNIT_NORM_TOL = 1e-6
+#: The units angular rates are shown in (``check --angle-unit``): the factor from radians.
+ANGLE_UNITS = {"rad": 1.0, "deg": 180.0 / math.pi}
 
 #: Below this norm (relative to the largest component) a quaternion or an axis counts as zero.
 ZERO_NORM_TOL = 1e-12
@@ -119,6 +122,15 @@ def unit_rows(arr: np.ndarray, name: str, what: str) -> np.ndarray:
     scaled = arr / m[..., None]
     n = np.linalg.norm(scaled, axis=-1)
     return scaled / n[..., None]
+
+
+def angle_unit_scale(unit, name: str = "angle_unit") -> float:
+    """The factor from radians to ``unit`` (a key of :data:`ANGLE_UNITS`: 1 for "rad",
+    180/pi for "deg"); ``ValueError`` naming ``name`` otherwise. Rates stay in radians inside
+    quatplan: the factor is for showing them."""
+    if not isinstance(unit, str) or unit not in ANGLE_UNITS:
+        raise ValueError(f"Expected {name} to be one of {', '.join(ANGLE_UNITS)}, got {unit!r}")
+    return ANGLE_UNITS[unit]
 
 
 def check_quaternion(q, name: str = "q", unit: bool = True, normalize: bool = False) -> np.ndarray:

@@ -42,6 +42,7 @@ import numpy as np
 
 from ._files import atomic_file
 from ._registry import METHODS
+from ._validation import ANGLE_UNITS
 from .tables import UNIFORM_NOTE, _cell, accuracy_text
 
 #: A path longer than this times SLERP's (the shortest path through the keys) is warned about.
@@ -148,6 +149,9 @@ class CheckAnalysis:
         None without them. They are carried, not timed: the timing is the orientation's.
     length_unit : str or None
         ``"mm"`` or ``"m"`` with positions, else None.
+    angle_unit : str
+        The unit the text and the page show angular rates in: ``"rad"`` or ``"deg"``
+        (``check --angle-unit``); every rate and limit here stays in radians.
     """
 
     keys: np.ndarray
@@ -160,6 +164,7 @@ class CheckAnalysis:
     spacing: str = "keys"
     positions: np.ndarray | None = None
     length_unit: str | None = None
+    angle_unit: str = "rad"
 
     @property
     def param(self) -> str:
@@ -255,7 +260,10 @@ def _per(param: str) -> str:
 
 
 def _warnings(check: MethodCheck, analysis_lines, slerp_length: float,
-              centripetal_length: float | None = None) -> list:
+              centripetal_length: float | None = None, angle_unit: str = "rad") -> list:
+    from ._validation import angle_unit_scale
+
+    f, r = angle_unit_scale(angle_unit), angle_unit
     rep, met = check.smoothness, check.metrics
     p, t = check.curve.param, _per(check.curve.param)
     out = []
@@ -264,7 +272,7 @@ def _warnings(check: MethodCheck, analysis_lines, slerp_length: float,
     def jumps(what, kinks, consequence):
         worst = max(kinks, key=lambda k: k.omega_jump)
         out.append(f"{what} at {len(kinks):,} knot(s): {_listed(k.knot for k in kinks)}; the "
-                   f"largest, {worst.omega_jump:.4g} rad/{t} at knot {worst.knot}"
+                   f"largest, {f * worst.omega_jump:.4g} {r}/{t} at knot {worst.knot}"
                    f"{_knot_line(analysis_lines, worst.knot)}. {consequence}")
 
     if corners:
@@ -318,9 +326,9 @@ def _warnings(check: MethodCheck, analysis_lines, slerp_length: float,
         for where, w, a in (("starts", met.start_speed, met.start_acceleration),
                             ("ends", met.end_speed, met.end_acceleration)):
             if w > tol_w:
-                ends.append(f"{where} at |w| = {w:.4g} rad/{t}")
+                ends.append(f"{where} at |w| = {f * w:.4g} {r}/{t}")
             elif a > tol_a:
-                ends.append(f"{where} at rest but with |a| = {a:.4g} rad/{t}^2")
+                ends.append(f"{where} at rest but with |a| = {f * a:.4g} {r}/{t}^2")
         if ends:
             out.append(" and ".join(ends) + ": not at rest; an arm at rest must jump to that "
                        "speed (or acceleration) at the end keys.")
@@ -352,7 +360,8 @@ def _centripetal_length(curve, per: int):
         return None
 
 
-def _timed(check: MethodCheck, omega_max: float, alpha_max: float) -> None:
+def _timed(check: MethodCheck, omega_max: float, alpha_max: float,
+           angle_unit: str = "rad") -> None:
     """Time the method's path (as :func:`quatplan.metrics.compare_timings` does, with the
     sample counts bounded); sets ``check.timing``, or ``timing_error``."""
     from .metrics import time_path
@@ -368,13 +377,15 @@ def _timed(check: MethodCheck, omega_max: float, alpha_max: float) -> None:
         check.warnings.append(f"its path could not be timed: {exc}")
         return
     check.timing = timing
-    for name, peak, limit, unit in (("angular speed", timing.peak_speed, omega_max, "rad/s"),
+    f = ANGLE_UNITS[angle_unit]
+    for name, peak, limit, unit in (("angular speed", timing.peak_speed, omega_max,
+                                     f"{angle_unit}/s"),
                                     ("angular acceleration", timing.peak_acceleration, alpha_max,
-                                     "rad/s^2")):
+                                     f"{angle_unit}/s^2")):
         if peak > 1.001 * limit:     # time_optimal promises 0.1%: a safety net
             check.warnings.append(
-                f"the timed motion's {name} reaches {peak:.4g} {unit}, "
-                f"{100 * (peak / limit - 1):.2f}% over the limit {limit:g} when sampled "
+                f"the timed motion's {name} reaches {f * peak:.4g} {unit}, "
+                f"{100 * (peak / limit - 1):.2f}% over the limit {f * limit:g} when sampled "
                 "densely, beyond the 0.1% quatplan.time_optimal promises.")
 
 
@@ -400,7 +411,8 @@ def _checked_positions(positions, length_unit, n):
 
 def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
                   alpha_max=None, progress=None, spacing="keys",
-                  hold_tol=None, positions=None, length_unit=None) -> CheckAnalysis:
+                  hold_tol=None, positions=None, length_unit=None,
+                  angle_unit="rad") -> CheckAnalysis:
     """Everything ``python -m quatplan check`` reports, for each method.
 
     Parameters
@@ -431,6 +443,9 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
         analysis (not timed); with ``length_unit``.
     length_unit : {"mm", "m"}, optional
         The unit of ``positions``; required with them, refused without.
+    angle_unit : {"rad", "deg"}
+        The unit the warnings, the text and the page show angular rates in (``check
+        --angle-unit``); ``omega_max`` and ``alpha_max`` are in radians whatever it is.
 
     Returns
     -------
@@ -458,9 +473,10 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
     if (omega_max is None) != (alpha_max is None):
         raise ValueError("Expected omega_max and alpha_max together (both or neither)")
     from ._spacing import SPACINGS
-    from ._validation import check_choice
+    from ._validation import angle_unit_scale, check_choice
 
     check_choice(spacing, "spacing", ("keys", *SPACINGS))
+    f = angle_unit_scale(angle_unit)
     limits = None
     if omega_max is not None:
         from .timing.solve import check_limit
@@ -494,16 +510,17 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
         detour = slerp_length > 0 and check.metrics.path_length > LONG_PATH_RATIO * slerp_length
         geometric = (_centripetal_length(curve, per)
                      if detour and spacing != "centripetal" else None)
-        check.warnings.extend(_warnings(check, lines, slerp_length, geometric))
+        check.warnings.extend(_warnings(check, lines, slerp_length, geometric, angle_unit))
     analysis = CheckAnalysis(keys=k, times=reference.times, lines=lines, methods=out,
                              slerp_length=slerp_length, per_segment=per, limits=limits,
-                             spacing=spacing, positions=positions, length_unit=length_unit)
+                             spacing=spacing, positions=positions, length_unit=length_unit,
+                             angle_unit=angle_unit)
     if limits is not None:
         for m, check in analysis.usable.items():
             if progress is not None:
-                progress(f"timing {m} within |w| <= {limits[0]:g} rad/s, |a| <= "
-                         f"{limits[1]:g} rad/s^2 ...")
-            _timed(check, *limits)
+                progress(f"timing {m} within |w| <= {f * limits[0]:g} {angle_unit}/s, |a| <= "
+                         f"{f * limits[1]:g} {angle_unit}/s^2 ...")
+            _timed(check, *limits, angle_unit)
     return analysis
 
 
@@ -539,7 +556,8 @@ def knot_summary(report) -> str:
             "(not C1)")
 
 
-def knot_table_text(report, full: bool | None = None, short: bool = False) -> str:
+def knot_table_text(report, full: bool | None = None, short: bool = False,
+                    angle_unit: str = "rad") -> str:
     """The knot table of one method as text: ``repr(report)`` in full up to
     :data:`FULL_TABLE_KNOTS` knots (or with ``full=True``; ``short=True`` names at most
     :data:`LISTED` knots in its verdict); else the header, a summary line, the
@@ -547,13 +565,15 @@ def knot_table_text(report, full: bool | None = None, short: bool = False) -> st
     if full is None:
         full = len(report) <= FULL_TABLE_KNOTS
     per = _per(report.param)
-    head = (f"Knot smoothness of {report.method} (rtol {report.rtol:g}; w in rad/{per},"
-            f" a in rad/{per}^2, Hopf tangent angle in deg): {short_verdict(report)}")
+    head = (f"Knot smoothness of {report.method} (rtol {report.rtol:g}; w in "
+            f"{angle_unit}/{per}, a in {angle_unit}/{per}^2, Hopf tangent angle in deg): "
+            f"{short_verdict(report)}")
     if full:
-        lines = report.table_lines(per=per)
+        lines = report.table_lines(per=per, angle_unit=angle_unit)
         return "\n".join([head] + lines[1:]) if short else "\n".join(lines)
     worst = _worst_knots(report)
-    lines = report.table_lines(worst, per=per)    # only the lines shown are formatted
+    # only the lines shown are formatted
+    lines = report.table_lines(worst, per=per, angle_unit=angle_unit)
     rows = lines[2:2 + len(worst)]
     holds = lines[2 + len(worst):]
     shown = holds[:LISTED] + ([f"... and {len(holds) - LISTED:,} more holds"]
@@ -609,7 +629,7 @@ def format_check_text(analysis: CheckAnalysis) -> str:
         if c.refused is not None:
             out.append(f"{m}: refused for these keys: {c.refused}")
         else:
-            out.append(knot_table_text(c.smoothness))
+            out.append(knot_table_text(c.smoothness, angle_unit=analysis.angle_unit))
     usable = analysis.usable
     if usable:
         out += ["", f"Path metrics ({analysis.per_segment} samples per segment; the shortest "
@@ -617,16 +637,20 @@ def format_check_text(analysis: CheckAnalysis) -> str:
                     + _spacing_words(analysis) + "):",
                 format_method_comparison({m: (c.smoothness, c.metrics)
                                           for m, c in usable.items()},
-                                         per=_per(analysis.param))]
+                                         per=_per(analysis.param),
+                                         angle_unit=analysis.angle_unit)]
     if analysis.limits is not None:
         timed = {m: c.timing for m, c in usable.items() if c.timing is not None}
-        out += ["", f"Time-optimal rest-to-rest motion within |w| <= {analysis.limits[0]:g} "
-                    f"rad/s and |a| <= {analysis.limits[1]:g} rad/s^2 (time_optimal):"]
+        f, r = ANGLE_UNITS[analysis.angle_unit], analysis.angle_unit
+        out += ["", f"Time-optimal rest-to-rest motion within |w| <= "
+                    f"{f * analysis.limits[0]:g} {r}/s and |a| <= {f * analysis.limits[1]:g} "
+                    f"{r}/s^2 (time_optimal):"]
         if timed:
             # format_timings lists every stop: at most LISTED here, the count below
             many = {m: x for m, x in timed.items() if len(x.stops) > LISTED}
             out.append(format_timings({m: replace(x, stops=x.stops[:LISTED]) if m in many else x
-                                       for m, x in timed.items()}))
+                                       for m, x in timed.items()},
+                                      angle_unit=analysis.angle_unit))
             out += [f"{m} stops at {len(x.stops):,} knots: {_listed(x.stops)}"
                     for m, x in many.items()]
             out.append(timing_grid_note(analysis))
@@ -692,9 +716,10 @@ def _table(head, rows, bad=None) -> str:
     return "\n".join(out)
 
 
-def _knot_rows(report, lines, indices):
+def _knot_rows(report, lines, indices, angle_unit="rad"):
     from .smoothness import _shown
 
+    f = ANGLE_UNITS[angle_unit]
     rows, bad = [], []
     for j in indices:
         k = report[j]
@@ -703,9 +728,9 @@ def _knot_rows(report, lines, indices):
         row = [str(k.knot)]
         if lines is not None:
             row.append(str(int(lines[k.knot])))
-        row += [f"{k.u:.6g}", _shown(k.omega_jump, k.omega_jump_rel, 0, 3),
+        row += [f"{k.u:.6g}", _shown(f * k.omega_jump, k.omega_jump_rel, 0, 3),
                 _shown(k.omega_jump_rel, k.omega_jump_rel, 0, 2),
-                _shown(k.alpha_jump, k.alpha_jump_rel, 0, 3),
+                _shown(f * k.alpha_jump, k.alpha_jump_rel, 0, 3),
                 _shown(k.alpha_jump_rel, k.alpha_jump_rel, 0, 2), angle,
                 "yes" if k.c1 else "no", "yes" if k.c2 else "no"]
         rows.append([_esc(c) for c in row])
@@ -713,12 +738,14 @@ def _knot_rows(report, lines, indices):
     return rows, bad
 
 
-def knot_table_html(report, lines=None) -> str:
-    """The knot table of one method as HTML (see :func:`knot_table_text` for large tables)."""
+def knot_table_html(report, lines=None, angle_unit: str = "rad") -> str:
+    """The knot table of one method as HTML (see :func:`knot_table_text` for large tables),
+    its jumps in ``angle_unit`` ("rad" or "deg") per unit of the parameter."""
     p = _per(report.param)
+    r = _esc(angle_unit)
     head = ["knot"] + (["line"] if lines is not None else []) + [
-        _esc(report.param) + (" (s)" if p == "s" else ""), f"|&omega; jump| (rad/{p})", "rel",
-        f"|&alpha; jump| (rad/{p}&sup2;)", "rel",
+        _esc(report.param) + (" (s)" if p == "s" else ""), f"|&omega; jump| ({r}/{p})", "rel",
+        f"|&alpha; jump| ({r}/{p}&sup2;)", "rel",
         "Hopf tangent angle (deg)", "C1", "C2"]
     n = len(report)
     verdict = (f'<p><strong>Verdict: {_esc(short_verdict(report))}</strong> '
@@ -726,23 +753,25 @@ def knot_table_html(report, lines=None) -> str:
     if n == 0:
         return verdict + "<p>Two keys: no interior knot.</p>"
     if n <= FULL_TABLE_KNOTS:
-        rows, bad = _knot_rows(report, lines, range(n))
+        rows, bad = _knot_rows(report, lines, range(n), angle_unit)
         return verdict + _table(head, rows, bad)
     idx = _worst_knots(report)
-    rows, bad = _knot_rows(report, lines, idx)
+    rows, bad = _knot_rows(report, lines, idx, angle_unit)
+    full = knot_table_text(report, full=True, short=True, angle_unit=angle_unit)
     return (verdict + f"<p>{_esc(knot_summary(report))}. The table shows the {len(idx)} knots "
             f"with the largest relative jumps; all {n:,} rows are in the collapsed section "
             "below (plain text).</p>" + _table(head, rows, bad)
             + f'<details class="qp-full"><summary>all {n:,} knots of {_esc(report.method)}'
-            f'</summary><pre>{_esc(knot_table_text(report, full=True, short=True))}</pre>'
+            f"</summary><pre>{_esc(full)}</pre>"
             "</details>")
 
 
 def _metrics_table(analysis: CheckAnalysis) -> str:
     p = _per(analysis.param)
-    head = ["method", "verdict", "path (rad)", "&times; SLERP's", f"peak |&omega;| (rad/{p})",
-            f"peak |&alpha;| (rad/{p}&sup2;)", f"|&omega;| at the ends (rad/{p})",
-            f"|&alpha;| at the ends (rad/{p}&sup2;)", f"largest |&omega;| jump (rad/{p})",
+    f, u = ANGLE_UNITS[analysis.angle_unit], _esc(analysis.angle_unit)
+    head = ["method", "verdict", "path (rad)", "&times; SLERP's", f"peak |&omega;| ({u}/{p})",
+            f"peak |&alpha;| ({u}/{p}&sup2;)", f"|&omega;| at the ends ({u}/{p})",
+            f"|&alpha;| at the ends ({u}/{p}&sup2;)", f"largest |&omega;| jump ({u}/{p})",
             "hold excursion (deg)"]
     rows, bad = [], []
     for m, c in analysis.methods.items():
@@ -756,24 +785,25 @@ def _metrics_table(analysis: CheckAnalysis) -> str:
         tol_a = 1e-9 * max(t.peak_acceleration, 1e-300)
 
         def end(x, tol):
-            return "0" if x <= tol else f"{x:.4g}"
+            return "0" if x <= tol else f"{f * x:.4g}"
 
         ratio = t.path_length / analysis.slerp_length if analysis.slerp_length > 0 else 1.0
         hold = (f"{np.degrees(r.max_hold_excursion):.3g}" if r.holds else "-")
         rows.append([_esc(m), f'<td class="qp-text">{_esc(short_verdict(r))}</td>',
-                     f"{t.path_length:.4f}", f"{ratio:.3f}", f"{t.peak_speed:.4f}",
+                     f"{t.path_length:.4f}", f"{ratio:.3f}", f"{f * t.peak_speed:.4f}",
                      # where the angular velocity jumps, its acceleration is an impulse
-                     f"{t.peak_acceleration:.4f}" if r.c1 else "impulse",
+                     f"{f * t.peak_acceleration:.4f}" if r.c1 else "impulse",
                      f"{end(t.start_speed, tol_w)}, {end(t.end_speed, tol_w)}",
                      f"{end(t.start_acceleration, tol_a)}, {end(t.end_acceleration, tol_a)}",
-                     f"{t.max_velocity_jump:.4g}", hold])
+                     f"{f * t.max_velocity_jump:.4g}", hold])
         bad.append(bool(c.warnings))
     return _table(head, rows, bad)
 
 
 def _timing_table(analysis: CheckAnalysis) -> str:
+    f, u = ANGLE_UNITS[analysis.angle_unit], _esc(analysis.angle_unit)
     head = ["method", "duration (s)", "within (of the optimum)", "&ge; L/W (s)",
-            "uniform scaling (s)", "peak |&omega;| (rad/s)", "peak |&alpha;| (rad/s&sup2;)",
+            "uniform scaling (s)", f"peak |&omega;| ({u}/s)", f"peak |&alpha;| ({u}/s&sup2;)",
             "stops at knots"]
     rows = []
     for m, c in analysis.usable.items():
@@ -791,7 +821,7 @@ def _timing_table(analysis: CheckAnalysis) -> str:
         rows.append([_esc(m), f"<strong>{num(x.duration, 3)}</strong>",
                      _esc(accuracy_text(x.accuracy)), num(x.lower_bound, 3),
                      num(x.uniform_duration, 3) + ("*" if x.path_at_rest else ""),
-                     num(x.peak_speed, 4), num(x.peak_acceleration, 4),
+                     num(f * x.peak_speed, 4), num(f * x.peak_acceleration, 4),
                      f'<td class="qp-text">{_esc(stops)}</td>'])
     return _table(head, rows)
 
@@ -936,13 +966,14 @@ def build_check_page(analysis: CheckAnalysis, title: str, source: str = "",
     hopf_keys = hopf(keys)
     axes_keys = body_axes(keys)                       # (n, 3, 3)
     toc, body = [], []
-    unit = "rad/s" if p == "t" else "rad per unit of u"
+    f, r = ANGLE_UNITS[analysis.angle_unit], analysis.angle_unit
+    unit = f"{r}/s" if p == "t" else f"{r} per unit of u"
     intro = (
         f"<p>{_esc(description or f'{n:,} key poses' + (f' from {source}' if source else ''))}. "
-        + ("Parameter: the key times t (s), so rates are in rad/s." if p == "t"
+        + (f"Parameter: the key times t (s), so rates are in {r}/s." if p == "t"
            and analysis.spacing == "keys" else
            f"Parameter: the key times t (s) of --spacing {analysis.spacing}, from the keys' "
-           "geometry, not the file's, so rates are in rad/s of those times." if p == "t" else
+           f"geometry, not the file's, so rates are in {r}/s of those times." if p == "t" else
            "Parameter: u, one unit per segment (the file has no key times), so rates are per "
            "unit of u, not per second.")
         + " Knot j is key j, counted from 0 (line: its line in the file). A smooth-looking "
@@ -988,7 +1019,8 @@ def build_check_page(analysis: CheckAnalysis, title: str, source: str = "",
         body.append('<h2 id="timing">Time-optimal motion</h2>')
         body.append(
             f"<p>The fastest rest-to-rest traversal of each method's path within |&omega;| "
-            f"&le; {W:g} rad/s and |&alpha;| &le; {A:g} rad/s&sup2; (quatplan.time_optimal, "
+            f"&le; {f * W:g} {r}/s and |&alpha;| &le; {f * A:g} {r}/s&sup2; "
+            "(quatplan.time_optimal, "
             "timed along its rotation angle; its grid is refined until the duration "
             "settles). Within: how far the duration may be above the converged optimum (its "
             "change when the grid is halved). The motion stops only where the direction of "
@@ -1003,7 +1035,7 @@ def build_check_page(analysis: CheckAnalysis, title: str, source: str = "",
 
             body.append(figs.html(timed_rates_figure(
                 timed, title="timed motions, one method a row (limits dashed)",
-                samples=DRAW_POINTS)))
+                samples=DRAW_POINTS, angle_unit=r)))
 
     # all Hopf images together
     usable = analysis.usable
@@ -1027,7 +1059,7 @@ def build_check_page(analysis: CheckAnalysis, title: str, source: str = "",
         if c.warnings:
             body.append('<ul class="qp-warnings">' + "\n".join(
                 f"<li>{_esc(w)}</li>" for w in c.warnings) + "</ul>")
-        body.append(knot_table_html(c.smoothness, analysis.lines))
+        body.append(knot_table_html(c.smoothness, analysis.lines, r))
         d = c.drawing
         axes = {f"body {a}": d["axes"][:, j, :] for j, a in enumerate("xyz")}
         hopf_fig = _sphere({m: d["hopf"]}, hopf_keys, f"{m}: Hopf image", size=(480, 440))
@@ -1036,11 +1068,12 @@ def build_check_page(analysis: CheckAnalysis, title: str, source: str = "",
         body.append('<div class="qp-pair">' + figs.html(hopf_fig) + figs.html(axes_fig)
                     + "</div>")
         knots = c.curve.knots[1:-1] if n - 2 <= KNOT_LINES else ()
-        rates = rates_figure({m: d["omega"]}, {m: d["alpha"]}, knots=knots,
+        rates = rates_figure({m: [(x, f * v) for x, v in d["omega"]]},
+                             {m: [(x, f * v) for x, v in d["alpha"]]}, knots=knots,
                              title=f"{m}: angular speed and acceleration (world frame)",
                              xlabel="t (s)" if p == "t" else "u",
                              speed_unit=unit, acceleration_unit=(
-                                 "rad/s\u00b2" if p == "t" else "rad per unit of u squared"))
+                                 f"{r}/s\u00b2" if p == "t" else f"{r} per unit of u squared"))
         body.append(figs.html(rates))
         body.append(f'<p class="qp-muted">Rates: {_esc(d["rates_note"])}.</p>')
 
@@ -1116,8 +1149,6 @@ def _shortest(values: np.ndarray) -> np.ndarray:
 #: ``check --samples-format``: a pose format of :data:`quatplan.POSE_FORMATS` (the input's by
 #: default), or this: :data:`SAMPLE_COLUMNS`, the rates beside the quaternion.
 RATES = "rates"
-#: The angle units of ``check --angle-unit`` (rates in rad/s or deg/s).
-ANGLE_UNITS = ("rad", "deg")
 #: Formats whose header is written in capitals, as their controllers write it.
 _UPPER_CASE = ("kuka", "fanuc")
 
@@ -1213,7 +1244,7 @@ def sample_values(q, format: str, positions=None, rates=None, angle_unit: str = 
     from .poses_io import format_from_keys
 
     if format == RATES:
-        scale = 1.0 if angle_unit == "rad" else 180.0 / np.pi
+        scale = ANGLE_UNITS[angle_unit]
         parts = [q, scale * rates[0], scale * rates[1]]
         return np.column_stack(parts + ([] if positions is None else [positions]))
     return np.column_stack(([] if positions is None else [positions])
@@ -1240,12 +1271,12 @@ def write_samples(path, analysis: CheckAnalysis, method: str, rate: float,
     refused with a ``ValueError``. The header is ``sample_columns(format, source.position is
     not None, angle_unit, analysis.length_unit)``.
     """
-    from ._validation import check_choice, check_positive
+    from ._validation import angle_unit_scale, check_choice, check_positive
 
     base = time_base(analysis, method)
     rate = check_positive(rate, "rate")
     check_choice(format, "format", sample_formats())
-    check_choice(angle_unit, "angle_unit", ANGLE_UNITS)
+    angle_unit_scale(angle_unit)
     source = sample_source(analysis, method) if source is None else source
     max_rows = MAX_SAMPLE_ROWS if max_rows is None else max_rows
     rows = sample_row_count(base.start, base.end, rate)

@@ -214,17 +214,30 @@ def _times_problem(poses) -> str | None:
 
 def _limits_problem(args) -> str | None:
     """Why --omega-max or --alpha-max is out of the range quatplan times within, named as
-    typed; None if neither is."""
+    typed (in --angle-unit); None if neither is."""
+    from ._validation import ANGLE_UNITS
     from .timing.solve import LIMIT_RANGE
 
+    f = ANGLE_UNITS[args.angle_unit]
     low, high = LIMIT_RANGE
-    for option, value, unit in (("--omega-max", args.omega_max, "rad/s"),
-                                ("--alpha-max", args.alpha_max, "rad/s^2")):
-        if value is not None and not low <= value <= high:
-            return (f"{option} {value:g} is outside {low:g} to {high:g} ({unit}): quatplan "
-                    "times paths within these limits, far beyond any arm's, where the squared "
-                    "speeds of the timing stay well inside double precision")
+    for option, value, unit in (("--omega-max", args.omega_max, f"{args.angle_unit}/s"),
+                                ("--alpha-max", args.alpha_max, f"{args.angle_unit}/s^2")):
+        if value is not None and not low <= value / f <= high:
+            return (f"{option} {value:g} is outside {f * low:g} to {f * high:g} ({unit}): "
+                    "quatplan times paths within these limits, far beyond any arm's, where the "
+                    "squared speeds of the timing stay well inside double precision")
     return None
+
+
+def _limits_in_radians(args):
+    """(omega_max, alpha_max) in rad/s and rad/s^2 from the options as typed in
+    --angle-unit, or None without them: the one place the command converts."""
+    from ._validation import ANGLE_UNITS
+
+    if args.omega_max is None:
+        return None
+    f = ANGLE_UNITS[args.angle_unit]
+    return args.omega_max / f, args.alpha_max / f
 
 
 def _samples_bound_problem(start: float, end: float, rate: float, bound: int) -> str | None:
@@ -275,8 +288,8 @@ def run_check(args) -> int:
     # the options that go together, before anything is read
     if (args.omega_max is None) != (args.alpha_max is None):
         return _check_error("--omega-max and --alpha-max go together: pass both (the angular "
-                            "velocity limit in rad/s and the acceleration limit in rad/s^2) "
-                            "or neither")
+                            f"velocity limit in {args.angle_unit}/s and the acceleration limit "
+                            f"in {args.angle_unit}/s^2, --angle-unit) or neither")
     if (args.samples is None) != (args.rate is None):
         return _check_error("--samples FILE.csv and --rate HZ go together: pass both or "
                             "neither")
@@ -314,7 +327,7 @@ def run_check(args) -> int:
                                 "files without key times")
         times = args.seconds_per_segment * np.arange(len(keys), dtype=float)
         spacing = f", {args.seconds_per_segment:g} s per segment"
-    limits = None if args.omega_max is None else (args.omega_max, args.alpha_max)
+    limits = _limits_in_radians(args)
     if args.samples is not None and limits is None and times is None:
         return _check_error(f"{args.poses} has no key times, and u (one unit per segment) is "
                             "not time: pass --omega-max and --alpha-max (the time-optimal "
@@ -346,7 +359,8 @@ def run_check(args) -> int:
                                  spacing=args.spacing,
                                  hold_tol=None if args.hold_tol is None
                                  else float(np.radians(args.hold_tol)),
-                                 positions=poses.positions, length_unit=poses.length_unit)
+                                 positions=poses.positions, length_unit=poses.length_unit,
+                                 angle_unit=args.angle_unit)
     except ValueError as exc:
         return _check_error(f"{args.poses}: {exc}")
     if not analysis.usable:
@@ -381,14 +395,14 @@ def run_check(args) -> int:
         try:
             rows = write_samples(args.samples, analysis, args.method, args.rate,
                                  max_rows=args.max_samples, format=samples_format,
-                                 source=source)
+                                 angle_unit=args.angle_unit, source=source)
         except OSError as exc:
             return _check_error(f"cannot write {args.samples}: {exc.strerror or exc}")
         what = (f"keys {args.seconds_per_segment:g} s apart (--seconds-per-segment)"
                 if base.kind == "times" and args.seconds_per_segment is not None
                 and args.spacing in ("keys", "uniform") else base.what)
         columns = sample_columns(samples_format, source.position is not None,
-                                 length_unit=analysis.length_unit)
+                                 args.angle_unit, analysis.length_unit)
         _say(f"wrote {args.samples}: {rows:,} samples of {args.method} at {args.rate:g} Hz "
              f"from {what}: " + ",".join(columns) + " ("
              + ("world frame" if samples_format == RATES else _samples_words(samples_format))
@@ -504,10 +518,17 @@ def main(argv=None) -> int:
     chk.add_argument("--normalize", action="store_true",
                      help="normalise quaternions that are off unit norm (values rounded in print)")
     chk.add_argument("--omega-max", type=_positive_float, metavar="W",
-                     help="angular velocity limit (rad/s, on the norm); with --alpha-max: time "
-                          "each method's path, rest to rest (time_optimal)")
+                     help="angular velocity limit (rad/s, or deg/s with --angle-unit deg; on "
+                          "the norm); with --alpha-max: time each method's path, rest to rest "
+                          "(time_optimal)")
     chk.add_argument("--alpha-max", type=_positive_float, metavar="A",
-                     help="angular acceleration limit (rad/s^2, on the norm); with --omega-max")
+                     help="angular acceleration limit (rad/s^2, or deg/s^2 with --angle-unit "
+                          "deg; on the norm); with --omega-max")
+    chk.add_argument("--angle-unit", choices=("rad", "deg"), default="rad",
+                     help="the unit of --omega-max and --alpha-max and of every angular rate "
+                          "printed, on the page and in --samples-format rates (default: rad; "
+                          "deg: deg/s and deg/s^2); path lengths stay in rad, hold excursions "
+                          "and Hopf angles in deg")
     chk.add_argument("--length-unit", choices=("mm", "m"), default=None,
                      help="the unit of the x, y, z position columns, read when all three are "
                           "there (default: the format's, mm for kuka, abb, fanuc, staubli, m "

@@ -978,7 +978,7 @@ def _joined_pieces(pieces, name):
 
 
 def timed_rates_figure(timings: dict, *, title: str = "", samples: int = 1201,
-                       width: int = 980, row_height: int = 150):
+                       width: int = 980, row_height: int = 150, angle_unit: str = "rad"):
     """Interactive small multiples of timed motions: one row per method, its angular speed
     (left) and acceleration (right) against time, the limits dashed, the rows sharing their
     time axis (the interactive counterpart of :func:`motion_figure`: on one panel the motions,
@@ -992,6 +992,8 @@ def timed_rates_figure(timings: dict, *, title: str = "", samples: int = 1201,
     samples : int
         About this many samples per motion (as :func:`motion_figure`).
     width, row_height : int
+    angle_unit : {"rad", "deg"}
+        The rates and limits drawn in rad/s or deg/s (and per s squared).
 
     Returns
     -------
@@ -1001,16 +1003,19 @@ def timed_rates_figure(timings: dict, *, title: str = "", samples: int = 1201,
     import plotly.graph_objects as go
     from plotly.subplots import make_subplots
 
+    from ._validation import angle_unit_scale
+
+    f = angle_unit_scale(angle_unit)
     rows = _timed_rows(timings, samples)
     n = len(rows)
     titles = []
     for *_, label in rows:
-        titles += [f"{label}, |\u03c9| (rad/s)", "|\u03b1| (rad/s\u00b2)"]
+        titles += [f"{label}, |\u03c9| ({angle_unit}/s)", f"|\u03b1| ({angle_unit}/s\u00b2)"]
     fig = make_subplots(rows=n, cols=2, shared_xaxes="all", vertical_spacing=0.5 / (n + 1),
                         horizontal_spacing=0.08, subplot_titles=titles)
     for j, (name, x, t, w, a, _) in enumerate(rows):
         colour = COLOURS[j % len(COLOURS)]
-        for col, y, limit in ((1, w, x.omega_max), (2, a, x.alpha_max)):
+        for col, y, limit in ((1, f * w, f * x.omega_max), (2, f * a, f * x.alpha_max)):
             fig.add_trace(go.Scatter(x=t.astype(np.float32), y=y.astype(np.float32), mode="lines",
                                      name=name, legendgroup=name, showlegend=False,
                                      line={"width": 1.6, "color": colour},
@@ -1022,7 +1027,7 @@ def timed_rates_figure(timings: dict, *, title: str = "", samples: int = 1201,
     # every row of a column on one value axis, from 0 to above its limit and its peaks
     for col in (1, 2):
         ys = [np.nanmax(d.y) for d in fig.data[col - 1::2] if len(d.y)]
-        limits = [v for x in timings.values()
+        limits = [f * v for x in timings.values()
                   for v in ([x.omega_max] if col == 1 else [x.alpha_max]) if np.isfinite(v)]
         top = 1.08 * max(ys + limits + [1e-300])
         fig.update_yaxes(range=[0.0, float(f"{top:.3g}")], col=col)

@@ -38,7 +38,7 @@ from ._algebra import HOLD_TOL, _cross, _rotate, _rotation_angle
 from ._curve import as_curve
 from ._geometry import vector_angle
 from ._hopf import _relabel
-from ._validation import check_positive
+from ._validation import angle_unit_scale, check_positive
 
 #: Default relative tolerance for calling a knot C1 or C2 smooth.
 SMOOTH_RTOL = 1e-6
@@ -151,25 +151,28 @@ class SmoothnessReport:
     def __repr__(self) -> str:
         return "\n".join(self.table_lines())
 
-    def table_lines(self, knots=None, per: str | None = None) -> list:
+    def table_lines(self, knots=None, per: str | None = None, angle_unit: str = "rad") -> list:
         """The lines of the report's table (its ``repr``): the title, the header, a line per
         knot (every knot, or those at the indices ``knots``), then the holds; the rates per
-        ``per`` (``"s"`` for key times in seconds; default the parameter, ``t`` or ``u``).
+        ``per`` (``"s"`` for key times in seconds; default the parameter, ``t`` or ``u``), in
+        ``angle_unit`` (``"rad"`` or ``"deg"``; the relative jumps have none).
         Formatting a line costs more than computing it: a large report formats only the lines
         it shows."""
+        scale = angle_unit_scale(angle_unit)
         p = self.param
         unit = p if per is None else per
         head = (f"{'knot':>4s} {p:>7s} {'|w jump|':>10s} {'rel':>9s} {'|a jump|':>10s} "
                 f"{'rel':>9s} {'Hopf angle':>10s}  C1   C2")
-        lines = [f"Knot smoothness of {self.method} (rtol {self.rtol:g}; w in rad/{unit}, "
-                 f"a in rad/{unit}^2, Hopf tangent angle in deg): {self.verdict}", head]
+        lines = [f"Knot smoothness of {self.method} (rtol {self.rtol:g}; w in "
+                 f"{angle_unit}/{unit}, a in {angle_unit}/{unit}^2, Hopf tangent angle in deg):"
+                 f" {self.verdict}", head]
         for k in (self.knots if knots is None else [self.knots[j] for j in knots]):
             ang = ("undefined" if np.isnan(k.hopf_tangent_angle)
                    else f"{k.hopf_tangent_angle_deg:.3f}")
             lines.append(
-                f"{k.knot:4d} {k.u:7.3g} {_shown(k.omega_jump, k.omega_jump_rel, 10, 3)} "
+                f"{k.knot:4d} {k.u:7.3g} {_shown(scale * k.omega_jump, k.omega_jump_rel, 10, 3)} "
                 f"{_shown(k.omega_jump_rel, k.omega_jump_rel, 9, 2)} "
-                f"{_shown(k.alpha_jump, k.alpha_jump_rel, 10, 3)} "
+                f"{_shown(scale * k.alpha_jump, k.alpha_jump_rel, 10, 3)} "
                 f"{_shown(k.alpha_jump_rel, k.alpha_jump_rel, 9, 2)} {ang:>10s}  "
                 f"{'yes' if k.c1 else 'no ':3s}  {'yes' if k.c2 else 'no'}")
         if not self.knots:

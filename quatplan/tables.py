@@ -194,7 +194,8 @@ def _g(x: float, digits: int = 4) -> str:
     return f"{0.0 if abs(x) < 10.0 ** -(digits + 2) else x:.{digits}f}"
 
 
-def format_method_comparison(results: dict, per: str | None = None) -> str:
+def format_method_comparison(results: dict, per: str | None = None,
+                             angle_unit: str = "rad") -> str:
     """A table, one row per method: C1 and C2 at the knots, angular speed and acceleration at
     the two ends, path length, peak speed, acceleration and jerk, the largest velocity jump and
     relative acceleration jump at a knot, and how far the curve leaves a held pose.
@@ -206,27 +207,33 @@ def format_method_comparison(results: dict, per: str | None = None) -> str:
     per : str, optional
         The unit of time in the rates' units (``"s"`` for key times in seconds); default the
         curves' parameter (``t`` or ``u``).
+    angle_unit : {"rad", "deg"}
+        The angle of the rates' units (the path length stays in rad, the hold in deg).
     """
+    from ._validation import angle_unit_scale
+
+    f = angle_unit_scale(angle_unit)
+    r = angle_unit
     if not results:
         return "(no methods)"
     p = next(iter(results.values()))[1].param if per is None else per
     head = (f"{'method':12s} {'C1':>3s} {'C2':>3s} {'|w| ends':>15s} {'|a| ends':>15s} "
             f"{'path':>7s} {'peak |w|':>8s} {'peak |a|':>8s} {'peak jerk':>9s} "
             f"{'|w| jump':>8s} {'|a| jump':>8s} {'hold':>6s}")
-    units = (f"{'':12s} {'':>3s} {'':>3s} {'rad/' + p:>15s} {'rad/' + p + '^2':>15s} "
-             f"{'rad':>7s} {'rad/' + p:>8s} {'rad/' + p + '^2':>8s} {'rad/' + p + '^3':>9s} "
-             f"{'rad/' + p:>8s} {'rel.':>8s} {'deg':>6s}")
+    units = (f"{'':12s} {'':>3s} {'':>3s} {r + '/' + p:>15s} {r + '/' + p + '^2':>15s} "
+             f"{'rad':>7s} {r + '/' + p:>8s} {r + '/' + p + '^2':>8s} {r + '/' + p + '^3':>9s} "
+             f"{r + '/' + p:>8s} {'rel.':>8s} {'deg':>6s}")
     lines = [head, units]
     for m, (rep, met) in results.items():
         worst_a = max((k.alpha_jump_rel for k in rep if not k.c2), default=0.0)
         hold = (f"{rep.max_hold_excursion * 180 / np.pi:6.2f}" if rep.holds else f"{'-':>6s}")
         lines.append(
             f"{m:12s} {'yes' if rep.c1 else 'no':>3s} {'yes' if rep.c2 else 'no':>3s} "
-            f"{_g(met.start_speed, 3) + ' ' + _g(met.end_speed, 3):>15s} "
-            f"{_g(met.start_acceleration, 3) + ' ' + _g(met.end_acceleration, 3):>15s} "
-            f"{met.path_length:7.4f} {met.peak_speed:8.4f} "
-            + (f"{met.peak_acceleration:8.4f} " if rep.c1 else f"{'impulse':>8s} ")
-            + f"{met.peak_jerk:9.3f} {met.max_velocity_jump:8.4f} {worst_a:8.3f} {hold}")
+            f"{_g(f * met.start_speed, 3) + ' ' + _g(f * met.end_speed, 3):>15s} "
+            f"{_g(f * met.start_acceleration, 3) + ' ' + _g(f * met.end_acceleration, 3):>15s} "
+            f"{met.path_length:7.4f} {f * met.peak_speed:8.4f} "
+            + (f"{f * met.peak_acceleration:8.4f} " if rep.c1 else f"{'impulse':>8s} ")
+            + f"{f * met.peak_jerk:9.3f} {f * met.max_velocity_jump:8.4f} {worst_a:8.3f} {hold}")
     if any(not rep.c1 for rep, _ in results.values()):
         lines.append("impulse: the angular velocity jumps at a knot (|w| jump), so its "
                      "acceleration there is an\nimpulse, however small it is inside segments")
@@ -261,7 +268,7 @@ UNIFORM_NOTE = ("the path starts and ends at rest, so its uniform scaling is its
                 "it can be shorter than the optimum and is no rest-to-rest timing")
 
 
-def format_timings(timings: dict) -> str:
+def format_timings(timings: dict, angle_unit: str = "rad") -> str:
     """A table, one row per method: the time-optimal duration of its path under the limits,
     how far it may be above the converged optimum, the bounds it must respect, the peaks of
     the timed motion and the knots where it stops.
@@ -270,11 +277,16 @@ def format_timings(timings: dict) -> str:
     ----------
     timings : dict
         As :func:`quatplan.metrics.compare_timings` returns.
+    angle_unit : {"rad", "deg"}
+        The angle of the peaks' units (the path length stays in rad).
     """
+    from ._validation import angle_unit_scale
+
+    f = angle_unit_scale(angle_unit)
     head = (f"{'method':12s} {'duration':>9s} {'within':>8s} {'>= L/W':>7s} {'uniform':>8s}  "
             f"{'path':>7s} {'peak |w|':>8s} {'peak |a|':>8s}  stops")
-    units = (f"{'':12s} {'s':>9s} {'':>8s} {'s':>7s} {'s':>8s}  {'rad':>7s} {'rad/s':>8s} "
-             f"{'rad/s^2':>8s}")
+    units = (f"{'':12s} {'s':>9s} {'':>8s} {'s':>7s} {'s':>8s}  {'rad':>7s} "
+             f"{angle_unit + '/s':>8s} {angle_unit + '/s^2':>8s}")
     lines = [head, units]
     for m, x in timings.items():
         mark = "*" if x.path_at_rest else " "
@@ -284,7 +296,8 @@ def format_timings(timings: dict) -> str:
         lines.append(f"{m:12s} {_cell(x.duration, 9, 4)} {accuracy_text(x.accuracy):>8s} "
                      f"{_cell(x.lower_bound, 7, 3)} "
                      f"{_cell(x.uniform_duration, 8, 3)}{mark} {_cell(x.path_length, 7, 4)} "
-                     f"{_cell(x.peak_speed, 8, 4)} {_cell(x.peak_acceleration, 8, 4)}  {stops}")
+                     f"{_cell(f * x.peak_speed, 8, 4)} {_cell(f * x.peak_acceleration, 8, 4)}  "
+                     f"{stops}")
     lines.append("within: how far the duration may be above the converged optimum (its change "
                  "when the\ntiming's grid is halved); stops: the knots where the motion comes "
                  "to rest")
