@@ -1214,17 +1214,22 @@ class SampleSource:
 
 def sample_source(analysis: CheckAnalysis, method: str) -> SampleSource:
     """The :class:`SampleSource` of one method: its time-optimal motion with limits, else its
-    curve on the key times (:func:`time_base`). Positions: those of the timed motion where it
-    has them (``motion.position``), else of a position curve through the key positions on the
-    same parameter; without either, none, and ``note`` says so."""
+    curve on the key times (:func:`time_base`). Positions (where the keys have them): on the
+    key times, the method's position counterpart through the key positions
+    (:class:`quatplan.ToolPath`, its ``position(t)`` on the curve's own parameter); of a timed
+    motion, its ``position(t)`` where it times a tool path. The check times the orientation
+    alone (no linear limits yet), so a timed motion has no positions: ``note`` says so."""
+    from .toolpath import ToolPath
+
     base = time_base(analysis, method)
     c = analysis.methods[method]
     if base.kind == "motion":
         motion = c.timing.motion
-        position = getattr(motion, "position", None)
-        note = ("" if analysis.positions is None or position is not None else
-                "the timed motion has no positions yet (quatplan.ToolPath's timing)")
-        return SampleSource(motion, position, note)
+        if getattr(motion, "tool", None) is not None:
+            return SampleSource(motion.orientation, motion.position)
+        return SampleSource(motion, None, "" if analysis.positions is None else
+                            "the time-optimal motion times the orientation alone (no linear "
+                            "limits), so it has no positions")
     curve = c.curve
 
     def orientation(t, order):
@@ -1232,7 +1237,12 @@ def sample_source(analysis: CheckAnalysis, method: str) -> SampleSource:
 
     if analysis.positions is None:
         return SampleSource(orientation)
-    return SampleSource(orientation, None, "no position curve yet (quatplan.ToolPath)")
+    try:
+        path = ToolPath(analysis.positions, curve.keys, curve.method, curve.times,
+                        **({"hold_tol": curve.hold_tol} if curve.method == "c2" else {}))
+    except ValueError as exc:
+        return SampleSource(orientation, None, f"no position curve for {method}: {exc}")
+    return SampleSource(orientation, lambda t, order: path.position(t, order))
 
 
 def sample_values(q, format: str, positions=None, rates=None, angle_unit: str = "rad"):

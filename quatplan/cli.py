@@ -406,7 +406,8 @@ def run_check(args) -> int:
         _say(f"wrote {args.samples}: {rows:,} samples of {args.method} at {args.rate:g} Hz "
              f"from {what}: " + ",".join(columns) + " ("
              + ("world frame" if samples_format == RATES else _samples_words(samples_format))
-             + (f", {analysis.length_unit}" if source.position is not None else "") + ")"
+             + (f"; positions in {analysis.length_unit}" if source.position is not None
+                else "") + ")"
              + (f"; positions not written: {source.note}" if source.note else ""))
     return 0
 

@@ -189,11 +189,15 @@ def test_samples_read_back_by_check_itself(tmp_path, fmt):
                     tmp_path / "a.html", "--samples", first, "--rate", "20",
                     *(["--format", fmt] if fmt in AMBIGUOUS else []), cwd=tmp_path)
     assert f"wrote {first}: 41 samples of c2 at 20 Hz" in out and f"format {fmt}" in out
+    assert "; positions in mm)" in out
     poses = qp.read_poses(first, format=fmt if fmt in AMBIGUOUS else None)
-    assert poses.format == fmt and len(poses) == 41
+    assert poses.format == fmt and len(poses) == 41 and poses.length_unit == "mm"
     original = qp.read_poses(src, format=fmt if fmt in AMBIGUOUS else None)
-    curve = qp.Curve(original.keys, "c2", np.arange(3.0))
-    assert qp.rotation_angle(poses.keys, curve(poses.times)).max() < 1e-9
+    # the c2 tool path through the file's poses, on 1 s per segment
+    path = qp.ToolPath(original.positions, original.keys, "c2", np.arange(3.0))
+    assert qp.rotation_angle(poses.keys, path.orientation(poses.times)).max() < 1e-9
+    np.testing.assert_allclose(poses.positions, path.position(poses.times), rtol=1e-9)
+    np.testing.assert_array_equal(poses.positions[::20], original.positions)   # the keys
     out = run_check(first, "--method", "slerp", "--out", tmp_path / "b.html", "--samples",
                     again, "--rate", "20", *(["--format", fmt] if fmt in AMBIGUOUS else []),
                     cwd=tmp_path)
@@ -201,3 +205,38 @@ def test_samples_read_back_by_check_itself(tmp_path, fmt):
     back = qp.read_poses(again, format=fmt if fmt in AMBIGUOUS else None)
     np.testing.assert_array_equal(back.times, poses.times)
     assert qp.rotation_angle(back.keys, poses.keys).max() < 1e-9
+    np.testing.assert_allclose(back.positions, poses.positions, rtol=1e-9)
+
+
+KUKA = qp.read_poses(ROOT / "examples" / "formats" / "kuka.csv")
+
+
+@pytest.mark.parametrize("method", list(qp.METHODS))
+def test_positions_between_the_keys_are_the_methods_tool_path(tmp_path, method):
+    a = cp.analyse_poses(KUKA.keys, [method], times=[0.0, 1.0, 2.5], positions=KUKA.positions,
+                         length_unit="mm")
+    source = cp.sample_source(a, method)
+    assert source.position is not None and source.note == ""
+    path = qp.ToolPath(KUKA.positions, KUKA.keys, method, [0.0, 1.0, 2.5])
+    t = np.linspace(0, 2.5, 51)
+    q, p = source(t)
+    np.testing.assert_allclose(p, path.position(t), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(q, a.methods[method].curve(t), rtol=0, atol=0)
+    np.testing.assert_array_equal(source([0.0, 1.0, 2.5])[1], KUKA.positions)
+    path_csv = tmp_path / "s.csv"
+    cp.write_samples(path_csv, a, method, 10.0, format="kuka")
+    read = qp.read_poses(path_csv)
+    np.testing.assert_allclose(read.positions, path.position(read.times), rtol=1e-9)
+
+
+def test_a_timed_motion_without_positions_says_so(tmp_path):
+    a = cp.analyse_poses(KUKA.keys, ["c2"], omega_max=1.0, alpha_max=2.0,
+                         positions=KUKA.positions, length_unit="mm")
+    source = cp.sample_source(a, "c2")
+    assert source.position is None
+    assert source.note == ("the time-optimal motion times the orientation alone (no linear "
+                           "limits), so it has no positions")
+    cp.write_samples(tmp_path / "s.csv", a, "c2", 10.0, format="kuka", source=source)
+    read = qp.read_poses(tmp_path / "s.csv")
+    assert read.positions is None and read.times[-1] == pytest.approx(
+        a.methods["c2"].timing.duration, abs=0.1)
