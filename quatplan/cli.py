@@ -538,7 +538,9 @@ def main(argv=None) -> int:
                      help="write the trajectory of one --method sampled at --rate, in "
                           "--samples-format (default the input's own, so that check reads it "
                           "back); time: the time-optimal motion with limits, else the key "
-                          "times")
+                          "times; positions between the keys on the method's tool path "
+                          "(quatplan.ToolPath), on the key times only (a timed motion times "
+                          "the orientation alone)")
     chk.add_argument("--samples-format", choices=(*POSE_FORMATS, "rates"), default=None,
                      metavar="NAME",
                      help="the columns of --samples: t_s, then a pose format (default: the "
