@@ -42,6 +42,7 @@ import numpy as np
 
 from ._files import atomic_file
 from ._registry import METHODS
+from ._validation import ANGLE_UNITS
 from .tables import UNIFORM_NOTE, _cell, accuracy_text
 
 #: A path longer than this times SLERP's (the shortest path through the keys) is warned about.
@@ -143,6 +144,14 @@ class CheckAnalysis:
     spacing : str
         Where the key times come from: "keys" (the file's own, or none), "uniform", "chord" or
         "centripetal" (``check --spacing``).
+    positions : ndarray, shape (n, 3), or None
+        The key positions (:attr:`quatplan.Poses.positions`, read-only) in ``length_unit``, or
+        None without them. They are carried, not timed: the timing is the orientation's.
+    length_unit : str or None
+        ``"mm"`` or ``"m"`` with positions, else None.
+    angle_unit : str
+        The unit the text and the page show angular rates in: ``"rad"`` or ``"deg"``
+        (``check --angle-unit``); every rate and limit here stays in radians.
     """
 
     keys: np.ndarray
@@ -153,6 +162,9 @@ class CheckAnalysis:
     per_segment: int
     limits: tuple | None = None
     spacing: str = "keys"
+    positions: np.ndarray | None = None
+    length_unit: str | None = None
+    angle_unit: str = "rad"
 
     @property
     def param(self) -> str:
@@ -248,7 +260,10 @@ def _per(param: str) -> str:
 
 
 def _warnings(check: MethodCheck, analysis_lines, slerp_length: float,
-              centripetal_length: float | None = None) -> list:
+              centripetal_length: float | None = None, angle_unit: str = "rad") -> list:
+    from ._validation import angle_unit_scale
+
+    f, r = angle_unit_scale(angle_unit), angle_unit
     rep, met = check.smoothness, check.metrics
     p, t = check.curve.param, _per(check.curve.param)
     out = []
@@ -257,7 +272,7 @@ def _warnings(check: MethodCheck, analysis_lines, slerp_length: float,
     def jumps(what, kinks, consequence):
         worst = max(kinks, key=lambda k: k.omega_jump)
         out.append(f"{what} at {len(kinks):,} knot(s): {_listed(k.knot for k in kinks)}; the "
-                   f"largest, {worst.omega_jump:.4g} rad/{t} at knot {worst.knot}"
+                   f"largest, {f * worst.omega_jump:.4g} {r}/{t} at knot {worst.knot}"
                    f"{_knot_line(analysis_lines, worst.knot)}. {consequence}")
 
     if corners:
@@ -311,9 +326,9 @@ def _warnings(check: MethodCheck, analysis_lines, slerp_length: float,
         for where, w, a in (("starts", met.start_speed, met.start_acceleration),
                             ("ends", met.end_speed, met.end_acceleration)):
             if w > tol_w:
-                ends.append(f"{where} at |w| = {w:.4g} rad/{t}")
+                ends.append(f"{where} at |w| = {f * w:.4g} {r}/{t}")
             elif a > tol_a:
-                ends.append(f"{where} at rest but with |a| = {a:.4g} rad/{t}^2")
+                ends.append(f"{where} at rest but with |a| = {f * a:.4g} {r}/{t}^2")
         if ends:
             out.append(" and ".join(ends) + ": not at rest; an arm at rest must jump to that "
                        "speed (or acceleration) at the end keys.")
@@ -345,7 +360,8 @@ def _centripetal_length(curve, per: int):
         return None
 
 
-def _timed(check: MethodCheck, omega_max: float, alpha_max: float) -> None:
+def _timed(check: MethodCheck, omega_max: float, alpha_max: float,
+           angle_unit: str = "rad") -> None:
     """Time the method's path (as :func:`quatplan.metrics.compare_timings` does, with the
     sample counts bounded); sets ``check.timing``, or ``timing_error``."""
     from .metrics import time_path
@@ -361,19 +377,42 @@ def _timed(check: MethodCheck, omega_max: float, alpha_max: float) -> None:
         check.warnings.append(f"its path could not be timed: {exc}")
         return
     check.timing = timing
-    for name, peak, limit, unit in (("angular speed", timing.peak_speed, omega_max, "rad/s"),
+    f = ANGLE_UNITS[angle_unit]
+    for name, peak, limit, unit in (("angular speed", timing.peak_speed, omega_max,
+                                     f"{angle_unit}/s"),
                                     ("angular acceleration", timing.peak_acceleration, alpha_max,
-                                     "rad/s^2")):
+                                     f"{angle_unit}/s^2")):
         if peak > 1.001 * limit:     # time_optimal promises 0.1%: a safety net
             check.warnings.append(
-                f"the timed motion's {name} reaches {peak:.4g} {unit}, "
-                f"{100 * (peak / limit - 1):.2f}% over the limit {limit:g} when sampled "
+                f"the timed motion's {name} reaches {f * peak:.4g} {unit}, "
+                f"{100 * (peak / limit - 1):.2f}% over the limit {f * limit:g} when sampled "
                 "densely, beyond the 0.1% quatplan.time_optimal promises.")
+
+
+def _checked_positions(positions, length_unit, n):
+    """(positions (n, 3) read-only float64, unit), or (None, None); ValueError otherwise."""
+    from ._validation import as_float_array
+    from .poses_io import LENGTH_UNITS
+
+    if positions is None:
+        if length_unit is not None:
+            raise ValueError(f"Expected no length_unit without positions, got {length_unit!r}")
+        return None, None
+    if not isinstance(length_unit, str) or length_unit not in LENGTH_UNITS:
+        raise ValueError(f"Expected length_unit to be one of {', '.join(LENGTH_UNITS)} with "
+                         f"positions, got {length_unit!r}")
+    arr = as_float_array(positions, "positions", last=3)
+    if arr.shape != (n, 3):
+        raise ValueError(f"Expected positions of shape ({n}, 3), one per key, got {arr.shape}")
+    arr = arr.copy()
+    arr.setflags(write=False)
+    return arr, length_unit
 
 
 def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
                   alpha_max=None, progress=None, spacing="keys",
-                  hold_tol=None) -> CheckAnalysis:
+                  hold_tol=None, positions=None, length_unit=None,
+                  angle_unit="rad") -> CheckAnalysis:
     """Everything ``python -m quatplan check`` reports, for each method.
 
     Parameters
@@ -399,6 +438,14 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
         Consecutive keys closer than this rotation angle (rad) are a hold (default
         :data:`quatplan.HOLD_TOL`, 0.001 deg): ``c2`` stops at both, and every method's
         excursion there is measured and warned about (``check --hold-tol``, in degrees).
+    positions : array-like, shape (n, 3), optional
+        The key positions (:attr:`quatplan.Poses.positions`), finite, carried into the
+        analysis (not timed); with ``length_unit``.
+    length_unit : {"mm", "m"}, optional
+        The unit of ``positions``; required with them, refused without.
+    angle_unit : {"rad", "deg"}
+        The unit the warnings, the text and the page show angular rates in (``check
+        --angle-unit``); ``omega_max`` and ``alpha_max`` are in radians whatever it is.
 
     Returns
     -------
@@ -426,9 +473,10 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
     if (omega_max is None) != (alpha_max is None):
         raise ValueError("Expected omega_max and alpha_max together (both or neither)")
     from ._spacing import SPACINGS
-    from ._validation import check_choice
+    from ._validation import angle_unit_scale, check_choice
 
     check_choice(spacing, "spacing", ("keys", *SPACINGS))
+    f = angle_unit_scale(angle_unit)
     limits = None
     if omega_max is not None:
         from .timing.solve import check_limit
@@ -437,6 +485,7 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
                   float(check_limit(alpha_max, "alpha_max", False)))
     # SLERP: the shortest path through the keys, and the check of the keys and times
     reference = Curve(keys, "slerp", times)
+    positions, length_unit = _checked_positions(positions, length_unit, reference.n_keys)
     k = reference.keys
     slerp_length = float(_rotation_angle(k[:-1], k[1:]).sum())
     lines = None if lines is None else np.asarray(lines)
@@ -461,16 +510,17 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
         detour = slerp_length > 0 and check.metrics.path_length > LONG_PATH_RATIO * slerp_length
         geometric = (_centripetal_length(curve, per)
                      if detour and spacing != "centripetal" else None)
-        check.warnings.extend(_warnings(check, lines, slerp_length, geometric))
+        check.warnings.extend(_warnings(check, lines, slerp_length, geometric, angle_unit))
     analysis = CheckAnalysis(keys=k, times=reference.times, lines=lines, methods=out,
                              slerp_length=slerp_length, per_segment=per, limits=limits,
-                             spacing=spacing)
+                             spacing=spacing, positions=positions, length_unit=length_unit,
+                             angle_unit=angle_unit)
     if limits is not None:
         for m, check in analysis.usable.items():
             if progress is not None:
-                progress(f"timing {m} within |w| <= {limits[0]:g} rad/s, |a| <= "
-                         f"{limits[1]:g} rad/s^2 ...")
-            _timed(check, *limits)
+                progress(f"timing {m} within |w| <= {f * limits[0]:g} {angle_unit}/s, |a| <= "
+                         f"{f * limits[1]:g} {angle_unit}/s^2 ...")
+            _timed(check, *limits, angle_unit)
     return analysis
 
 
@@ -506,7 +556,8 @@ def knot_summary(report) -> str:
             "(not C1)")
 
 
-def knot_table_text(report, full: bool | None = None, short: bool = False) -> str:
+def knot_table_text(report, full: bool | None = None, short: bool = False,
+                    angle_unit: str = "rad") -> str:
     """The knot table of one method as text: ``repr(report)`` in full up to
     :data:`FULL_TABLE_KNOTS` knots (or with ``full=True``; ``short=True`` names at most
     :data:`LISTED` knots in its verdict); else the header, a summary line, the
@@ -514,13 +565,15 @@ def knot_table_text(report, full: bool | None = None, short: bool = False) -> st
     if full is None:
         full = len(report) <= FULL_TABLE_KNOTS
     per = _per(report.param)
-    head = (f"Knot smoothness of {report.method} (rtol {report.rtol:g}; w in rad/{per},"
-            f" a in rad/{per}^2, Hopf tangent angle in deg): {short_verdict(report)}")
+    head = (f"Knot smoothness of {report.method} (rtol {report.rtol:g}; w in "
+            f"{angle_unit}/{per}, a in {angle_unit}/{per}^2, Hopf tangent angle in deg): "
+            f"{short_verdict(report)}")
     if full:
-        lines = report.table_lines(per=per)
+        lines = report.table_lines(per=per, angle_unit=angle_unit)
         return "\n".join([head] + lines[1:]) if short else "\n".join(lines)
     worst = _worst_knots(report)
-    lines = report.table_lines(worst, per=per)    # only the lines shown are formatted
+    # only the lines shown are formatted
+    lines = report.table_lines(worst, per=per, angle_unit=angle_unit)
     rows = lines[2:2 + len(worst)]
     holds = lines[2 + len(worst):]
     shown = holds[:LISTED] + ([f"... and {len(holds) - LISTED:,} more holds"]
@@ -576,7 +629,7 @@ def format_check_text(analysis: CheckAnalysis) -> str:
         if c.refused is not None:
             out.append(f"{m}: refused for these keys: {c.refused}")
         else:
-            out.append(knot_table_text(c.smoothness))
+            out.append(knot_table_text(c.smoothness, angle_unit=analysis.angle_unit))
     usable = analysis.usable
     if usable:
         out += ["", f"Path metrics ({analysis.per_segment} samples per segment; the shortest "
@@ -584,16 +637,20 @@ def format_check_text(analysis: CheckAnalysis) -> str:
                     + _spacing_words(analysis) + "):",
                 format_method_comparison({m: (c.smoothness, c.metrics)
                                           for m, c in usable.items()},
-                                         per=_per(analysis.param))]
+                                         per=_per(analysis.param),
+                                         angle_unit=analysis.angle_unit)]
     if analysis.limits is not None:
         timed = {m: c.timing for m, c in usable.items() if c.timing is not None}
-        out += ["", f"Time-optimal rest-to-rest motion within |w| <= {analysis.limits[0]:g} "
-                    f"rad/s and |a| <= {analysis.limits[1]:g} rad/s^2 (time_optimal):"]
+        f, r = ANGLE_UNITS[analysis.angle_unit], analysis.angle_unit
+        out += ["", f"Time-optimal rest-to-rest motion within |w| <= "
+                    f"{f * analysis.limits[0]:g} {r}/s and |a| <= {f * analysis.limits[1]:g} "
+                    f"{r}/s^2 (time_optimal):"]
         if timed:
             # format_timings lists every stop: at most LISTED here, the count below
             many = {m: x for m, x in timed.items() if len(x.stops) > LISTED}
             out.append(format_timings({m: replace(x, stops=x.stops[:LISTED]) if m in many else x
-                                       for m, x in timed.items()}))
+                                       for m, x in timed.items()},
+                                      angle_unit=analysis.angle_unit))
             out += [f"{m} stops at {len(x.stops):,} knots: {_listed(x.stops)}"
                     for m, x in many.items()]
             out.append(timing_grid_note(analysis))
@@ -659,9 +716,10 @@ def _table(head, rows, bad=None) -> str:
     return "\n".join(out)
 
 
-def _knot_rows(report, lines, indices):
+def _knot_rows(report, lines, indices, angle_unit="rad"):
     from .smoothness import _shown
 
+    f = ANGLE_UNITS[angle_unit]
     rows, bad = [], []
     for j in indices:
         k = report[j]
@@ -670,9 +728,9 @@ def _knot_rows(report, lines, indices):
         row = [str(k.knot)]
         if lines is not None:
             row.append(str(int(lines[k.knot])))
-        row += [f"{k.u:.6g}", _shown(k.omega_jump, k.omega_jump_rel, 0, 3),
+        row += [f"{k.u:.6g}", _shown(f * k.omega_jump, k.omega_jump_rel, 0, 3),
                 _shown(k.omega_jump_rel, k.omega_jump_rel, 0, 2),
-                _shown(k.alpha_jump, k.alpha_jump_rel, 0, 3),
+                _shown(f * k.alpha_jump, k.alpha_jump_rel, 0, 3),
                 _shown(k.alpha_jump_rel, k.alpha_jump_rel, 0, 2), angle,
                 "yes" if k.c1 else "no", "yes" if k.c2 else "no"]
         rows.append([_esc(c) for c in row])
@@ -680,12 +738,14 @@ def _knot_rows(report, lines, indices):
     return rows, bad
 
 
-def knot_table_html(report, lines=None) -> str:
-    """The knot table of one method as HTML (see :func:`knot_table_text` for large tables)."""
+def knot_table_html(report, lines=None, angle_unit: str = "rad") -> str:
+    """The knot table of one method as HTML (see :func:`knot_table_text` for large tables),
+    its jumps in ``angle_unit`` ("rad" or "deg") per unit of the parameter."""
     p = _per(report.param)
+    r = _esc(angle_unit)
     head = ["knot"] + (["line"] if lines is not None else []) + [
-        _esc(report.param) + (" (s)" if p == "s" else ""), f"|&omega; jump| (rad/{p})", "rel",
-        f"|&alpha; jump| (rad/{p}&sup2;)", "rel",
+        _esc(report.param) + (" (s)" if p == "s" else ""), f"|&omega; jump| ({r}/{p})", "rel",
+        f"|&alpha; jump| ({r}/{p}&sup2;)", "rel",
         "Hopf tangent angle (deg)", "C1", "C2"]
     n = len(report)
     verdict = (f'<p><strong>Verdict: {_esc(short_verdict(report))}</strong> '
@@ -693,23 +753,25 @@ def knot_table_html(report, lines=None) -> str:
     if n == 0:
         return verdict + "<p>Two keys: no interior knot.</p>"
     if n <= FULL_TABLE_KNOTS:
-        rows, bad = _knot_rows(report, lines, range(n))
+        rows, bad = _knot_rows(report, lines, range(n), angle_unit)
         return verdict + _table(head, rows, bad)
     idx = _worst_knots(report)
-    rows, bad = _knot_rows(report, lines, idx)
+    rows, bad = _knot_rows(report, lines, idx, angle_unit)
+    full = knot_table_text(report, full=True, short=True, angle_unit=angle_unit)
     return (verdict + f"<p>{_esc(knot_summary(report))}. The table shows the {len(idx)} knots "
             f"with the largest relative jumps; all {n:,} rows are in the collapsed section "
             "below (plain text).</p>" + _table(head, rows, bad)
             + f'<details class="qp-full"><summary>all {n:,} knots of {_esc(report.method)}'
-            f'</summary><pre>{_esc(knot_table_text(report, full=True, short=True))}</pre>'
+            f"</summary><pre>{_esc(full)}</pre>"
             "</details>")
 
 
 def _metrics_table(analysis: CheckAnalysis) -> str:
     p = _per(analysis.param)
-    head = ["method", "verdict", "path (rad)", "&times; SLERP's", f"peak |&omega;| (rad/{p})",
-            f"peak |&alpha;| (rad/{p}&sup2;)", f"|&omega;| at the ends (rad/{p})",
-            f"|&alpha;| at the ends (rad/{p}&sup2;)", f"largest |&omega;| jump (rad/{p})",
+    f, u = ANGLE_UNITS[analysis.angle_unit], _esc(analysis.angle_unit)
+    head = ["method", "verdict", "path (rad)", "&times; SLERP's", f"peak |&omega;| ({u}/{p})",
+            f"peak |&alpha;| ({u}/{p}&sup2;)", f"|&omega;| at the ends ({u}/{p})",
+            f"|&alpha;| at the ends ({u}/{p}&sup2;)", f"largest |&omega;| jump ({u}/{p})",
             "hold excursion (deg)"]
     rows, bad = [], []
     for m, c in analysis.methods.items():
@@ -723,24 +785,25 @@ def _metrics_table(analysis: CheckAnalysis) -> str:
         tol_a = 1e-9 * max(t.peak_acceleration, 1e-300)
 
         def end(x, tol):
-            return "0" if x <= tol else f"{x:.4g}"
+            return "0" if x <= tol else f"{f * x:.4g}"
 
         ratio = t.path_length / analysis.slerp_length if analysis.slerp_length > 0 else 1.0
         hold = (f"{np.degrees(r.max_hold_excursion):.3g}" if r.holds else "-")
         rows.append([_esc(m), f'<td class="qp-text">{_esc(short_verdict(r))}</td>',
-                     f"{t.path_length:.4f}", f"{ratio:.3f}", f"{t.peak_speed:.4f}",
+                     f"{t.path_length:.4f}", f"{ratio:.3f}", f"{f * t.peak_speed:.4f}",
                      # where the angular velocity jumps, its acceleration is an impulse
-                     f"{t.peak_acceleration:.4f}" if r.c1 else "impulse",
+                     f"{f * t.peak_acceleration:.4f}" if r.c1 else "impulse",
                      f"{end(t.start_speed, tol_w)}, {end(t.end_speed, tol_w)}",
                      f"{end(t.start_acceleration, tol_a)}, {end(t.end_acceleration, tol_a)}",
-                     f"{t.max_velocity_jump:.4g}", hold])
+                     f"{f * t.max_velocity_jump:.4g}", hold])
         bad.append(bool(c.warnings))
     return _table(head, rows, bad)
 
 
 def _timing_table(analysis: CheckAnalysis) -> str:
+    f, u = ANGLE_UNITS[analysis.angle_unit], _esc(analysis.angle_unit)
     head = ["method", "duration (s)", "within (of the optimum)", "&ge; L/W (s)",
-            "uniform scaling (s)", "peak |&omega;| (rad/s)", "peak |&alpha;| (rad/s&sup2;)",
+            "uniform scaling (s)", f"peak |&omega;| ({u}/s)", f"peak |&alpha;| ({u}/s&sup2;)",
             "stops at knots"]
     rows = []
     for m, c in analysis.usable.items():
@@ -758,7 +821,7 @@ def _timing_table(analysis: CheckAnalysis) -> str:
         rows.append([_esc(m), f"<strong>{num(x.duration, 3)}</strong>",
                      _esc(accuracy_text(x.accuracy)), num(x.lower_bound, 3),
                      num(x.uniform_duration, 3) + ("*" if x.path_at_rest else ""),
-                     num(x.peak_speed, 4), num(x.peak_acceleration, 4),
+                     num(f * x.peak_speed, 4), num(f * x.peak_acceleration, 4),
                      f'<td class="qp-text">{_esc(stops)}</td>'])
     return _table(head, rows)
 
@@ -903,13 +966,14 @@ def build_check_page(analysis: CheckAnalysis, title: str, source: str = "",
     hopf_keys = hopf(keys)
     axes_keys = body_axes(keys)                       # (n, 3, 3)
     toc, body = [], []
-    unit = "rad/s" if p == "t" else "rad per unit of u"
+    f, r = ANGLE_UNITS[analysis.angle_unit], analysis.angle_unit
+    unit = f"{r}/s" if p == "t" else f"{r} per unit of u"
     intro = (
         f"<p>{_esc(description or f'{n:,} key poses' + (f' from {source}' if source else ''))}. "
-        + ("Parameter: the key times t (s), so rates are in rad/s." if p == "t"
+        + (f"Parameter: the key times t (s), so rates are in {r}/s." if p == "t"
            and analysis.spacing == "keys" else
            f"Parameter: the key times t (s) of --spacing {analysis.spacing}, from the keys' "
-           "geometry, not the file's, so rates are in rad/s of those times." if p == "t" else
+           f"geometry, not the file's, so rates are in {r}/s of those times." if p == "t" else
            "Parameter: u, one unit per segment (the file has no key times), so rates are per "
            "unit of u, not per second.")
         + " Knot j is key j, counted from 0 (line: its line in the file). A smooth-looking "
@@ -955,7 +1019,8 @@ def build_check_page(analysis: CheckAnalysis, title: str, source: str = "",
         body.append('<h2 id="timing">Time-optimal motion</h2>')
         body.append(
             f"<p>The fastest rest-to-rest traversal of each method's path within |&omega;| "
-            f"&le; {W:g} rad/s and |&alpha;| &le; {A:g} rad/s&sup2; (quatplan.time_optimal, "
+            f"&le; {f * W:g} {r}/s and |&alpha;| &le; {f * A:g} {r}/s&sup2; "
+            "(quatplan.time_optimal, "
             "timed along its rotation angle; its grid is refined until the duration "
             "settles). Within: how far the duration may be above the converged optimum (its "
             "change when the grid is halved). The motion stops only where the direction of "
@@ -970,7 +1035,7 @@ def build_check_page(analysis: CheckAnalysis, title: str, source: str = "",
 
             body.append(figs.html(timed_rates_figure(
                 timed, title="timed motions, one method a row (limits dashed)",
-                samples=DRAW_POINTS)))
+                samples=DRAW_POINTS, angle_unit=r)))
 
     # all Hopf images together
     usable = analysis.usable
@@ -994,7 +1059,7 @@ def build_check_page(analysis: CheckAnalysis, title: str, source: str = "",
         if c.warnings:
             body.append('<ul class="qp-warnings">' + "\n".join(
                 f"<li>{_esc(w)}</li>" for w in c.warnings) + "</ul>")
-        body.append(knot_table_html(c.smoothness, analysis.lines))
+        body.append(knot_table_html(c.smoothness, analysis.lines, r))
         d = c.drawing
         axes = {f"body {a}": d["axes"][:, j, :] for j, a in enumerate("xyz")}
         hopf_fig = _sphere({m: d["hopf"]}, hopf_keys, f"{m}: Hopf image", size=(480, 440))
@@ -1003,11 +1068,12 @@ def build_check_page(analysis: CheckAnalysis, title: str, source: str = "",
         body.append('<div class="qp-pair">' + figs.html(hopf_fig) + figs.html(axes_fig)
                     + "</div>")
         knots = c.curve.knots[1:-1] if n - 2 <= KNOT_LINES else ()
-        rates = rates_figure({m: d["omega"]}, {m: d["alpha"]}, knots=knots,
+        rates = rates_figure({m: [(x, f * v) for x, v in d["omega"]]},
+                             {m: [(x, f * v) for x, v in d["alpha"]]}, knots=knots,
                              title=f"{m}: angular speed and acceleration (world frame)",
                              xlabel="t (s)" if p == "t" else "u",
                              speed_unit=unit, acceleration_unit=(
-                                 "rad/s\u00b2" if p == "t" else "rad per unit of u squared"))
+                                 f"{r}/s\u00b2" if p == "t" else f"{r} per unit of u squared"))
         body.append(figs.html(rates))
         body.append(f'<p class="qp-muted">Rates: {_esc(d["rates_note"])}.</p>')
 
@@ -1080,40 +1146,157 @@ def _shortest(values: np.ndarray) -> np.ndarray:
     return out
 
 
+#: ``check --samples-format``: a pose format of :data:`quatplan.POSE_FORMATS` (the input's by
+#: default), or this: :data:`SAMPLE_COLUMNS`, the rates beside the quaternion.
+RATES = "rates"
+#: Formats whose header is written in capitals, as their controllers write it.
+_UPPER_CASE = ("kuka", "fanuc")
+
+
+def sample_formats() -> tuple:
+    """What ``check --samples-format`` takes: every pose format, then :data:`RATES`."""
+    from .poses_io import POSE_FORMATS
+
+    return (*POSE_FORMATS, RATES)
+
+
+def sample_columns(format: str = RATES, positions: bool = False, angle_unit: str = "rad",
+                   length_unit: str | None = None) -> tuple:
+    """The header of a samples file (:func:`write_samples`).
+
+    Parameters
+    ----------
+    format : str
+        A pose format: ``t_s``, then ``x, y, z`` with ``positions``, then the format's
+        documented columns (``t_s,X,Y,Z,A,B,C`` for ``"kuka"``, ``t_s,x,y,z,q1,q2,q3,q4`` for
+        ``"abb"``; ``"quaternion"`` is ``w,x,y,z``, or ``qw,qx,qy,qz`` beside a position, so
+        that the file reads back). :data:`RATES`: :data:`SAMPLE_COLUMNS`, their rates named in
+        ``angle_unit`` (``wx_deg_s``, ``ax_deg_s2``), then with ``positions``
+        ``x_<unit>, y_<unit>, z_<unit>`` (after the others, so that the rate columns keep
+        their places).
+    positions : bool
+        Whether the samples carry positions.
+    angle_unit : {"rad", "deg"}
+        The unit of the rate columns of :data:`RATES` (the pose formats keep their own units).
+    length_unit : {"mm", "m"}, optional
+        The unit of the positions, named in the :data:`RATES` header.
+    """
+    from .poses_io import _FORMATS, POSITION_COLUMNS
+
+    if format == RATES:
+        rates = tuple(c.replace("_rad_", f"_{angle_unit}_") for c in SAMPLE_COLUMNS)
+        return rates + (tuple(f"{c}_{length_unit}" for c in POSITION_COLUMNS)
+                        if positions else ())
+    spec = _FORMATS[format]
+    cols = spec.alternatives[0] if positions and not spec.position else spec.columns
+    cols = (POSITION_COLUMNS if positions else ()) + tuple(cols)
+    if format in _UPPER_CASE:
+        cols = tuple(c.upper() for c in cols)
+    return ("t_s",) + cols
+
+
+@dataclass(frozen=True)
+class SampleSource:
+    """What a samples file is sampled from: ``orientation(t, order)`` (quaternions ``(..., 4)``
+    for order 0, world angular velocity and acceleration ``(..., 3)`` for orders 1 and 2) and
+    ``position(t, order)`` (``(..., 3)``) or None; ``t`` on the time base of
+    :func:`time_base`. ``note`` says why positions are missing where the keys have them."""
+
+    orientation: object
+    position: object = None
+    note: str = ""
+
+    def __call__(self, t, order: int = 0):
+        """``(orientation, position or None)`` of ``order`` at the times ``t``."""
+        return (self.orientation(t, order),
+                None if self.position is None else self.position(t, order))
+
+
+def sample_source(analysis: CheckAnalysis, method: str) -> SampleSource:
+    """The :class:`SampleSource` of one method: its time-optimal motion with limits, else its
+    curve on the key times (:func:`time_base`). Positions (where the keys have them): on the
+    key times, the method's position counterpart through the key positions
+    (:class:`quatplan.ToolPath`, its ``position(t)`` on the curve's own parameter); of a timed
+    motion, its ``position(t)`` where it times a tool path. The check times the orientation
+    alone (no linear limits yet), so a timed motion has no positions: ``note`` says so."""
+    from .toolpath import ToolPath
+
+    base = time_base(analysis, method)
+    c = analysis.methods[method]
+    if base.kind == "motion":
+        motion = c.timing.motion
+        if getattr(motion, "tool", None) is not None:
+            return SampleSource(motion.orientation, motion.position)
+        return SampleSource(motion, None, "" if analysis.positions is None else
+                            "the time-optimal motion times the orientation alone (no linear "
+                            "limits), so it has no positions")
+    curve = c.curve
+
+    def orientation(t, order):
+        return curve(t, order)
+
+    if analysis.positions is None:
+        return SampleSource(orientation)
+    try:
+        path = ToolPath(analysis.positions, curve.keys, curve.method, curve.times,
+                        **({"hold_tol": curve.hold_tol} if curve.method == "c2" else {}))
+    except ValueError as exc:
+        return SampleSource(orientation, None, f"no position curve for {method}: {exc}")
+    return SampleSource(orientation, lambda t, order: path.position(t, order))
+
+
+def sample_values(q, format: str, positions=None, rates=None, angle_unit: str = "rad"):
+    """The cells (n, k) of samples in ``format`` (:func:`sample_columns`, without ``t_s``):
+    ``positions`` (n, 3) or None as they are; ``q`` (n, 4) through
+    :func:`quatplan.poses_io.format_from_keys` for a pose format; for :data:`RATES` the
+    quaternion, ``rates`` = (angular velocity, acceleration) (rad) in ``angle_unit``, then the
+    positions."""
+    from .poses_io import format_from_keys
+
+    if format == RATES:
+        scale = ANGLE_UNITS[angle_unit]
+        parts = [q, scale * rates[0], scale * rates[1]]
+        return np.column_stack(parts + ([] if positions is None else [positions]))
+    return np.column_stack(([] if positions is None else [positions])
+                           + [format_from_keys(q, format)])
+
+
 def write_samples(path, analysis: CheckAnalysis, method: str, rate: float,
-                  block: int = 65536, max_rows: int | None = None) -> int:
+                  block: int = 65536, max_rows: int | None = None, format: str = RATES,
+                  angle_unit: str = "rad", source: SampleSource | None = None) -> int:
     """Write the sampled trajectory of one method as CSV; return the number of rows.
 
-    Columns :data:`SAMPLE_COLUMNS`: time (s), the unit quaternion ``w, x, y, z``, the
-    world-frame angular velocity (rad/s) and acceleration (rad/s^2), at ``rate`` Hz from the
-    first key to the last, every row on the rate's grid, the last the first at or after the
-    end, holding the end pose (:func:`sample_times`). Time base: :func:`time_base`. Written through
-    a temporary file beside ``path`` (replaced at the end), block by block. More than
-    ``max_rows`` rows (default :data:`MAX_SAMPLE_ROWS`) are refused with a ``ValueError``.
+    Columns :func:`sample_columns`: time ``t_s`` (s), then in ``format``. A pose format of
+    :data:`quatplan.POSE_FORMATS`: the positions (where the source has them), then the
+    orientation in the format's columns and units (:func:`quatplan.format_from_keys`: Euler
+    angles in scipy's canonical range, quaternions with the motion's own continuous sign), so
+    that :func:`quatplan.read_poses` reads the file back (``rx,ry,rz`` with ``format=``).
+    :data:`RATES` (:data:`SAMPLE_COLUMNS`): the unit quaternion ``w, x, y, z``, the
+    world-frame angular velocity and acceleration in ``angle_unit`` (rad/s, rad/s^2 or deg/s,
+    deg/s^2), then the positions. Rows at ``rate`` Hz from the first key to the last, every
+    row on the rate's grid, the last the first at or after the end, holding the end pose
+    (:func:`sample_times`). Time base: :func:`time_base`; values from ``source`` (default
+    :func:`sample_source`). Written through a temporary file beside ``path`` (replaced at the
+    end), block by block. More than ``max_rows`` rows (default :data:`MAX_SAMPLE_ROWS`) are
+    refused with a ``ValueError``. The header is ``sample_columns(format, source.position is
+    not None, angle_unit, analysis.length_unit)``.
     """
-    from ._validation import check_positive
+    from ._validation import angle_unit_scale, check_choice, check_positive
 
     base = time_base(analysis, method)
     rate = check_positive(rate, "rate")
-    c = analysis.methods[method]
+    check_choice(format, "format", sample_formats())
+    angle_unit_scale(angle_unit)
+    source = sample_source(analysis, method) if source is None else source
     max_rows = MAX_SAMPLE_ROWS if max_rows is None else max_rows
     rows = sample_row_count(base.start, base.end, rate)
     if rows > max_rows:             # counted before the times are built
         raise ValueError(f"{rows:,} rows at {rate:g} Hz over {base.end - base.start:g} s: "
                          f"more than {max_rows:,}; lower the rate")
-    if base.kind == "motion":
-        motion = c.timing.motion
-
-        def evaluate(ts):
-            return motion(ts, 0), motion(ts, 1), motion(ts, 2)
-    else:
-        curve = c.curve
-
-        def evaluate(ts):
-            return curve(ts), curve(ts, 1), curve(ts, 2)
-
+    has_positions = source.position is not None
+    columns = sample_columns(format, has_positions, angle_unit, analysis.length_unit)
     with atomic_file(path) as f:
-        f.write(",".join(SAMPLE_COLUMNS) + "\n")
+        f.write(",".join(columns) + "\n")
         # block by block, the times too: memory does not grow with the rows
         for s in range(0, rows, block):
             ts = sample_times(base.start, base.end, rate, range(s, min(s + block, rows)))
@@ -1121,11 +1304,13 @@ def write_samples(path, analysis: CheckAnalysis, method: str, rate: float,
             at = np.minimum(ts, base.end)
             if s + block >= rows:
                 at[-1] = base.end                 # the end pose, whatever the last bits
-            q, w, a = evaluate(at)
+            q, p = source(at, 0)
+            rates = (source(at, 1)[0], source(at, 2)[0]) if format == RATES else None
+            values = sample_values(q, format, p, rates, angle_unit)
             # times to the last bit in the fewest digits (key times may be clock readings,
             # 1.7e9 s, where 12 digits would repeat samples 4 ms apart); values to 12 digits,
             # never "-0"
-            cells = np.char.mod("%.12g", np.column_stack([q, w, a]) + 0.0)
+            cells = np.char.mod("%.12g", values + 0.0)
             line = _shortest(ts)
             for j in range(cells.shape[1]):
                 line = np.char.add(np.char.add(line, ","), cells[:, j])

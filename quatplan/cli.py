@@ -101,8 +101,10 @@ def run_report(args) -> int:
     if args.poses is not None and args.no_execute:
         return _error("report", "--poses runs the notebooks on the poses; it cannot be "
                       "combined with --no-execute")
-    if args.poses is None and (args.format is not None or args.normalize):
-        return _error("report", "--format and --normalize describe the file of --poses")
+    if args.poses is None and (args.format is not None or args.normalize
+                               or args.length_unit is not None):
+        return _error("report", "--format, --normalize and --length-unit describe the file of "
+                      "--poses")
     # the output before any work: a folder that cannot be made fails now, not after the run
     out = Path(args.out) if args.out else default_report_output(root, args.poses)
     problem = _report_folder_problem(out, root, args.poses)
@@ -118,7 +120,7 @@ def run_report(args) -> int:
 
         try:
             read = read_poses(args.poses, format=args.format, normalize=args.normalize,
-                              max_poses=args.max_poses)
+                              max_poses=args.max_poses, length_unit=args.length_unit)
         except PosesError as exc:
             return _error("report", _poses_message(exc))
         problem = _times_problem(read)
@@ -212,17 +214,30 @@ def _times_problem(poses) -> str | None:
 
 def _limits_problem(args) -> str | None:
     """Why --omega-max or --alpha-max is out of the range quatplan times within, named as
-    typed; None if neither is."""
+    typed (in --angle-unit); None if neither is."""
+    from ._validation import ANGLE_UNITS
     from .timing.solve import LIMIT_RANGE
 
+    f = ANGLE_UNITS[args.angle_unit]
     low, high = LIMIT_RANGE
-    for option, value, unit in (("--omega-max", args.omega_max, "rad/s"),
-                                ("--alpha-max", args.alpha_max, "rad/s^2")):
-        if value is not None and not low <= value <= high:
-            return (f"{option} {value:g} is outside {low:g} to {high:g} ({unit}): quatplan "
-                    "times paths within these limits, far beyond any arm's, where the squared "
-                    "speeds of the timing stay well inside double precision")
+    for option, value, unit in (("--omega-max", args.omega_max, f"{args.angle_unit}/s"),
+                                ("--alpha-max", args.alpha_max, f"{args.angle_unit}/s^2")):
+        if value is not None and not low <= value / f <= high:
+            return (f"{option} {value:g} is outside {f * low:g} to {f * high:g} ({unit}): "
+                    "quatplan times paths within these limits, far beyond any arm's, where the "
+                    "squared speeds of the timing stay well inside double precision")
     return None
+
+
+def _limits_in_radians(args):
+    """(omega_max, alpha_max) in rad/s and rad/s^2 from the options as typed in
+    --angle-unit, or None without them: the one place the command converts."""
+    from ._validation import ANGLE_UNITS
+
+    if args.omega_max is None:
+        return None
+    f = ANGLE_UNITS[args.angle_unit]
+    return args.omega_max / f, args.alpha_max / f
 
 
 def _samples_bound_problem(start: float, end: float, rate: float, bound: int) -> str | None:
@@ -258,10 +273,12 @@ def _output_problem(path: Path, option: str, inputs=(), folder: bool = False,
 def run_check(args) -> int:
     from ._spacing import spaced_times
     from .check_page import (
-        SAMPLE_COLUMNS,
+        RATES,
         analyse_poses,
         build_check_page,
         format_check_text,
+        sample_columns,
+        sample_source,
         time_base,
         write_atomically,
         write_samples,
@@ -271,11 +288,14 @@ def run_check(args) -> int:
     # the options that go together, before anything is read
     if (args.omega_max is None) != (args.alpha_max is None):
         return _check_error("--omega-max and --alpha-max go together: pass both (the angular "
-                            "velocity limit in rad/s and the acceleration limit in rad/s^2) "
-                            "or neither")
+                            f"velocity limit in {args.angle_unit}/s and the acceleration limit "
+                            f"in {args.angle_unit}/s^2, --angle-unit) or neither")
     if (args.samples is None) != (args.rate is None):
         return _check_error("--samples FILE.csv and --rate HZ go together: pass both or "
                             "neither")
+    if args.samples is None and args.samples_format is not None:
+        return _check_error("--samples-format is the format of --samples FILE.csv: pass "
+                            "--samples and --rate too")
     problem = _limits_problem(args)
     if problem:
         return _check_error(problem)
@@ -293,7 +313,7 @@ def run_check(args) -> int:
         return _check_error(problem)
     try:
         poses = read_poses(args.poses, format=args.format, normalize=args.normalize,
-                           max_poses=args.max_poses)
+                           max_poses=args.max_poses, length_unit=args.length_unit)
     except PosesError as exc:
         return _check_error(_poses_message(exc))
     problem = _times_problem(poses)
@@ -307,7 +327,7 @@ def run_check(args) -> int:
                                 "files without key times")
         times = args.seconds_per_segment * np.arange(len(keys), dtype=float)
         spacing = f", {args.seconds_per_segment:g} s per segment"
-    limits = None if args.omega_max is None else (args.omega_max, args.alpha_max)
+    limits = _limits_in_radians(args)
     if args.samples is not None and limits is None and times is None:
         return _check_error(f"{args.poses} has no key times, and u (one unit per segment) is "
                             "not time: pass --omega-max and --alpha-max (the time-optimal "
@@ -328,7 +348,8 @@ def run_check(args) -> int:
                                             if poses.time_unit != "s" else "") + ")"
                  if poses.times is not None else "") + spacing
               + (f"; column(s) {', '.join(poses.ignored)} not read (not in format "
-                 f"{poses.format})" if poses.ignored else ""))
+                 f"{poses.format})" if poses.ignored else "")
+              + _positions_words(poses))
     _say(header, flush=True)
     try:
         analysis = analyse_poses(keys, methods, times=times, lines=poses.lines,
@@ -337,7 +358,9 @@ def run_check(args) -> int:
                                  progress=lambda line: _say(line, flush=True),
                                  spacing=args.spacing,
                                  hold_tol=None if args.hold_tol is None
-                                 else float(np.radians(args.hold_tol)))
+                                 else float(np.radians(args.hold_tol)),
+                                 positions=poses.positions, length_unit=poses.length_unit,
+                                 angle_unit=args.angle_unit)
     except ValueError as exc:
         return _check_error(f"{args.poses}: {exc}")
     if not analysis.usable:
@@ -349,11 +372,13 @@ def run_check(args) -> int:
         return _check_error(f"{args.poses}: no method's path can be timed within the limits: "
                             + "; ".join(reasons))
     rows = 0
+    samples_format = poses.format if args.samples_format is None else args.samples_format
     if args.samples is not None:
         try:
             base = time_base(analysis, args.method)
         except ValueError as exc:
             return _check_error(f"--samples: {exc}")
+        source = sample_source(analysis, args.method)
         problem = _samples_bound_problem(base.start, base.end, args.rate, args.max_samples)
         if problem:
             return _check_error(problem)
@@ -369,15 +394,42 @@ def run_check(args) -> int:
     if args.samples is not None:
         try:
             rows = write_samples(args.samples, analysis, args.method, args.rate,
-                                 max_rows=args.max_samples)
+                                 max_rows=args.max_samples, format=samples_format,
+                                 angle_unit=args.angle_unit, source=source)
         except OSError as exc:
             return _check_error(f"cannot write {args.samples}: {exc.strerror or exc}")
         what = (f"keys {args.seconds_per_segment:g} s apart (--seconds-per-segment)"
                 if base.kind == "times" and args.seconds_per_segment is not None
                 and args.spacing in ("keys", "uniform") else base.what)
+        columns = sample_columns(samples_format, source.position is not None,
+                                 args.angle_unit, analysis.length_unit)
         _say(f"wrote {args.samples}: {rows:,} samples of {args.method} at {args.rate:g} Hz "
-             f"from {what}: " + ",".join(SAMPLE_COLUMNS) + " (world frame)")
+             f"from {what}: " + ",".join(columns) + " ("
+             + ("world frame" if samples_format == RATES else _samples_words(samples_format))
+             + (f"; positions in {analysis.length_unit}" if source.position is not None
+                else "") + ")"
+             + (f"; positions not written: {source.note}" if source.note else ""))
     return 0
+
+
+def _positions_words(poses) -> str:
+    """What the header line says of the positions read (or of some of x, y, z alone)."""
+    if poses.positions is not None:
+        return f"; positions x, y, z in {poses.length_unit}"
+    if poses.partial_position:
+        missing = [c for c in ("x", "y", "z") if c not in poses.partial_position]
+        return (f"; column(s) {', '.join(poses.partial_position)} read but no position: a "
+                f"position needs x, y and z ({', '.join(missing)} missing)")
+    return ""
+
+
+def _samples_words(name: str) -> str:
+    """The units of a pose format's samples, and how to read them back where the header is
+    another format's too."""
+    from .poses_io import POSE_FORMATS
+
+    again = (f"; read it back with --format {name}" if name in ("rotvec", "staubli") else "")
+    return f"format {name}: {POSE_FORMATS[name]}{again}"
 
 
 def _positive_float(text: str) -> float:
@@ -445,6 +497,10 @@ def main(argv=None) -> int:
                      help="the pose format of --poses (default: the one format the header fits)")
     rep.add_argument("--normalize", action="store_true",
                      help="--poses: normalise quaternions that are off unit norm")
+    rep.add_argument("--length-unit", choices=("mm", "m"), default=None,
+                     help="--poses: the unit of the x, y, z position columns (default: the "
+                          "format's, mm for kuka, abb, fanuc, staubli, m for the others); it "
+                          "labels them, nothing is converted")
     rep.add_argument("--max-poses", type=_at_least_2, default=MAX_CHECK_POSES, metavar="N",
                      help=f"--poses: read at most N poses (default: {MAX_CHECK_POSES:,}; about "
                           "25 MB of memory per 1,000 poses); more are refused")
@@ -463,14 +519,37 @@ def main(argv=None) -> int:
     chk.add_argument("--normalize", action="store_true",
                      help="normalise quaternions that are off unit norm (values rounded in print)")
     chk.add_argument("--omega-max", type=_positive_float, metavar="W",
-                     help="angular velocity limit (rad/s, on the norm); with --alpha-max: time "
-                          "each method's path, rest to rest (time_optimal)")
+                     help="angular velocity limit (rad/s, or deg/s with --angle-unit deg; on "
+                          "the norm); with --alpha-max: time each method's path, rest to rest "
+                          "(time_optimal)")
     chk.add_argument("--alpha-max", type=_positive_float, metavar="A",
-                     help="angular acceleration limit (rad/s^2, on the norm); with --omega-max")
+                     help="angular acceleration limit (rad/s^2, or deg/s^2 with --angle-unit "
+                          "deg; on the norm); with --omega-max")
+    chk.add_argument("--angle-unit", choices=("rad", "deg"), default="rad",
+                     help="the unit of --omega-max and --alpha-max and of every angular rate "
+                          "printed, on the page and in --samples-format rates (default: rad; "
+                          "deg: deg/s and deg/s^2); path lengths stay in rad, hold excursions "
+                          "and Hopf angles in deg")
+    chk.add_argument("--length-unit", choices=("mm", "m"), default=None,
+                     help="the unit of the x, y, z position columns, read when all three are "
+                          "there (default: the format's, mm for kuka, abb, fanuc, staubli, m "
+                          "for the others); it labels them, nothing is converted")
     chk.add_argument("--samples", metavar="FILE.csv",
-                     help="write the trajectory of one --method sampled at --rate: t_s, w, x, "
-                          "y, z, world angular velocity (rad/s) and acceleration (rad/s^2); "
-                          "time: the time-optimal motion with limits, else the key times")
+                     help="write the trajectory of one --method sampled at --rate, in "
+                          "--samples-format (default the input's own, so that check reads it "
+                          "back); time: the time-optimal motion with limits, else the key "
+                          "times; positions between the keys on the method's tool path "
+                          "(quatplan.ToolPath), on the key times only (a timed motion times "
+                          "the orientation alone)")
+    chk.add_argument("--samples-format", choices=(*POSE_FORMATS, "rates"), default=None,
+                     metavar="NAME",
+                     help="the columns of --samples: t_s, then a pose format (default: the "
+                          "input's): the positions x, y, z first where there are any, then its "
+                          "orientation columns in its units (t_s,X,Y,Z,A,B,C for kuka; Euler "
+                          "angles in scipy's canonical range, first and last in [-180, 180), "
+                          "middle in [-90, 90]; quaternions with the motion's continuous sign); "
+                          "or rates: t_s,w,x,y,z, world angular velocity and acceleration, then "
+                          "x_<unit>,y_<unit>,z_<unit> with positions")
     chk.add_argument("--rate", type=_positive_float, metavar="HZ",
                      help="sample rate of --samples (Hz)")
     chk.add_argument("--max-poses", type=_at_least_2, default=MAX_CHECK_POSES, metavar="N",
