@@ -103,6 +103,10 @@ class MethodCheck:
         With limits: the time-optimal motion and its facts.
     timing_error : str or None
         The message when the path could not be timed.
+    tool : quatplan.check_tool.ToolCheck or None
+        With linear limits: the tool path (positions and orientations) timed within all four.
+    tool_error : str or None
+        The message when the tool path could not be timed.
     warnings : list of str
     drawing : dict
         Decimated samples for the page: ``hopf`` (N, 3), ``axes`` (N, 3, 3), ``omega`` and
@@ -119,6 +123,8 @@ class MethodCheck:
     timing_error: str | None = None
     warnings: list = field(default_factory=list)
     drawing: dict = field(default_factory=dict)
+    tool: object = None                 # check_tool.ToolCheck
+    tool_error: str | None = None
 
 
 @dataclass
@@ -152,6 +158,9 @@ class CheckAnalysis:
     angle_unit : str
         The unit the text and the page show angular rates in: ``"rad"`` or ``"deg"``
         (``check --angle-unit``); every rate and limit here stays in radians.
+    linear_limits : (float, float) or None
+        ``(v_max, a_max)`` (``length_unit`` per second, per second squared) when the tool
+        paths were timed (:mod:`quatplan.check_tool`).
     """
 
     keys: np.ndarray
@@ -165,6 +174,7 @@ class CheckAnalysis:
     positions: np.ndarray | None = None
     length_unit: str | None = None
     angle_unit: str = "rad"
+    linear_limits: tuple | None = None
 
     @property
     def param(self) -> str:
@@ -412,7 +422,7 @@ def _checked_positions(positions, length_unit, n):
 def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
                   alpha_max=None, progress=None, spacing="keys",
                   hold_tol=None, positions=None, length_unit=None,
-                  angle_unit="rad") -> CheckAnalysis:
+                  angle_unit="rad", v_max=None, a_max=None) -> CheckAnalysis:
     """Everything ``python -m quatplan check`` reports, for each method.
 
     Parameters
@@ -439,13 +449,17 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
         :data:`quatplan.HOLD_TOL`, 0.001 deg): ``c2`` stops at both, and every method's
         excursion there is measured and warned about (``check --hold-tol``, in degrees).
     positions : array-like, shape (n, 3), optional
-        The key positions (:attr:`quatplan.Poses.positions`), finite, carried into the
-        analysis (not timed); with ``length_unit``.
+        The key positions (:attr:`quatplan.Poses.positions`), finite; with ``length_unit``.
+        Timed with the orientations when ``v_max`` and ``a_max`` are given, else carried.
     length_unit : {"mm", "m"}, optional
         The unit of ``positions``; required with them, refused without.
     angle_unit : {"rad", "deg"}
         The unit the warnings, the text and the page show angular rates in (``check
         --angle-unit``); ``omega_max`` and ``alpha_max`` are in radians whatever it is.
+    v_max, a_max : float, optional
+        Limits on the TCP's linear velocity and acceleration (``length_unit`` per second, per
+        second squared), both or neither, with positions and the angular limits: each
+        method's tool path is then timed within all four (:func:`quatplan.check_tool.time_tools`).
 
     Returns
     -------
@@ -472,6 +486,11 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
             raise ValueError(f"Expected methods in {', '.join(METHODS)}, got {m!r}")
     if (omega_max is None) != (alpha_max is None):
         raise ValueError("Expected omega_max and alpha_max together (both or neither)")
+    if (v_max is None) != (a_max is None):
+        raise ValueError("Expected v_max and a_max together (both or neither)")
+    if v_max is not None and (omega_max is None or positions is None):
+        raise ValueError("v_max and a_max time a tool path: they need positions and "
+                         "omega_max, alpha_max")
     from ._spacing import SPACINGS
     from ._validation import angle_unit_scale, check_choice
 
@@ -483,6 +502,11 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
 
         limits = (float(check_limit(omega_max, "omega_max", False)),
                   float(check_limit(alpha_max, "alpha_max", False)))
+    linear = None
+    if v_max is not None:
+        unit = "length units/s or /s^2"
+        linear = (float(check_limit(v_max, "v_max", False, unit)),
+                  float(check_limit(a_max, "a_max", False, unit)))
     # SLERP: the shortest path through the keys, and the check of the keys and times
     reference = Curve(keys, "slerp", times)
     positions, length_unit = _checked_positions(positions, length_unit, reference.n_keys)
@@ -514,13 +538,17 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
     analysis = CheckAnalysis(keys=k, times=reference.times, lines=lines, methods=out,
                              slerp_length=slerp_length, per_segment=per, limits=limits,
                              spacing=spacing, positions=positions, length_unit=length_unit,
-                             angle_unit=angle_unit)
+                             angle_unit=angle_unit, linear_limits=linear)
     if limits is not None:
         for m, check in analysis.usable.items():
             if progress is not None:
                 progress(f"timing {m} within |w| <= {f * limits[0]:g} {angle_unit}/s, |a| <= "
                          f"{f * limits[1]:g} {angle_unit}/s^2 ...")
             _timed(check, *limits, angle_unit)
+    if linear is not None:
+        from .check_tool import time_tools
+
+        time_tools(analysis, *linear, progress)
     return analysis
 
 
@@ -656,6 +684,12 @@ def format_check_text(analysis: CheckAnalysis) -> str:
             out.append(timing_grid_note(analysis))
         else:
             out.append("(no method could be timed)")
+    from .check_tool import tool_text, untimed_positions_line
+
+    out += tool_text(analysis)
+    line = untimed_positions_line(analysis)
+    if line is not None:
+        out += ["", line]
     warn = [(m, w) for m, c in analysis.methods.items() for w in c.warnings]
     out += ["", "Warnings:" if warn else "Warnings: none"]
     out += [f"- {m}: {w}" for m, w in warn]
@@ -1037,6 +1071,12 @@ def build_check_page(analysis: CheckAnalysis, title: str, source: str = "",
                 timed, title="timed motions, one method a row (limits dashed)",
                 samples=DRAW_POINTS, angle_unit=r)))
 
+    if analysis.positions is not None:
+        from .check_tool import tool_section
+
+        toc.append((2, "tool", "The tool path"))
+        body.append(tool_section(analysis, figs))
+
     # all Hopf images together
     usable = analysis.usable
     if usable:
@@ -1105,6 +1145,12 @@ def time_base(analysis: CheckAnalysis, method: str) -> TimeBase:
     if c.refused is not None:
         raise ValueError(f"method {method} is refused for these keys: {c.refused}")
     if analysis.limits is not None:
+        if analysis.linear_limits is not None:
+            if c.tool is None:
+                raise ValueError(f"method {method}'s tool path could not be timed: "
+                                 f"{c.tool_error}")
+            return TimeBase("motion", 0.0, c.tool.duration,
+                            f"the time-optimal tool motion ({c.tool.duration:.6g} s)")
         if c.timing is None:
             raise ValueError(f"method {method}'s path could not be timed: {c.timing_error}")
         return TimeBase("motion", 0.0, c.timing.duration,
@@ -1172,7 +1218,8 @@ def sample_columns(format: str = RATES, positions: bool = False, angle_unit: str
         ``"abb"``; ``"quaternion"`` is ``w,x,y,z``, or ``qw,qx,qy,qz`` beside a position, so
         that the file reads back). :data:`RATES`: :data:`SAMPLE_COLUMNS`, their rates named in
         ``angle_unit`` (``wx_deg_s``, ``ax_deg_s2``), then with ``positions``
-        ``x_<unit>, y_<unit>, z_<unit>`` (after the others, so that the rate columns keep
+        ``x_<unit>, y_<unit>, z_<unit>`` and the TCP's linear velocity and acceleration
+        ``vx_<unit>_s .. az_<unit>_s2`` (after the others, so that the rate columns keep
         their places).
     positions : bool
         Whether the samples carry positions.
@@ -1185,8 +1232,11 @@ def sample_columns(format: str = RATES, positions: bool = False, angle_unit: str
 
     if format == RATES:
         rates = tuple(c.replace("_rad_", f"_{angle_unit}_") for c in SAMPLE_COLUMNS)
-        return rates + (tuple(f"{c}_{length_unit}" for c in POSITION_COLUMNS)
-                        if positions else ())
+        if not positions:
+            return rates
+        return rates + tuple(f"{c}_{length_unit}" for c in POSITION_COLUMNS) + tuple(
+            f"{k}{c}_{length_unit}_{per}" for k, per in (("v", "s"), ("a", "s2"))
+            for c in POSITION_COLUMNS)
     spec = _FORMATS[format]
     cols = spec.alternatives[0] if positions and not spec.position else spec.columns
     cols = (POSITION_COLUMNS if positions else ()) + tuple(cols)
@@ -1213,23 +1263,24 @@ class SampleSource:
 
 
 def sample_source(analysis: CheckAnalysis, method: str) -> SampleSource:
-    """The :class:`SampleSource` of one method: its time-optimal motion with limits, else its
-    curve on the key times (:func:`time_base`). Positions (where the keys have them): on the
-    key times, the method's position counterpart through the key positions
+    """The :class:`SampleSource` of one method: its time-optimal motion with limits (with
+    linear limits, the tool motion: positions and orientations timed together), else its curve
+    on the key times (:func:`time_base`). Positions (where the keys have them): on the key
+    times, the method's position counterpart through the key positions
     (:class:`quatplan.ToolPath`, its ``position(t)`` on the curve's own parameter); of a timed
-    motion, its ``position(t)`` where it times a tool path. The check times the orientation
-    alone (no linear limits yet), so a timed motion has no positions: ``note`` says so."""
-    from .toolpath import ToolPath
+    motion, its ``position(t)`` where it times a tool path. A motion timed without linear
+    limits times the orientation alone and has no positions: ``note`` says so."""
+    from .check_tool import tool_path
 
     base = time_base(analysis, method)
     c = analysis.methods[method]
     if base.kind == "motion":
-        motion = c.timing.motion
+        motion = c.tool.motion if c.tool is not None else c.timing.motion
         if getattr(motion, "tool", None) is not None:
             return SampleSource(motion.orientation, motion.position)
         return SampleSource(motion, None, "" if analysis.positions is None else
-                            "the time-optimal motion times the orientation alone (no linear "
-                            "limits), so it has no positions")
+                            "the time-optimal motion times the orientation alone (no --v-max "
+                            "and --a-max), so it has no positions")
     curve = c.curve
 
     def orientation(t, order):
@@ -1238,8 +1289,7 @@ def sample_source(analysis: CheckAnalysis, method: str) -> SampleSource:
     if analysis.positions is None:
         return SampleSource(orientation)
     try:
-        path = ToolPath(analysis.positions, curve.keys, curve.method, curve.times,
-                        **({"hold_tol": curve.hold_tol} if curve.method == "c2" else {}))
+        path = tool_path(analysis, c)
     except ValueError as exc:
         return SampleSource(orientation, None, f"no position curve for {method}: {exc}")
     return SampleSource(orientation, lambda t, order: path.position(t, order))
@@ -1249,14 +1299,16 @@ def sample_values(q, format: str, positions=None, rates=None, angle_unit: str = 
     """The cells (n, k) of samples in ``format`` (:func:`sample_columns`, without ``t_s``):
     ``positions`` (n, 3) or None as they are; ``q`` (n, 4) through
     :func:`quatplan.poses_io.format_from_keys` for a pose format; for :data:`RATES` the
-    quaternion, ``rates`` = (angular velocity, acceleration) (rad) in ``angle_unit``, then the
-    positions."""
+    quaternion, ``rates`` = (angular velocity, acceleration (rad), linear velocity,
+    acceleration) with the angular ones in ``angle_unit``, then the positions and the linear
+    rates."""
     from .poses_io import format_from_keys
 
     if format == RATES:
         scale = ANGLE_UNITS[angle_unit]
         parts = [q, scale * rates[0], scale * rates[1]]
-        return np.column_stack(parts + ([] if positions is None else [positions]))
+        linear = [] if positions is None else [positions, rates[2], rates[3]]
+        return np.column_stack(parts + linear)
     return np.column_stack(([] if positions is None else [positions])
                            + [format_from_keys(q, format)])
 
@@ -1305,7 +1357,9 @@ def write_samples(path, analysis: CheckAnalysis, method: str, rate: float,
             if s + block >= rows:
                 at[-1] = base.end                 # the end pose, whatever the last bits
             q, p = source(at, 0)
-            rates = (source(at, 1)[0], source(at, 2)[0]) if format == RATES else None
+            rates = (*source(at, 1), *source(at, 2)) if format == RATES else None
+            if rates is not None:       # (angular velocity, acceleration, linear v, a)
+                rates = (rates[0], rates[2], rates[1], rates[3])
             values = sample_values(q, format, p, rates, angle_unit)
             # times to the last bit in the fewest digits (key times may be clock readings,
             # 1.7e9 s, where 12 digits would repeat samples 4 ms apart); values to 12 digits,

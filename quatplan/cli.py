@@ -296,6 +296,13 @@ def run_check(args) -> int:
     if args.samples is None and args.samples_format is not None:
         return _check_error("--samples-format is the format of --samples FILE.csv: pass "
                             "--samples and --rate too")
+    if (args.v_max is None) != (args.a_max is None):
+        return _check_error("--v-max and --a-max go together: pass both (the TCP's linear "
+                            "velocity limit in the positions' length unit per second and its "
+                            "acceleration limit per second squared) or neither")
+    if args.v_max is not None and args.omega_max is None:
+        return _check_error("--v-max and --a-max time the tool path, positions and "
+                            "orientations together: pass --omega-max and --alpha-max too")
     problem = _limits_problem(args)
     if problem:
         return _check_error(problem)
@@ -332,6 +339,9 @@ def run_check(args) -> int:
         return _check_error(f"{args.poses} has no key times, and u (one unit per segment) is "
                             "not time: pass --omega-max and --alpha-max (the time-optimal "
                             "motion), --seconds-per-segment S, or a time column")
+    if args.v_max is not None and poses.positions is None:
+        return _check_error(f"{args.poses} has no positions (x, y, z columns): --v-max and "
+                            "--a-max limit the TCP's motion and have nothing to time")
     times, spaced = spaced_times(keys, times, args.spacing)
     spacing += spaced
     if args.samples is not None and limits is None:     # key times: counted before any work
@@ -360,13 +370,18 @@ def run_check(args) -> int:
                                  hold_tol=None if args.hold_tol is None
                                  else float(np.radians(args.hold_tol)),
                                  positions=poses.positions, length_unit=poses.length_unit,
-                                 angle_unit=args.angle_unit)
+                                 angle_unit=args.angle_unit, v_max=args.v_max,
+                                 a_max=args.a_max)
     except ValueError as exc:
         return _check_error(f"{args.poses}: {exc}")
     if not analysis.usable:
         reasons = dict.fromkeys(c.refused for c in analysis.methods.values())
         return _check_error(f"{args.poses}: no method can be used for these keys: "
                             + "; ".join(reasons))
+    if args.v_max is not None and not any(c.tool for c in analysis.usable.values()):
+        reasons = dict.fromkeys(c.tool_error for c in analysis.usable.values())
+        return _check_error(f"{args.poses}: no method's tool path can be timed within the "
+                            "limits: " + "; ".join(reasons))
     if limits is not None and not any(c.timing for c in analysis.usable.values()):
         reasons = dict.fromkeys(c.timing_error for c in analysis.usable.values())
         return _check_error(f"{args.poses}: no method's path can be timed within the limits: "
@@ -534,6 +549,14 @@ def main(argv=None) -> int:
                      help="the unit of the x, y, z position columns, read when all three are "
                           "there (default: the format's, mm for kuka, abb, fanuc, staubli, m "
                           "for the others); it labels them, nothing is converted")
+    chk.add_argument("--v-max", type=_positive_float, metavar="V",
+                     help="the TCP's linear velocity limit (the positions' length unit per "
+                          "second, on the norm); with --a-max, --omega-max and --alpha-max "
+                          "each method's tool path, positions and orientations together, is "
+                          "timed within all four limits (and --samples writes that motion)")
+    chk.add_argument("--a-max", type=_positive_float, metavar="A",
+                     help="the TCP's linear acceleration limit (length unit per second "
+                          "squared, on the norm); with --v-max")
     chk.add_argument("--samples", metavar="FILE.csv",
                      help="write the trajectory of one --method sampled at --rate, in "
                           "--samples-format (default the input's own, so that check reads it "

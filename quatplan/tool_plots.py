@@ -151,3 +151,58 @@ def limits_figure(motion, title: str, per_interval: int = 8, knots_at=None):
                  fontsize=10)
     fig.tight_layout()
     return fig
+
+
+def limit_ratios_figure(motions: dict, title: str = "", samples: int = 1201,
+                        width: int = 980, row_height: int = 150):
+    """Interactive small multiples of timed motions, one row per method: each rate over its
+    limit against time, velocities (left) and accelerations (right), 1 dashed (the limit
+    binds there); the interactive counterpart of :func:`limits_figure`.
+
+    Parameters
+    ----------
+    motions : dict of name -> quatplan.Motion
+    title : str
+    samples : int
+        About this many samples per motion (at least 2 per grid interval).
+    width, row_height : int
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+    """
+    import plotly.graph_objects as go
+    from plotly.subplots import make_subplots
+
+    n = len(motions)
+    titles = []
+    for name, motion in motions.items():
+        titles += [f"{name}: {motion.duration:.3f} s, velocities over their limits",
+                   "accelerations over their limits"]
+    fig = make_subplots(rows=max(n, 1), cols=2, shared_xaxes="all",
+                        vertical_spacing=0.5 / (n + 1), horizontal_spacing=0.08,
+                        subplot_titles=titles)
+    shown = set()
+    for j, (name, motion) in enumerate(motions.items()):
+        per = max(1, int(samples) // max(1, len(motion.grid) - 1))
+        t, ratios = motion.sampled_ratios(per)
+        t = on_grid(t).astype(np.float32)
+        for limit, r in ratios.items():
+            col = 1 if limit.endswith("velocity") else 2
+            fig.add_trace(go.Scatter(
+                x=t, y=on_grid(r).astype(np.float32), mode="lines", name=limit,
+                legendgroup=limit, showlegend=limit not in shown,
+                line={"width": 1.5, "color": LIMIT_COLOURS[limit]},
+                hovertemplate=f"{name}, {limit}: %{{y:.4f}} of its limit at t = %{{x:.4g}} s"
+                              "<extra></extra>"), row=j + 1, col=col)
+            shown.add(limit)
+        for col in (1, 2):
+            fig.add_hline(y=1.0, line={"dash": "dash", "color": "#888888", "width": 1},
+                          row=j + 1, col=col)
+    fig.update_yaxes(range=[0.0, 1.12])
+    fig.update_xaxes(title_text="t (s)", row=max(n, 1))
+    for ann in fig.layout.annotations:
+        ann.font = {"size": 11}
+    fig.update_layout(title=title, width=width, height=80 + row_height * max(n, 1),
+                      margin={"l": 50, "r": 20, "t": 70, "b": 40}, template="plotly_white")
+    return fig

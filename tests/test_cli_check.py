@@ -623,3 +623,89 @@ def test_hold_tol_sets_which_poses_are_a_hold(capsys, tmp_path):
         run(capsys, path, "--hold-tol", "-1")
     assert exit_.value.code == 2
     assert "--hold-tol: expected a finite number >= 0, got '-1'" in capsys.readouterr().err
+
+
+# ---------------------------------------------------------------- the tool path ----------
+
+TOOL_EXAMPLE = ROOT / "examples" / "weld-seam-tool.csv"
+TOOL_LIMITS = ["--omega-max", "1", "--alpha-max", "2", "--v-max", "250", "--a-max", "1000"]
+
+
+def test_the_tool_example_is_the_weld_seam_with_its_positions():
+    poses = qp.read_poses(TOOL_EXAMPLE)
+    assert poses.format == "kuka" and poses.length_unit == "mm"
+    assert qp.examples.is_weld_seam(poses.keys, poses.times)
+    assert np.array_equal(poses.positions, qp.examples.WELD_SEAM_POSITIONS)
+
+
+def test_check_times_the_tool_path_and_writes_its_samples(tmp_path, capsys):
+    from quatplan import tool_timing
+
+    out, samples = tmp_path / "seam.html", tmp_path / "samples.csv"
+    assert cli.main(["check", str(TOOL_EXAMPLE), "--method", "c2", "--out", str(out),
+                     *TOOL_LIMITS, "--samples", str(samples), "--rate", "200"]) == 0
+    text = capsys.readouterr().out
+    seam = qp.ToolPath(qp.examples.WELD_SEAM_POSITIONS,
+                       qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES), "c2",
+                       qp.examples.WELD_SEAM_TIMES)
+    want = tool_timing.time_tool(seam, 1.0, 2.0, 250.0, 1000.0)
+    tool_part = text[text.index("The tool path, positions and orientations"):]
+    row = next(line for line in tool_part.splitlines() if line.startswith("c2 "))
+    duration, alone = (float(v) for v in row.split()[1:3])
+    assert duration == pytest.approx(want.both.duration, abs=1e-4)
+    assert alone == pytest.approx(want.orientation.duration, abs=1e-4)
+    assert "The tool path, positions and orientations timed together" in text
+    page = out.read_text()
+    assert 'id="tool"' in page and page.count('class="qp-figure"') >= 2
+    # the samples: the tool motion in the file's own format, from the first key to the last,
+    # within the linear limits (finite differences of the positions) and read back by check
+    back = qp.read_poses(samples)
+    assert back.format == "kuka" and back.length_unit == "mm"
+    assert back.times[-1] == pytest.approx(want.both.duration, abs=1 / 200)
+    assert np.allclose(back.positions[[0, -1]], seam.positions[[0, -1]], atol=1e-8)
+    v = np.linalg.norm(np.diff(back.positions, axis=0), axis=1) / np.diff(back.times)
+    assert v.max() <= 250.0 * 1.001 and v.max() > 0.99 * 250.0
+
+
+def test_check_with_positions_and_no_linear_limits_says_they_were_not_timed(tmp_path, capsys):
+    assert cli.main(["check", str(TOOL_EXAMPLE), "--method", "squad", "--out",
+                     str(tmp_path / "p.html"), "--omega-max", "1", "--alpha-max", "2"]) == 0
+    text = capsys.readouterr().out
+    assert "Positions read (7 keys, mm) and not timed: pass --v-max and --a-max" in text
+    assert "The tool path, positions" not in text
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--v-max", "250"], "--v-max and --a-max go together"),
+    (["--v-max", "250", "--a-max", "1000"], "pass --omega-max and --alpha-max too"),
+    (["--omega-max", "1", "--alpha-max", "2", "--v-max", "1e13", "--a-max", "1"], "v_max"),
+])
+def test_bad_linear_limits_are_refused(tmp_path, capsys, args, message):
+    out = tmp_path / "p.html"
+    assert cli.main(["check", str(TOOL_EXAMPLE), "--out", str(out), *args]) != 0
+    assert message in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_linear_limits_need_positions(tmp_path, capsys):
+    out = tmp_path / "p.html"
+    assert cli.main(["check", str(EXAMPLE), "--out", str(out), *TOOL_LIMITS]) != 0
+    assert "has no positions (x, y, z columns)" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_the_rates_samples_of_a_tool_motion_hold_its_linear_rates(tmp_path):
+    samples = tmp_path / "rates.csv"
+    assert cli.main(["check", str(TOOL_EXAMPLE), "--method", "squad", "--out",
+                     str(tmp_path / "p.html"), *TOOL_LIMITS, "--samples", str(samples),
+                     "--rate", "500", "--samples-format", "rates"]) == 0
+    head = samples.read_text().splitlines()[0].split(",")
+    assert head[-9:] == ["x_mm", "y_mm", "z_mm", "vx_mm_s", "vy_mm_s", "vz_mm_s",
+                         "ax_mm_s2", "ay_mm_s2", "az_mm_s2"]
+    data = np.loadtxt(samples, delimiter=",", skiprows=1)
+    t, p, v = data[:, 0], data[:, -9:-6], data[:, -6:-3]
+    assert np.linalg.norm(v, axis=1).max() == pytest.approx(250.0, rel=1e-3)
+    assert np.linalg.norm(data[:, -3:], axis=1).max() <= 1000.0 * 1.001
+    # the velocity column is the derivative of the position columns
+    mid = 0.5 * (v[1:] + v[:-1])
+    assert np.allclose(np.diff(p, axis=0) / np.diff(t)[:, None], mid, atol=0.5)

@@ -98,7 +98,8 @@ def test_the_headers_are_the_formats_documented_columns():
     assert cp.sample_columns("rates") == cp.SAMPLE_COLUMNS
     assert cp.sample_columns("rates", True, "deg", "m") == (
         "t_s", "w", "x", "y", "z", "wx_deg_s", "wy_deg_s", "wz_deg_s", "ax_deg_s2", "ay_deg_s2",
-        "az_deg_s2", "x_m", "y_m", "z_m")
+        "az_deg_s2", "x_m", "y_m", "z_m", "vx_m_s", "vy_m_s", "vz_m_s", "ax_m_s2", "ay_m_s2",
+        "az_m_s2")
 
 
 _quaternion = hnp.arrays(np.float64, 4, elements=st.floats(-1, 1, allow_nan=False)).filter(
@@ -139,8 +140,9 @@ def test_rates_with_positions_put_them_last(tmp_path, rng):
     a = cp.CheckAnalysis(**{**a.__dict__, "positions": np.zeros((2, 3)), "length_unit": "m"})
     w = rng.normal(size=(40, 3))
     table = {0: q, 1: w, 2: 2 * w}
+    linear = {0: p, 1: 3 * p, 2: 5 * p}
     src = cp.SampleSource(lambda t, order: table[order][np.rint(t * RATE).astype(int)],
-                          lambda t, order: p[np.rint(t * RATE).astype(int)])
+                          lambda t, order: linear[order][np.rint(t * RATE).astype(int)])
     path = tmp_path / "r.csv"
     cp.write_samples(path, a, "slerp", RATE, format="rates", angle_unit="deg", source=src)
     lines = path.read_text().splitlines()
@@ -149,7 +151,10 @@ def test_rates_with_positions_put_them_last(tmp_path, rng):
     np.testing.assert_allclose(data[:, 1:5], q, rtol=1e-11, atol=1e-12)
     np.testing.assert_allclose(data[:, 5:8], np.degrees(w), rtol=1e-11)
     np.testing.assert_allclose(data[:, 8:11], np.degrees(2 * w), rtol=1e-11)
-    np.testing.assert_allclose(data[:, 11:], p, rtol=1e-11)
+    np.testing.assert_allclose(data[:, 11:14], p, rtol=1e-11)
+    # then the linear velocity and acceleration, in the positions' unit (not converted)
+    np.testing.assert_allclose(data[:, 14:17], 3 * p, rtol=1e-11)
+    np.testing.assert_allclose(data[:, 17:], 5 * p, rtol=1e-11)
 
 
 def test_a_bad_samples_format_is_refused_and_nothing_written(tmp_path):
@@ -234,8 +239,8 @@ def test_a_timed_motion_without_positions_says_so(tmp_path):
                          positions=KUKA.positions, length_unit="mm")
     source = cp.sample_source(a, "c2")
     assert source.position is None
-    assert source.note == ("the time-optimal motion times the orientation alone (no linear "
-                           "limits), so it has no positions")
+    assert source.note == ("the time-optimal motion times the orientation alone (no --v-max "
+                           "and --a-max), so it has no positions")
     cp.write_samples(tmp_path / "s.csv", a, "c2", 10.0, format="kuka", source=source)
     read = qp.read_poses(tmp_path / "s.csv")
     assert read.positions is None and read.times[-1] == pytest.approx(
