@@ -26,30 +26,48 @@ class ToolTiming:
     path : ToolPath
     both : Motion
         Within all four limits.
-    orientation : Motion
-        The orientation's path alone, within the angular limits (the positions not timed).
-    position : Motion
+    orientation : Motion or None
+        The orientation's path alone, within the angular limits (the positions not timed);
+        None where the orientation does not turn.
+    position : Motion or None
         The positions' path alone, within the linear limits (the orientation held at its
-        first key).
+        first key); None where the TCP does not move.
     shares : dict of name -> float
         The fraction of ``both``'s duration during which each limit binds.
     """
 
     path: ToolPath
     both: Motion
-    orientation: Motion
-    position: Motion
+    orientation: Motion | None
+    position: Motion | None
     shares: dict
 
     @property
     def cost_of_positions(self) -> float:
-        """How much longer the tool takes than its orientation alone, relative."""
-        return self.both.duration / self.orientation.duration - 1.0
+        """How much longer the tool takes than its orientation alone, relative (NaN where
+        the orientation does not turn)."""
+        return _cost(self.both, self.orientation)
 
     @property
     def cost_of_orientation(self) -> float:
-        """How much longer the tool takes than its position alone, relative."""
-        return self.both.duration / self.position.duration - 1.0
+        """How much longer the tool takes than its position alone, relative (NaN where the
+        TCP does not move)."""
+        return _cost(self.both, self.position)
+
+
+def _cost(both, part) -> float:
+    return float("nan") if part is None else both.duration / part.duration - 1.0
+
+
+def _alone(path, *args, **kwargs):
+    """``time_optimal`` of one part, or None where that part does not move at all (the only
+    refusal left once the tool path itself was timed with the same limits)."""
+    try:
+        return time_optimal(path, *args, **kwargs)
+    except ValueError as exc:
+        if "does not turn" in str(exc) or "does not move" in str(exc):
+            return None
+        raise
 
 
 def binding_shares(t, ratios: dict, binds: float = BINDS) -> dict:
@@ -69,12 +87,12 @@ def time_tool(path: ToolPath, omega_max, alpha_max, v_max, a_max, *, per_axis=Fa
     """``path`` timed within all four limits, and its orientation and position alone."""
     both = time_optimal(path, omega_max, alpha_max, v_max=v_max, a_max=a_max,
                         per_axis=per_axis, grid=grid)
-    alone = time_optimal(path.orientation, omega_max, alpha_max, per_axis=per_axis, grid=grid)
+    alone = _alone(path.orientation, omega_max, alpha_max, per_axis=per_axis, grid=grid)
     o = path.orientation
     held = ToolPath(path.positions, np.tile(o.keys[0], (o.n_keys, 1)), o.method, o.times,
                     position=path.position_kind, hold_length=path.hold_length)
-    moving = time_optimal(held, omega_max, alpha_max, v_max=v_max, a_max=a_max,
-                          per_axis=per_axis, grid=grid)
+    moving = _alone(held, omega_max, alpha_max, v_max=v_max, a_max=a_max, per_axis=per_axis,
+                    grid=grid)
     t, ratios = both.sampled_ratios(8)
     return ToolTiming(path, both, alone, moving, binding_shares(t, ratios))
 
@@ -93,14 +111,20 @@ def format_tool_timings(timings: dict, length_unit: str = "mm") -> str:
     head = (f"{'method':12s} {'both':>8s} {'orient.':>8s} {'position':>8s} {'+pos.':>7s} "
             f"{'+orient.':>8s}  binds (share of the time): w  alpha  v  a")
     lines = [head, "-" * len(head)]
+    def seconds(motion):
+        return f"{'-':>8s}" if motion is None else f"{motion.duration:8.3f}"
+
+    def percent(cost, width):
+        return f"{'-':>{width + 1}s}" if np.isnan(cost) else f"{100 * cost:{width}.1f}%"
+
     for m, x in timings.items():
         s = x.shares
         lines.append(
-            f"{m:12s} {x.both.duration:8.3f} {x.orientation.duration:8.3f} "
-            f"{x.position.duration:8.3f} {100 * x.cost_of_positions:6.1f}% "
-            f"{100 * x.cost_of_orientation:7.1f}%  {s['angular velocity']:5.0%} "
+            f"{m:12s} {x.both.duration:8.3f} {seconds(x.orientation)} "
+            f"{seconds(x.position)} {percent(x.cost_of_positions, 6)} "
+            f"{percent(x.cost_of_orientation, 7)}  {s['angular velocity']:5.0%} "
             f"{s['angular acceleration']:5.0%} {s['linear velocity']:5.0%} "
             f"{s['linear acceleration']:5.0%}")
     lines.append(f"durations in s; limits on |omega|, |alpha| (rad/s, rad/s^2) and on |v|, |a| "
-                 f"({length_unit}/s, {length_unit}/s^2)")
+                 f"({length_unit}/s, {length_unit}/s^2); -: that part does not move")
     return "\n".join(lines)

@@ -247,3 +247,19 @@ class ToolPath:
         lo, hi = self.domain
         return (f"ToolPath(method={self.method!r}, position={self.position_kind!r}, "
                 f"{self.n_keys} keys, {self.orientation.param} in [{lo:g}, {hi:g}])")
+
+    def chord_distances(self, per_segment: int = 200) -> np.ndarray:
+        """Each segment's largest distance from the straight line between its two keys (in
+        the positions' unit), sampled at ``per_segment`` + 1 points: how far the TCP leaves
+        the polyline through the keys (0 for ``"linear"``). Shape (n - 1,)."""
+        per = check_positive(per_segment, "per_segment", integer=True, minimum=2)
+        h = np.linspace(0.0, 1.0, per + 1)
+        nseg = self.n_keys - 1
+        i = np.repeat(np.arange(nseg), len(h))
+        p = self.on_segments(i, np.tile(h, nseg), 0).reshape(nseg, len(h), 3)
+        a, d = self.positions[:-1, None], (self.positions[1:] - self.positions[:-1])[:, None]
+        dd = np.sum(d * d, axis=-1, keepdims=True)
+        along = np.clip(np.sum((p - a) * d, axis=-1, keepdims=True) / np.where(dd > 0, dd, 1),
+                        0.0, 1.0)
+        return np.linalg.norm(p - a - along * d, axis=-1).max(axis=1)
+

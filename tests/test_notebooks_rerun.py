@@ -122,6 +122,13 @@ FAST = {"SAMPLES_PER_SEGMENT": 16}
 FAST_09 = {"GRID": 60}
 
 
+def tool_positions(n):
+    """Key positions (mm) for notebook 11: n points on a helix of radius 150 mm that climbs
+    20 mm a key, 40 deg apart."""
+    k = np.arange(n)
+    return np.column_stack([150 * np.cos(0.7 * k), 150 * np.sin(0.7 * k), 20.0 * k]).tolist()
+
+
 def parameters(notebook: str, case: str, figures: Path) -> dict:
     """The parameters injected into ``notebook`` for ``case``; every name must be one of the
     notebook's parameters (papermill only warns about an unknown one)."""
@@ -133,6 +140,8 @@ def parameters(notebook: str, case: str, figures: Path) -> dict:
     if "POSES" in p or "KEYS" in p:                    # one of the two, the other None
         p.setdefault("POSES", None)
         p.setdefault("KEYS", None)
+    if "POSITIONS" in known:                          # 11: the TCP on a climbing helix
+        p["POSITIONS"] = tool_positions(len(case_keys(case)))
     p.update({k: v for k, v in {**FAST, **FAST_09}.items() if k in known})
     if "FIGURES" in known:
         p["FIGURES"] = str(figures)
@@ -459,6 +468,29 @@ class TestPathToMotion(Battery):
             assert len(ranked) == 1 and ranked[0][0] in timed
             ties = [] if ranked[0][1] == "none" else ranked[0][1].split(", ")
             assert set(ties) <= set(timed) - {ranked[0][0]}
+
+
+class TestToolPath(Battery):
+    notebook = "11-tool-path.ipynb"
+    figures = ("fig11a-tcp-paths.png", "fig11b-binding-limits.png")
+
+    def expect(self, text, case, keys, nb):
+        assert f"your tool path: {len(keys)} keys with positions in mm" in text
+        methods = ["slerp", "squad", "squad_timed", "spline", "c2", "log_bspline"]
+        # a method that refuses the keys says so (scipy's spline on intervals 1000 times
+        # apart, the log spline where the keys reach -1)
+        refused = re.findall(rf"^({'|'.join(methods)}): not built: ", text, re.M)
+        if case == "a half turn there and back":
+            assert "log_bspline" in refused
+        built = [m for m in methods if m not in refused]
+        # the durations table: every method built is timed (the TCP always moves here), and
+        # where the orientation does not turn its columns say so
+        rows = re.findall(rf"^({'|'.join(methods)})\s+\d+\.\d{{3}}\s+(\S+)", text, re.M)
+        assert [m for m, _ in rows][:len(built)] == built, rows
+        if case in STILL:
+            assert all(alone == "-" for _, alone in rows[:len(built)])
+        assert "not timed" not in text
+        assert "angular velocity      binds" in text
 
 
 # ---- the warm kernel -------------------------------------------------------------------------

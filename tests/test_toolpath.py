@@ -375,3 +375,19 @@ def test_the_motion_says_which_limit_binds_where():
     assert list(curve_only.limit_ratios([0.0, 1.0])) == names[:2]
     with pytest.raises(ValueError, match="channel"):
         curve_only.sampled(4, "position")
+
+
+def test_chord_distances_measure_how_far_the_tcp_leaves_the_polyline():
+    line = tool("linear")
+    assert np.allclose(line.chord_distances(), 0.0, atol=1e-12 * np.abs(line.positions).max())
+    # Catmull-Rom through (0,0), (1,0), (2,1): the first segment leaves (0,0) along its chord
+    # (1, 0) and arrives at (1,0) with tangent (1, 0.5) per unit of h, so x = h and
+    # y = (h^3 - h^2) / 2, farthest from the chord y = 0 at h = 2/3, |y| = 2/27
+    keys = np.tile([1.0, 0, 0, 0], (3, 1))
+    path = qp.ToolPath([[0, 0, 0], [1.0, 0, 0], [2.0, 1, 0]], keys, "squad")
+    y = lambda h: 0.5 * (h**3 - h**2)             # the cubic's y on segment 0 (c2 = -1/2)
+    assert path.position(np.array([1 / 3, 2 / 3]))[:, 1] == pytest.approx(y(np.array(
+        [1 / 3, 2 / 3])))
+    assert path.chord_distances(3000)[0] == pytest.approx(abs(y(2 / 3)), rel=1e-6)
+    with pytest.raises(ValueError, match="per_segment"):
+        path.chord_distances(1)
