@@ -57,6 +57,67 @@ _BASIS = np.array([
 ])
 
 
+def hermite_quintics(d0, dd0, d, d1, dd1):
+    """The quintic Hermite segments from their first and second derivatives at both ends
+    (``d0, dd0`` at ``h = 0``, ``d1, dd1`` at ``h = 1``, each (m, k)) and their change ``d``
+    over the segment: ``(forward, backward)``, each (m, 6, k), the powers ``h^0 .. h^5`` of
+    the change from the segment's start and the powers of ``g = 1 - h`` of the change from
+    its end. The backward form is built from the end's own data (the mirror image: slope
+    ``-d1``, curvature ``dd1``), so a zero end slope is exactly zero in it."""
+    forward = np.einsum("kjc,jp->kpc", np.stack((d0, dd0, d, d1, dd1), axis=1), _BASIS)
+    backward = np.einsum("kjc,jp->kpc", np.stack((-d1, dd1, -d, -d0, dd0), axis=1), _BASIS)
+    return np.ascontiguousarray(forward), np.ascontiguousarray(backward)
+
+
+def _horner(c, x, derivatives):
+    """Powers ``c`` (N, 6, k) at ``x`` (N,): the value and up to 2 derivatives."""
+    x = x[:, None]
+    p = c[:, 5] * x
+    for k in (4, 3, 2, 1):
+        p += c[:, k]
+        p *= x
+    p += c[:, 0]
+    if derivatives == 0:
+        return p, None, None
+    dp = (5.0 * c[:, 5]) * x
+    for k in (4, 3, 2):
+        dp += k * c[:, k]
+        dp *= x
+    dp += c[:, 1]
+    if derivatives == 1:
+        return p, dp, None
+    ddp = (20.0 * c[:, 5]) * x
+    for k in (4, 3):
+        ddp += k * (k - 1) * c[:, k]
+        ddp *= x
+    ddp += 2.0 * c[:, 2]
+    return p, dp, ddp
+
+
+def quintic_values(forward, backward, whole, i, h, derivatives=2):
+    """The change from each segment's start and its first ``derivatives`` derivatives in
+    ``h``, at local ``h`` on segments ``i``, from :func:`hermite_quintics` and each segment's
+    whole change ``whole`` (m, k): the forward powers where ``h <= 1/2``; beyond, ``whole +
+    q(1 - h)`` with ``q`` the backward powers (its derivatives ``-q'``, ``q''``). No
+    validation."""
+    back = h > 0.5
+    if not back.any():
+        return _horner(np.take(forward, i, axis=0), h, derivatives)
+    out = [np.empty((len(h), forward.shape[2])) if k <= derivatives else None
+           for k in range(3)]
+    for mask, coef, x in ((~back, forward, h), (back, backward, 1.0 - h)):
+        if not mask.any():
+            continue
+        vals = list(_horner(np.take(coef, i[mask], axis=0), x[mask], derivatives))
+        if coef is backward:
+            vals[0] = vals[0] + np.take(whole, i[mask], axis=0)
+            if derivatives >= 1:
+                vals[1] = -vals[1]
+        for k in range(derivatives + 1):
+            out[k][mask] = vals[k]
+    return tuple(out)
+
+
 def _knot_rates(v: np.ndarray, dt: np.ndarray, ends: str, stops=None):
     """World angular velocities ``m`` (n, 3) and accelerations ``alpha`` (n, 3) at the keys,
     from the cubic-spline system over the chord rates ``v`` (n - 1, 3); keys where ``stops``
@@ -147,42 +208,21 @@ class C2Curve(ChartCurve):
         dd0 = dts**2 * ab[:-1]
         d1 = jr_inv(r, dts * wb[1:])
         dd1 = jr_inv(r, dts**2 * ab[1:] - jr_dot(r, d1, d1))
-        data = np.stack((d0, dd0, r, d1, dd1), axis=1)                        # (n - 1, 5, 3)
         # powers h^0..h^5 of each segment's quintic, and its end value r_i kept exactly
-        self._poly = np.ascontiguousarray(np.einsum("kjc,jp->kpc", data, _BASIS))
+        self._poly, self._poly_end = hermite_quintics(d0, dd0, r, d1, dd1)
         self._end = np.ascontiguousarray(r)
 
     def _phi(self, i, h, derivatives=2):
         """The quintic (and its first ``derivatives`` derivatives) in ``h`` on segments ``i``.
 
-        Horner's rule on the power coefficients; at ``h = 1`` the value is the segment's
-        rotation vector ``r_i`` itself (Horner would round it), so the curve ends every segment
-        exactly on the next key."""
-        c = np.take(self._poly, i, axis=0)
-        x = h[:, None]
-        p = c[:, 5] * x
-        p += c[:, 4]
-        for k in (3, 2, 1, 0):
-            p *= x
-            p += c[:, k]
+        Horner's rule on the powers of ``h`` in the first half of a segment and on those of
+        ``1 - h`` (:func:`hermite_quintics`) in the second, so that the rates near either end
+        are as accurate as at it (a rest end's are not rounding of cancelling terms); at
+        ``h = 1`` the value is the segment's rotation vector ``r_i`` itself."""
+        p, dp, ddp = quintic_values(self._poly, self._poly_end, self._end, i, h, derivatives)
         end = h == 1.0
         if end.any():
             p[end] = np.take(self._end, i[end], axis=0)
-        if derivatives == 0:
-            return p, None, None
-        dp = (5.0 * c[:, 5]) * x
-        dp += 4.0 * c[:, 4]
-        for k in (3, 2, 1):
-            dp *= x
-            dp += k * c[:, k]
-        if derivatives == 1:
-            return p, dp, None
-        ddp = (20.0 * c[:, 5]) * x
-        ddp += 12.0 * c[:, 4]
-        ddp *= x
-        ddp += 6.0 * c[:, 3]
-        ddp *= x
-        ddp += 2.0 * c[:, 2]
         return p, dp, ddp
 
     def _values(self, i, h):

@@ -43,7 +43,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._c2 import _BASIS, _knot_rates
+from ._c2 import _knot_rates, hermite_quintics, quintic_values
 from ._curve import Curve, blocks
 from ._spline import slope_system
 from ._validation import as_float_array, check_choice, check_positive
@@ -59,14 +59,17 @@ HOLD_FRACTION = 1e-9
 
 
 def _cubic_coefficients(p, start, end):
-    """Powers ``h^0 .. h^5`` (n - 1, 6, 3) of the cubic Hermite segments through ``p`` (n, 3)
-    with slopes ``start`` and ``end`` (n - 1, 3) per unit of ``h`` at each segment's ends."""
+    """:func:`quatplan._c2.hermite_quintics`' two forms of the cubic Hermite segments through
+    ``p`` (n, 3) with slopes ``start`` and ``end`` (n - 1, 3) per unit of ``h`` at each
+    segment's ends (their powers of 4 and 5 zero)."""
     d = p[1:] - p[:-1]
-    c = np.zeros((len(d), 6, 3))
-    c[:, 0], c[:, 1] = p[:-1], start
-    c[:, 2] = 3.0 * d - 2.0 * start - end
-    c[:, 3] = start + end - 2.0 * d
-    return c
+
+    def powers(d, m0, m1):
+        c = np.zeros((len(d), 6, 3))
+        c[:, 1], c[:, 2], c[:, 3] = m0, 3.0 * d - 2.0 * m0 - m1, m0 + m1 - 2.0 * d
+        return c
+
+    return powers(d, start, end), powers(-d, -end, -start)
 
 
 def _spline_slopes(p, dt, ends):
@@ -88,9 +91,11 @@ def _spline_slopes(p, dt, ends):
 
 
 def position_coefficients(p, dt, kind, *, ends="rest", holds="stop", hold_length=0.0):
-    """Each segment's polynomial in ``h`` (n - 1, 6, 3), powers ``h^0 .. h^5``, of the position
-    curve ``kind`` through ``p`` (n, 3) at knot intervals ``dt`` (n - 1,); ``ends``, ``holds``
-    and ``hold_length`` for ``kind="c2"``. No validation."""
+    """Each segment's polynomial of the position curve ``kind`` through ``p`` (n, 3) at knot
+    intervals ``dt`` (n - 1,), as the change from its start key in powers of ``h`` and from
+    its end key in powers of ``1 - h`` (:func:`quatplan._c2.hermite_quintics`: accurate near
+    both ends, a rest end's zero rates exactly zero); ``ends``, ``holds`` and
+    ``hold_length`` for ``kind="c2"``. No validation."""
     d = p[1:] - p[:-1]
     w = dt[:, None]
     if kind == "linear":
@@ -114,10 +119,7 @@ def position_coefficients(p, dt, kind, *, ends="rest", holds="stop", hold_length
         stops[:-1] |= held
         stops[1:] |= held
     m, acc = _knot_rates(d / w, dt, ends, stops)
-    data = np.stack((w * m[:-1], w**2 * acc[:-1], d, w * m[1:], w**2 * acc[1:]), axis=1)
-    c = np.einsum("kjc,jp->kpc", data, _BASIS)
-    c[:, 0] += p[:-1]
-    return c
+    return hermite_quintics(w * m[:-1], w**2 * acc[:-1], d, w * m[1:], w**2 * acc[1:])
 
 
 class ToolPath:
@@ -180,7 +182,8 @@ class ToolPath:
         p.setflags(write=False)
         self.positions = p
         self.knots, self.domain, self.dt, self.times = o.knots, o.domain, o.dt, o.times
-        self._coef = position_coefficients(
+        self._steps = np.ascontiguousarray(np.diff(p, axis=0))
+        self._coef, self._coef_end = position_coefficients(
             p, o.dt, self.position_kind, ends=o.ends if o.method == "c2" else "rest",
             holds=getattr(o, "holds", "pass"), hold_length=self.hold_length)
         self._inv_dt = 1.0 / o.dt
@@ -216,32 +219,15 @@ class ToolPath:
     def on_segments(self, i: np.ndarray, h: np.ndarray, order: int = 0) -> np.ndarray:
         """As :meth:`position` on explicit segments ``i`` at local ``h`` in [0, 1] (``h = 1``
         on segment ``k - 1`` is the left-sided value at knot ``k``). No validation."""
-        c = np.take(self._coef, i, axis=0)
-        x = h[:, None]
+        change = quintic_values(self._coef, self._coef_end, self._steps, i, h, order)
         if order == 0:
-            p = c[:, 5] * x
-            for k in (4, 3, 2, 1, 0):
-                p += c[:, k]
-                if k:
-                    p *= x
+            p = np.take(self.positions, i, axis=0) + change[0]
             end = h == 1.0
-            if end.any():               # the next key itself (Horner would round it)
+            if end.any():               # the next key itself, not p_i plus the step
                 p[end] = np.take(self.positions, i[end] + 1, axis=0)
             return p
         inv = np.take(self._inv_dt, i)[:, None]
-        if order == 1:
-            dp = (5.0 * c[:, 5]) * x
-            for k in (4, 3, 2, 1):
-                dp += k * c[:, k]
-                if k > 1:
-                    dp *= x
-            return dp * inv
-        ddp = (20.0 * c[:, 5]) * x
-        for k in (4, 3, 2):
-            ddp += k * (k - 1) * c[:, k]
-            if k > 2:
-                ddp *= x
-        return ddp * inv**2
+        return change[order] * inv**order
 
     def __repr__(self) -> str:
         lo, hi = self.domain

@@ -385,7 +385,9 @@ def test_chord_distances_measure_how_far_the_tcp_leaves_the_polyline():
     # y = (h^3 - h^2) / 2, farthest from the chord y = 0 at h = 2/3, |y| = 2/27
     keys = np.tile([1.0, 0, 0, 0], (3, 1))
     path = qp.ToolPath([[0, 0, 0], [1.0, 0, 0], [2.0, 1, 0]], keys, "squad")
-    y = lambda h: 0.5 * (h**3 - h**2)             # the cubic's y on segment 0 (c2 = -1/2)
+    def y(h):                                     # the cubic's y on segment 0
+        return 0.5 * (h**3 - h**2)
+
     assert path.position(np.array([1 / 3, 2 / 3]))[:, 1] == pytest.approx(y(np.array(
         [1 / 3, 2 / 3])))
     assert path.chord_distances(3000)[0] == pytest.approx(abs(y(2 / 3)), rel=1e-6)
