@@ -763,9 +763,9 @@ def _knot_rows(report, lines, indices, angle_unit="rad"):
         if lines is not None:
             row.append(str(int(lines[k.knot])))
         row += [f"{k.u:.6g}", _shown(f * k.omega_jump, k.omega_jump_rel, 0, 3),
-                _shown(k.omega_jump_rel, k.omega_jump_rel, 0, 2),
+                _shown(k.omega_jump_rel, k.omega_jump_rel, 0, 2, True),
                 _shown(f * k.alpha_jump, k.alpha_jump_rel, 0, 3),
-                _shown(k.alpha_jump_rel, k.alpha_jump_rel, 0, 2), angle,
+                _shown(k.alpha_jump_rel, k.alpha_jump_rel, 0, 2, True), angle,
                 "yes" if k.c1 else "no", "yes" if k.c2 else "no"]
         rows.append([_esc(c) for c in row])
         bad.append(not k.c1)

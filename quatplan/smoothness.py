@@ -171,9 +171,9 @@ class SmoothnessReport:
                    else f"{k.hopf_tangent_angle_deg:.3f}")
             lines.append(
                 f"{k.knot:4d} {k.u:7.3g} {_shown(scale * k.omega_jump, k.omega_jump_rel, 10, 3)} "
-                f"{_shown(k.omega_jump_rel, k.omega_jump_rel, 9, 2)} "
+                f"{_shown(k.omega_jump_rel, k.omega_jump_rel, 9, 2, True)} "
                 f"{_shown(scale * k.alpha_jump, k.alpha_jump_rel, 10, 3)} "
-                f"{_shown(k.alpha_jump_rel, k.alpha_jump_rel, 9, 2)} {ang:>10s}  "
+                f"{_shown(k.alpha_jump_rel, k.alpha_jump_rel, 9, 2, True)} {ang:>10s}  "
                 f"{'yes' if k.c1 else 'no ':3s}  {'yes' if k.c2 else 'no'}")
         if not self.knots:
             lines.append("(no interior knots)")
@@ -189,9 +189,14 @@ class SmoothnessReport:
 SHOWN_RTOL = 1e-9
 
 
-def _shown(value: float, relative: float, width: int, digits: int) -> str:
+def _shown(value: float, relative: float, width: int, digits: int,
+           is_relative: bool = False) -> str:
+    """A jump of the knot table: its digits, or where its relative size is below
+    :data:`SHOWN_RTOL` "<1e-9" (the relative column, ``is_relative``) or "rounding" (the
+    absolute one, whether the jump came out as 0 or as a few last bits: which one is the
+    CPU's choice)."""
     if relative < SHOWN_RTOL:
-        text = "<1e-9" if value == relative else "rounding"
+        text = "<1e-9" if is_relative else "rounding"
     else:
         text = f"{value:.{digits}e}"
     return f"{text:>{width}s}"
