@@ -432,7 +432,9 @@ class PosesRun:
     """A reader's key poses for ``python -m quatplan report --poses``.
 
     Every notebook whose parameter cell has ``KEYS`` runs with ``KEYS`` (and ``TIMES``, where
-    its parameter cell has them) injected by papermill; the others are shown as committed.
+    its parameter cell has them) injected by papermill; one whose parameter cell has
+    ``POSITIONS`` (the tool path's, 11) runs only on poses with positions, which it gets with
+    their ``LENGTH_UNIT``; the others are shown as committed.
 
     Attributes
     ----------
@@ -443,18 +445,25 @@ class PosesRun:
     times : ndarray, shape (n,), or None
     format : str
         A key of :data:`quatplan.poses_io.POSE_FORMATS`.
+    positions : ndarray, shape (n, 3), or None
+        The key positions, in ``length_unit``.
+    length_unit : str or None
     """
 
     name: str
     keys: np.ndarray
     times: np.ndarray | None = None
     format: str = "quaternion"
+    positions: np.ndarray | None = None
+    length_unit: str | None = None
 
     @classmethod
     def from_poses(cls, poses) -> PosesRun:
         """From :func:`quatplan.poses_io.read_poses`'s result."""
         return cls(Path(str(poses.source)).name, np.asarray(poses.keys, float),
-                   None if poses.times is None else np.asarray(poses.times, float), poses.format)
+                   None if poses.times is None else np.asarray(poses.times, float), poses.format,
+                   None if poses.positions is None else np.asarray(poses.positions, float),
+                   poses.length_unit)
 
     def parameters(self, path) -> dict | None:
         """What is injected into the notebook at ``path``: ``KEYS`` (with ``POSES = None``) and,
@@ -463,12 +472,23 @@ class PosesRun:
         import papermill
 
         known = papermill.inspect_notebook(str(path))
-        if "KEYS" not in known:
+        if "KEYS" not in known or ("POSITIONS" in known and self.positions is None):
             return None
         params = {"POSES": None, "KEYS": self.keys.tolist()}
         if "TIMES" in known:
             params["TIMES"] = None if self.times is None else self.times.tolist()
+        if "POSITIONS" in known:
+            params["POSITIONS"] = self.positions.tolist()
+            params["LENGTH_UNIT"] = self.length_unit
         return params
+
+    def lacks_positions(self, path) -> bool:
+        """Whether the notebook at ``path`` takes key poses with positions (``POSITIONS``) and
+        these poses have none (it is then shown as committed)."""
+        import papermill
+
+        known = papermill.inspect_notebook(str(path))
+        return self.positions is None and "KEYS" in known and "POSITIONS" in known
 
     def _facts(self) -> str:
         from .poses_io import POSE_FORMATS
@@ -491,7 +511,8 @@ class PosesRun:
         with ``ran`` (it ran on these poses) and ``takes_times`` (its parameters have TIMES)."""
         def notebooks(ran, verbs):
             """'Notebook 02 takes' or 'Notebooks 03, 04 and 05 take'."""
-            names = [e["notebook"].split("-", 1)[0] for e in entries if e.get("ran") == ran]
+            names = [e["notebook"].split("-", 1)[0] for e in entries
+                     if e.get("ran") == ran and not e.get("lacks_positions")]
             if len(names) == 1:
                 return f"Notebook {names[0]} {verbs[0]}"
             return f"Notebooks {', '.join(names[:-1])} and {names[-1]} {verbs[1]}"
@@ -508,9 +529,14 @@ class PosesRun:
         elif is_weld_seam(self.keys, self.times):
             known = " They are the weld seam of notebooks 07 to 09."
         committed = ""
-        if any(not e.get("ran") for e in entries):
+        if any(not e.get("ran") and not e.get("lacks_positions") for e in entries):
             committed = (f" {notebooks(False, ('takes', 'take'))} no poses: shown as committed, "
                          "on the paper's example.")
+        if any(e.get("lacks_positions") for e in entries):
+            names = [e["notebook"].split("-", 1)[0] for e in entries if e.get("lacks_positions")]
+            committed += (f" Notebook {', '.join(names)} times the tool path and needs positions "
+                          "(x, y, z columns), which the file has not: shown as committed, on "
+                          "the weld seam.")
         no_times = ""
         if self.times is None and takes_times:
             no_times = (f" The file has no times: notebook {', '.join(takes_times)}, which "
@@ -779,13 +805,15 @@ def build_report(root: Path, out: Path, write_back: bool = True, progress=print,
         titles = [_title(nbformat.read(p, as_version=4), p.stem) for p in paths]
         pages = [p.stem + ".html" for p in paths]
         params = [None if poses is None else poses.parameters(p) for p in paths]
+        lacks = [poses is not None and poses.lacks_positions(p) for p in paths]
         banner = "" if poses is None else poses.banner()
 
         def export(j, nb):
             body, files, entry = _export_page(j, paths[j], nb, titles, pages,
                                               banner if params[j] is not None else "")
             entry.update(ran=params[j] is not None,
-                         takes_times=params[j] is not None and "TIMES" in params[j])
+                         takes_times=params[j] is not None and "TIMES" in params[j],
+                         lacks_positions=lacks[j])
             return body, files, entry
 
         def as_committed(j):

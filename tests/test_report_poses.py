@@ -47,7 +47,7 @@ RUN = ["03-paper-example", "04-sphere-curves", "05-angular-velocity",
        "07-interpolators-compared", "08-time-aware-keys", "09-from-path-to-motion"]
 
 
-def check_pages(out):
+def check_pages(out, run=RUN):
     """Every page, notebook and the index exist; the run notebooks carry the injected
     parameters, the others are the committed notebooks."""
     assert sorted(p.stem for p in out.glob("*.html")) == sorted(PAGES + ["index"])
@@ -55,7 +55,7 @@ def check_pages(out):
     for name in PAGES:
         nb = nbformat.read(out / f"{name}.ipynb", as_version=4)
         injected = [c for c in nb.cells if "injected-parameters" in c.metadata.get("tags", [])]
-        if name in RUN:
+        if name in run:
             assert len(injected) == 1 and "KEYS = [[" in injected[0].source, name
             assert "This notebook ran on the key poses of" in plain(out / f"{name}.html")
         else:
@@ -77,6 +77,8 @@ def test_report_on_the_weld_seam(tmp_path_factory, capsys):
     assert "Notebooks 03, 04, 05, 07, 08 and 09 take key poses: each ran with KEYS and TIMES" \
         in index
     assert "Notebooks 01, 02, 06 and 10 take no poses: shown as committed" in index
+    assert ("Notebook 11 times the tool path and needs positions (x, y, z columns), which the "
+            "file has not: shown as committed" in index)
     assert "This table is about the paper's example" in index
     assert 'href="03-paper-example.html#' not in (out / "index.html").read_text("utf-8")
     assert "6 run on the 7 poses of weld-seam.csv" in stdout
@@ -84,6 +86,24 @@ def test_report_on_the_weld_seam(tmp_path_factory, capsys):
     assert "TIMES = [0.0, 1.0, 1.6, 3.6, 5.6, 6.2, 7.2]" in injected
     page_03 = plain(out / "03-paper-example.html")
     assert "comparing with the paper's printed values: False" in page_03
+
+
+@pytest.mark.slow       # executes notebooks
+def test_report_on_the_weld_seam_with_positions(tmp_path_factory, capsys):
+    """examples/weld-seam-tool.csv, the seam as a KUKA export with the TCP's positions: notebook
+    11 runs on them too (with their length unit) and recognises the seam."""
+    out, stdout = run_report(tmp_path_factory, capsys, "examples/weld-seam-tool.csv")
+    check_pages(out, RUN + ["11-tool-path"])
+    index = plain(out / "index.html")
+    assert "Notebooks 03, 04, 05, 07, 08, 09 and 11 take key poses" in index
+    assert "needs positions" not in index
+    nb = nbformat.read(out / "11-tool-path.ipynb", as_version=4)
+    injected = nb.cells[2].source
+    assert "POSITIONS = [[0.0, 0.0, 0.0], [200.0, 0.0, 0.0]" in injected
+    assert "LENGTH_UNIT = \"mm\"" in injected or "LENGTH_UNIT = 'mm'" in injected
+    page = plain(out / "11-tool-path.html")
+    assert "weld seam: 7 keys with positions in mm" in page
+    assert "7 run on the 7 poses of weld-seam-tool.csv" in stdout
 
 
 @pytest.mark.slow       # executes notebooks
