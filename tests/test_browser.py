@@ -65,6 +65,8 @@ EXPECTED = {
     "04-sphere-curves.html": [["surface", "scatter3d", "scatter3d"],
                               ["surface", "scatter3d", "scatter3d"],
                               ["surface", "scatter3d", "scatter3d", "scatter3d"]],
+    # the six methods' TCP paths and the keys
+    "11-tool-path.html": [["scatter3d"] * 7],
 }
 
 

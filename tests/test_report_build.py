@@ -166,6 +166,11 @@ def test_figures_use_the_shared_plotly_js(built_report):
             assert len(loads) == 1 and text.count("Plotly.newPlot(") == 3
             assert tags.find("img") == []                  # the interactive div, not the PNG
             assert len(text) < 400_000                     # no plotly.js inside
+        elif page.name == "11-tool-path.html":
+            # the TCP paths interactive (not their static twin); the limits figure a PNG
+            assert divs == ["figure-1"]
+            assert len(loads) == 1 and text.count("Plotly.newPlot(") == 1
+            assert len(tags.find("img")) == 1
         else:
             assert divs == [] and loads == [], page.name
 
@@ -176,7 +181,9 @@ def test_size_budgets(built_report):
     assert max(sizes.values()) <= 1 * MiB, sizes
     assert sum(sizes.values()) <= 3 * MiB, sizes
     report = sum(p.stat().st_size for p in out.rglob("*") if p.is_file())
-    assert report <= 8 * MiB, f"build/report is {report / MiB:.2f} MiB"
+    # 6.2 MiB of it is the shared plotly.js and MathJax; each notebook adds its page and its
+    # download (notebook 11, the latest: 0.21 MiB, 8.1 MiB in all with it)
+    assert report <= 8.5 * MiB, f"build/report is {report / MiB:.2f} MiB"
 
 
 def test_committed_png_outputs_are_compact():
