@@ -122,17 +122,25 @@ def tool_text(analysis) -> list:
            f"{'method':12s} {'duration':>9s} {'orient.':>8s} {'+pos.':>7s}  binds (share of "
            "the time): w  alpha  v  a"]
     for m, c, x in _rows(analysis):
-        alone = c.timing.duration if c.timing is not None else float("nan")
+        alone, more = _alone(c, x)
         s = x.shares
-        out.append(f"{m:12s} {x.duration:9.4f} {alone:8.4f} "
-                   f"{100 * (x.duration / alone - 1):6.1f}%  "
+        out.append(f"{m:12s} {x.duration:9.4f} {alone:>8s} {more:>7s}  "
                    + "  ".join(f"{s[n]:4.0%}" for n in LIMIT_NAMES))
     for m, c in analysis.usable.items():
         if getattr(c, "tool_error", None):
             out.append(f"{m:12s} not timed: {c.tool_error}")
-    out.append("orient.: the orientation alone (above); +pos.: what the positions add; a limit "
-               "binds where the motion is within 0.1% of it")
+    out.append("orient.: the orientation alone (above; -: not timed, see its warning); +pos.: "
+               "what the positions add; a limit binds where the motion is within 0.1% of it")
     return out
+
+
+def _alone(check, tool, decimals=4):
+    """The orientation's own duration and what the positions add, as text ("-" where the
+    orientation alone was not timed: it does not turn, say)."""
+    if check.timing is None:
+        return "-", "-"
+    alone = check.timing.duration
+    return f"{alone:.{decimals}f}", f"{100 * (tool.duration / alone - 1):.1f}%"
 
 
 def tool_section(analysis, figures) -> str:
@@ -174,10 +182,9 @@ def tool_section(analysis, figures) -> str:
         f"binds: {n}" for n in LIMIT_NAMES]
     body = []
     for m, c, x in rows:
-        alone = c.timing.duration if c.timing is not None else float("nan")
+        alone, more = _alone(c, x, 3)
         body.append("<tr>" + "".join(f"<td>{v}</td>" for v in (
-            esc(m), f"<strong>{x.duration:.3f}</strong>", f"{alone:.3f}",
-            f"{100 * (x.duration / alone - 1):.1f}%",
+            esc(m), f"<strong>{x.duration:.3f}</strong>", alone, more,
             *(f"{x.shares[n]:.0%}" for n in LIMIT_NAMES))) + "</tr>")
     parts.append('<table class="qp-table"><thead><tr>' + "".join(
         f"<th>{h}</th>" for h in head) + "</tr></thead><tbody>" + "".join(body)

@@ -382,7 +382,8 @@ def run_check(args) -> int:
         reasons = dict.fromkeys(c.tool_error for c in analysis.usable.values())
         return _check_error(f"{args.poses}: no method's tool path can be timed within the "
                             "limits: " + "; ".join(reasons))
-    if limits is not None and not any(c.timing for c in analysis.usable.values()):
+    if (limits is not None and args.v_max is None
+            and not any(c.timing for c in analysis.usable.values())):
         reasons = dict.fromkeys(c.timing_error for c in analysis.usable.values())
         return _check_error(f"{args.poses}: no method's path can be timed within the limits: "
                             + "; ".join(reasons))

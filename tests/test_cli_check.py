@@ -709,3 +709,18 @@ def test_the_rates_samples_of_a_tool_motion_hold_its_linear_rates(tmp_path):
     # the velocity column is the derivative of the position columns
     mid = 0.5 * (v[1:] + v[:-1])
     assert np.allclose(np.diff(p, axis=0) / np.diff(t)[:, None], mid, atol=0.5)
+
+
+def test_a_tool_that_only_moves_its_tcp_is_timed(tmp_path, capsys):
+    """The orientation held throughout: it alone cannot be timed (it does not turn), the tool
+    path can, and the text says which is which."""
+    csv = tmp_path / "line.csv"
+    csv.write_text("x,y,z,a,b,c\n0,0,0,10,20,30\n300,0,0,10,20,30\n300,400,0,10,20,30\n")
+    assert cli.main(["check", str(csv), "--method", "c2", "--out", str(tmp_path / "l.html"),
+                     *TOOL_LIMITS]) == 0
+    text = capsys.readouterr().out
+    row = next(line for line in text[text.index("The tool path, positions"):].splitlines()
+               if line.startswith("c2 "))
+    assert row.split()[2:4] == ["-", "-"] and "nan" not in text
+    # no faster than its length (at least the 700 mm between the keys) at 250 mm/s
+    assert float(row.split()[1]) > 700 / 250
