@@ -393,3 +393,24 @@ def test_chord_distances_measure_how_far_the_tcp_leaves_the_polyline():
     assert path.chord_distances(3000)[0] == pytest.approx(abs(y(2 / 3)), rel=1e-6)
     with pytest.raises(ValueError, match="per_segment"):
         path.chord_distances(1)
+
+
+@pytest.mark.slow
+def test_a_tool_path_that_detours_through_microsecond_intervals_keeps_a_bounded_grid():
+    """c2 through six keys 0.17 ms, 8.6 ms, 53 us, 4 s and 520 s apart (the sweep's seed 29):
+    its positions and orientations detour by 1e8 times the keys' own distances. The local
+    rounds split its grid into 850,000 intervals and 23 GB before they were bounded; now it
+    returns, with a grid within twice the refinement's bound, within the limits or stretched
+    (and saying so)."""
+    from test_timing import _spread_times
+
+    from quatplan.timing.solve import LOCAL_GRID_FACTOR, MAX_INTERVALS
+
+    rng = np.random.default_rng(29)
+    n = int(rng.integers(2, 7))
+    keys, times = random_keys(rng, n), _spread_times(rng, n)
+    path = qp.ToolPath(seam_positions(n, rng), keys, "c2", times)
+    motion = qp.time_optimal(path, 1.0, 2.0, v_max=100.0, a_max=500.0)
+    assert len(motion.grid) <= 2 * LOCAL_GRID_FACTOR * MAX_INTERVALS
+    assert motion.accuracy >= motion.scale - 1.0
+    assert four_ratios(motion, 1.0, 2.0, 100.0, 500.0).max() <= 1 + WITHIN

@@ -156,6 +156,9 @@ def position_channel(path: ToolPath, knots, scale: float) -> Channel:
 #: taken out by stretching the time.
 LIMIT_TOL = 2.5e-4
 LOCAL_ROUNDS = 24
+#: The local rounds stop growing the grid past this many times the refinement's own bound
+#: (:data:`MAX_INTERVALS`, or 100 a segment); what is left is taken out by stretching.
+LOCAL_GRID_FACTOR = 2
 #: Intervals shorter than this fraction of the path's arc length are not halved for the change
 #: of the speed across them (beside a rest, where x grows from 0): the time the motion spends
 #: in them is of the order of the square root of their length.
@@ -172,6 +175,7 @@ def _within(curve, grid: Grid, limits, rtol, caps: Caps):
     rounds, or when the rounds stall or most of the grid cannot be cut) the factor that takes
     out what is left."""
     history = []
+    bound = LOCAL_GRID_FACTOR * max(MAX_INTERVALS, 100 * (len(grid.path.knots) - 1))
     for _ in range(LOCAL_ROUNDS):
         st = Stages(grid, limits, caps)
         motion = st.motion(curve, grid.path, limits)
@@ -218,7 +222,13 @@ def _within(curve, grid: Grid, limits, rtol, caps: Caps):
                               np.where(switching, motion._dt / allowed, 1.0))
         need = np.where(uneven, np.maximum(need, 2.0), need)
         need = np.where(sharp, np.maximum(need, turn / SHARP_TURN), need)
-        grid = st.grid_.split(np.clip(np.ceil(need), 1, 16).astype(int))
+        pieces = np.clip(np.ceil(need), 1, 16).astype(int)
+        if len(st.s) + int(pieces.sum()) - len(pieces) > bound:
+            # the grid does not grow past the refinement's own bound: a c2 tool path through
+            # 1e-7 s intervals that detours by 1e13 rad split into 850,000 intervals (23 GB)
+            # before this; what is left is taken out by stretching
+            break
+        grid = st.grid_.split(pieces)
         if grid is st.grid_ and not stuck.size:    # nothing left to cut, nor to slow
             break
     return st, motion, (worst if worst > 1.0 + LIMIT_TOL else 1.0)
