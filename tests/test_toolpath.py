@@ -414,3 +414,21 @@ def test_a_tool_path_that_detours_through_microsecond_intervals_keeps_a_bounded_
     assert len(motion.grid) <= 2 * LOCAL_GRID_FACTOR * MAX_INTERVALS
     assert motion.accuracy >= motion.scale - 1.0
     assert four_ratios(motion, 1.0, 2.0, 100.0, 500.0).max() <= 1 + WITHIN
+
+
+def test_a_share_of_the_speed_that_bends_inside_an_interval_is_resolved():
+    """log_bspline through six keys 59 us to 11 s apart (the tool sweep's seed 39): just past
+    knot 4 the orientation's share of the path's speed rises from 0.77148 to 0.77312 in a
+    sixteenth of a grid interval, which the check's quadratic interpolation of the geometry
+    did not see: the angular velocity was 0.19% over its limit there. Such intervals are now
+    halved (Stages.bend)."""
+    from test_timing import _spread_times
+
+    rng = np.random.default_rng(39)
+    n = int(rng.integers(2, 7))
+    keys, times = random_keys(rng, n), _spread_times(rng, n)
+    path = qp.ToolPath(seam_positions(n, rng), keys, "log_bspline", times)
+    motion = qp.time_optimal(path, 1.0, 2.0, v_max=100.0, a_max=500.0)
+    assert four_ratios(motion, 1.0, 2.0, 100.0, 500.0).max() <= 1 + WITHIN
+    _, ratios = motion.sampled_ratios(32)
+    assert max(r.max() for r in ratios.values()) <= 1 + WITHIN

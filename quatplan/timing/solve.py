@@ -210,8 +210,11 @@ def _within(curve, grid: Grid, limits, rtol, caps: Caps):
         # hid an acceleration 64% over the limit): halved until it turns by SHARP_TURN at most
         turn = st.turn * room
         sharp = turn > SHARP_TURN
+        # (a tool path) an interval inside which a channel's share of the speed bends where
+        # it nears its velocity limit: halved until the bend is within a limit's tolerance
+        bent = (st.bend > LIMIT_TOL) & room
         if (worst <= 1.0 + LIMIT_TOL and not switching.any() and not uneven.any()
-                and not sharp.any()):
+                and not sharp.any() and not bent.any()):
             return st, motion, 1.0
         # cut each interval into as many parts as its error needs, at most 16 at a time:
         # an excess falls as the square of the interval's length where the motion rides a
@@ -222,6 +225,7 @@ def _within(curve, grid: Grid, limits, rtol, caps: Caps):
                               np.where(switching, motion._dt / allowed, 1.0))
         need = np.where(uneven, np.maximum(need, 2.0), need)
         need = np.where(sharp, np.maximum(need, turn / SHARP_TURN), need)
+        need = np.where(bent, np.maximum(need, np.sqrt(st.bend / LIMIT_TOL)), need)
         pieces = np.clip(np.ceil(need), 1, 16).astype(int)
         if len(st.s) + int(pieces.sum()) - len(pieces) > bound:
             # the grid does not grow past the refinement's own bound: a c2 tool path through

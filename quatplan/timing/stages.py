@@ -78,6 +78,38 @@ class Stages:
         self.touch = (self.x >= xmax_acc * (1.0 - 1e-9)) & (xmax_acc > 0)
         #: per interval, its turn where the curvature matters (:meth:`_sharp_turns`)
         self.turn = self._sharp_turns(limits)
+        #: per interval, how far a channel's share of the speed bends inside it, where it
+        #: nears its velocity limit (:meth:`_bends`; tool paths only)
+        self.bend = self._bends(limits)
+
+    def _bends(self, limits) -> np.ndarray:
+        """Where several channels share the path, how far each channel's rate per unit of arc
+        length (its norm, per axis each component) departs at the collocation point from the
+        line between its values at the interval's ends, relative to the largest of the three,
+        where the channel is within 10% of its velocity limit there; else 0. The check
+        interpolates the geometry quadratically through those three points: a share that
+        bends sharply inside an interval (log_bspline's just past a knot, 0.77148 to 0.77312
+        in a sixteenth of it) hid a velocity 0.19% over the limit."""
+        bend = np.zeros(len(self.delta))
+        if len(self.grid_.path.channels) < 2:
+            return bend          # one channel: |w_sigma| = 1 everywhere
+        xm = (1.0 - self.lam) * self.x[:-1] + self.lam * self.x[1:]
+        for lim in limits:
+            if not isinstance(lim, VelocityLimit):
+                continue
+            g, mid = self.grid[lim.channel], self.mids[lim.channel]
+            if lim.per_axis:
+                v0, vm, v1 = np.abs(g.w_right[:-1]), np.abs(mid.w), np.abs(g.w_left[1:])
+            else:
+                v0, vm, v1 = (np.linalg.norm(v, axis=-1)[:, None]
+                              for v in (g.w_right[:-1], mid.w, g.w_left[1:]))
+            line = (1.0 - self.lam)[:, None] * v0 + self.lam[:, None] * v1
+            top = np.maximum(np.maximum(v0, vm), v1).max(axis=1)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                dev = np.where(top > 0, np.abs(vm - line).max(axis=1) / top, 0.0)
+            near = lim.ratios(mid.w * np.sqrt(xm)[:, None]) > 0.9
+            bend = np.maximum(bend, np.where(near, dev, 0.0))
+        return bend
 
     def _sharp_turns(self, limits) -> np.ndarray:
         """How far the direction of travel turns across every interval (from its start to its
