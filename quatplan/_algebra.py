@@ -31,8 +31,31 @@ HOLD_TOL = float(np.radians(1e-3))
 # Unchecked kernels (callers guarantee shapes, finiteness and, where needed, unit norm).
 # --------------------------------------------------------------------------------------------
 
+# The Hamilton product's 16 terms in the order of the expanded sums of :func:`_multiply`: row
+# ``r`` of each is ``p[_P[r, j]] * q[_Q[r, j]] * _S[r, j]`` for ``j = 0 .. 3``.
+_P = np.tile(np.arange(4), 4)
+_Q = np.array([0, 1, 2, 3, 1, 0, 3, 2, 2, 3, 0, 1, 3, 2, 1, 0])
+_S = np.array([1, -1, -1, -1, 1, 1, 1, -1, 1, -1, 1, 1, 1, 1, -1, 1], dtype=float)
+#: Up to this many components in ``p`` and ``q`` together, :func:`_multiply` gathers the 16
+#: terms in two indexing calls (the construction of a curve: 2.5x faster at 50 keys); beyond,
+#: component by component (the evaluation's blocks: gathering is 10x slower there).
+_GATHER_MAX = 4096
+
+
 def _multiply(p: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """Hamilton product of broadcastable ``(..., 4)`` arrays; no validation."""
+    """Hamilton product of broadcastable ``(..., 4)`` arrays; no validation.
+
+    Both ways of computing it add the same products in the same order (a negated product
+    added is the product subtracted, exactly), so they agree to the last bit."""
+    if p.size + q.size <= _GATHER_MAX:
+        t = p[..., _P] * (q[..., _Q] * _S)
+        t = t.reshape(t.shape[:-1] + (4, 4))
+        # C order, as np.stack gives it (the gathered terms come out in Fortran order, and a
+        # reduction over the last axis of the product would round differently)
+        out = np.add(t[..., 0], t[..., 1], order="C")
+        out += t[..., 2]
+        out += t[..., 3]
+        return out
     pw, px, py, pz = np.moveaxis(p, -1, 0)
     qw, qx, qy, qz = np.moveaxis(q, -1, 0)
     return np.stack(

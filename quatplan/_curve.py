@@ -35,6 +35,11 @@ from ._validation import check_bool, check_choice, check_keys, check_parameter, 
 #: overhead, small enough that the temporaries stay in cache and peak memory stays close to
 #: the size of the output.
 BLOCK = 1 << 15
+#: The block of the rates (``order`` 1 and 2): their evaluators hold about four times as many
+#: temporaries per sample as the values', so a quarter of :data:`BLOCK` keeps their peak memory
+#: within 1.2 times the output from 1e6 samples on (1.3-1.7 times with :data:`BLOCK`), and at
+#: no cost in time (the temporaries stay in the L2 cache).
+RATE_BLOCK = 1 << 13
 
 FRAMES = ("world", "body")
 SIDES = ("right", "left")
@@ -46,10 +51,11 @@ ALPHA_STEP = 1e-3
 _FD5 = np.array([-25.0, 48.0, -36.0, 16.0, -3.0]) / 12.0  # one-sided first derivative, O(h^4)
 
 
-def blocks(n: int):
-    """Slices of ``range(n)`` of at most :data:`BLOCK` samples."""
-    for start in range(0, n, BLOCK):
-        yield slice(start, min(start + BLOCK, n))
+def blocks(n: int, size: int | None = None):
+    """Slices of ``range(n)`` of at most ``size`` samples (default :data:`BLOCK`)."""
+    size = BLOCK if size is None else size
+    for start in range(0, n, size):
+        yield slice(start, min(start + size, n))
 
 
 def method_class(method):
@@ -230,7 +236,7 @@ class Curve:
         flat = u.ravel()
         width = 4 if order == 0 else 3
         out = np.empty(flat.shape + (width,))
-        for sl in blocks(flat.size):
+        for sl in blocks(flat.size, BLOCK if order == 0 else RATE_BLOCK):
             i, h = self.locate(flat[sl], side)
             out[sl] = self.on_segments(i, h, order, frame)
         return out.reshape(u.shape + (width,))

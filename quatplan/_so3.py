@@ -38,10 +38,20 @@ _CINV = np.array([1 / 12, 1 / 720, 1 / 30240, 1 / 1209600, 1 / 47900160, 691 / 1
                   1 / 74724249600, 3617 / 10670622842880000, 43867 / 5109094217170944000])
 
 
+_C12 = np.stack((_C1, _C2))
+_C1234 = np.stack((_C1, _C2, _D1, _D2))
+
+
 def _series(coef: np.ndarray, a2: np.ndarray) -> np.ndarray:
-    out = np.full_like(a2, coef[-1])
-    for c in coef[-2::-1]:
-        out = out * a2 + c
+    """Horner's rule in ``a2`` for the series ``coef`` (..., 9) (several at once: shape
+    ``coef.shape[:-1] + a2.shape``), each term as one multiply and one add."""
+    lead = coef.shape[:-1]
+    c = coef.reshape(lead + (1,) * a2.ndim + coef.shape[-1:])
+    out = np.empty(lead + a2.shape)
+    out[...] = c[..., -1]
+    for j in range(coef.shape[-1] - 2, -1, -1):
+        out *= a2
+        out += c[..., j]
     return out
 
 
@@ -54,12 +64,13 @@ def _coefficients(phi: np.ndarray, derivatives: bool = False):
     s2 = s * s
     one_minus_cos = 2.0 * np.sin(0.5 * s) ** 2
     sin = np.sin(s)
-    c1 = np.where(small, _series(_C1, a2), one_minus_cos / s2)
-    c2 = np.where(small, _series(_C2, a2), (s - sin) / (s2 * s))
+    series = _series(_C1234 if derivatives else _C12, a2) if small.any() else np.zeros(4)
+    c1 = np.where(small, series[0], one_minus_cos / s2)
+    c2 = np.where(small, series[1], (s - sin) / (s2 * s))
     if not derivatives:
         return c1, c2
-    d1 = np.where(small, _series(_D1, a2), sin / (s2 * s) - 2.0 * one_minus_cos / (s2 * s2))
-    d2 = np.where(small, _series(_D2, a2),
+    d1 = np.where(small, series[2], sin / (s2 * s) - 2.0 * one_minus_cos / (s2 * s2))
+    d2 = np.where(small, series[3],
                   one_minus_cos / (s2 * s2) - 3.0 * (s - sin) / (s2 * s2 * s))
     return c1, c2, d1, d2
 
@@ -77,7 +88,8 @@ def jr_inv(phi: np.ndarray, x: np.ndarray) -> np.ndarray:
     a = np.sqrt(a2)
     small = a < SERIES_ANGLE
     s = np.where(small, 1.0, a)
-    c = np.where(small, _series(_CINV, a2), 1.0 / (s * s) - 1.0 / (2.0 * s * np.tan(0.5 * s)))
+    series = _series(_CINV, a2) if small.any() else 0.0
+    c = np.where(small, series, 1.0 / (s * s) - 1.0 / (2.0 * s * np.tan(0.5 * s)))
     px = _cross(phi, x)
     return x + 0.5 * px + c[..., None] * _cross(phi, px)
 
