@@ -159,8 +159,17 @@ def _is_minus_one(q: np.ndarray) -> np.ndarray:
 
 def _flips(keys: np.ndarray) -> np.ndarray:
     """The signs (n,) that :func:`_hemisphere_consistent` applies. No validation."""
-    rel = _multiply(_conjugate(keys[:-1]), keys[1:])
-    return np.concatenate(([1.0], np.cumprod(_canonical_sign(rel))))
+    # the scalar part of keys[i]* keys[i+1] is their dot product, summed in the order the
+    # Hamilton product sums it; only exact ties (w == 0) need the vector part
+    t = keys[:-1] * keys[1:]
+    w = t[:, 0] + t[:, 1]
+    w += t[:, 2]
+    w += t[:, 3]
+    if np.any(w == 0):
+        sign = _canonical_sign(_multiply(_conjugate(keys[:-1]), keys[1:]))
+    else:
+        sign = np.where(w < 0, -1.0, 1.0)
+    return np.concatenate(([1.0], np.cumprod(sign)))
 
 
 def _hemisphere_consistent(keys: np.ndarray) -> np.ndarray:

@@ -40,7 +40,7 @@ import numpy as np
 from ._algebra import HOLD_TOL, _conjugate, _multiply, _rotate, _rotation_angle
 from ._curve import ChartCurve
 from ._so3 import jr_dot, jr_inv, quaternion_to_rotvec, rotvec_to_quaternion
-from ._spline import slope_system
+from ._spline import slope_system, tridiagonal_solve
 from ._validation import check_choice, check_positive
 
 ENDS = ("rest", "natural")
@@ -122,8 +122,6 @@ def _knot_rates(v: np.ndarray, dt: np.ndarray, ends: str, stops=None):
     """World angular velocities ``m`` (n, 3) and accelerations ``alpha`` (n, 3) at the keys,
     from the cubic-spline system over the chord rates ``v`` (n - 1, 3); keys where ``stops``
     (n,) is True get ``m = alpha = 0``. No validation."""
-    from scipy.linalg import solve_banded
-
     n = len(dt) + 1
     ab, rhs = slope_system(v, dt)      # the interior knots; the ends and stops below
     if ends == "rest":
@@ -139,7 +137,7 @@ def _knot_rates(v: np.ndarray, dt: np.ndarray, ends: str, stops=None):
             if j + 1 < n:
                 ab[0, j + 1] = 0.0       # a[j, j+1]
             rhs[j] = 0.0
-    m = solve_banded((1, 1), ab, rhs)
+    m = tridiagonal_solve(ab, rhs)
     # the rows m_j = 0 hold exactly: the solver's row pivoting (an end row's 1 beside a
     # neighbour's interval of 680 s) leaves rounding of the other rows there (2.8e-11 mm/s in
     # a tool path's positions), a speed that is not zero and sets the direction of travel
@@ -207,7 +205,7 @@ class C2Curve(ChartCurve):
         d0 = dts * wb[:-1]
         dd0 = dts**2 * ab[:-1]
         d1 = jr_inv(r, dts * wb[1:])
-        dd1 = jr_inv(r, dts**2 * ab[1:] - jr_dot(r, d1, d1))
+        dd1 = jr_inv(r, dts**2 * ab[1:] - jr_dot(r, d1))
         # powers h^0..h^5 of each segment's quintic, and its end value r_i kept exactly
         self._poly, self._poly_end = hermite_quintics(d0, dd0, r, d1, dd1)
         self._end = np.ascontiguousarray(r)

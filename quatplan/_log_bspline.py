@@ -61,7 +61,7 @@ from ._algebra import (
 )
 from ._curve import ChartCurve
 from ._so3 import rotvec_to_quaternion
-from ._spline import cubic_pieces, slope_system
+from ._spline import cubic_pieces, slope_system, tridiagonal_solve
 from ._validation import check_choice
 
 #: |w| of a step's relative rotation below which the step is a half turn (a tie: both signs of
@@ -97,14 +97,12 @@ def _repeated_end_pieces(p: np.ndarray, dt: np.ndarray) -> np.ndarray:
     :math:`\ddot p = -2\dot p/\Delta t_{n-2}` at the last: for unit intervals the uniform
     cubic B-spline whose end control points are repeated. One banded solve for the slopes
     :math:`m` at the knots; then each segment's Hermite cubic."""
-    from scipy.linalg import solve_banded
-
     s = np.diff(p, axis=0) / dt[:, None]                     # chord slopes (n - 1, 3)
     ab, rhs = slope_system(s, dt)                             # the interior knots
     # the ends: 3 m0 + m1 = 3 s0 and m_{n-2} + 3 m_{n-1} = 3 s_{n-2}
     ab[1, 0], ab[0, 1], rhs[0] = 3.0, 1.0, 3.0 * s[0]
     ab[1, -1], ab[2, -2], rhs[-1] = 3.0, 1.0, 3.0 * s[-1]
-    m = solve_banded((1, 1), ab, rhs)
+    m = tridiagonal_solve(ab, rhs)
     d = dt[:, None]
     c3 = (m[:-1] + m[1:] - 2.0 * s) / d**2
     c2 = (3.0 * s - 2.0 * m[:-1] - m[1:]) / d

@@ -94,12 +94,17 @@ def jr_inv(phi: np.ndarray, x: np.ndarray) -> np.ndarray:
     return x + 0.5 * px + c[..., None] * _cross(phi, px)
 
 
-def jr_dot(phi: np.ndarray, dphi: np.ndarray, x: np.ndarray) -> np.ndarray:
-    r"""``(d/dt J_r(phi(t))) @ x`` given ``phi`` and its derivative ``dphi``."""
+def jr_dot(phi: np.ndarray, dphi: np.ndarray, x: np.ndarray | None = None) -> np.ndarray:
+    r"""``(d/dt J_r(phi(t))) @ x`` given ``phi`` and its derivative ``dphi``; ``x`` defaults to
+    ``dphi`` (the term of an acceleration), where the two terms in ``dphi x x`` are exactly 0
+    and are left out (the same result to the last bit)."""
     c1, c2, d1, d2 = _coefficients(phi, derivatives=True)
     pd = np.einsum("...i,...i->...", phi, dphi)[..., None]
-    px = _cross(phi, x)
+    px = _cross(phi, dphi if x is None else x)
     ppx = _cross(phi, px)
+    if x is None:
+        return (-(d1[..., None] * pd) * px + (d2[..., None] * pd) * ppx
+                + c2[..., None] * _cross(dphi, px))
     return (-(d1[..., None] * pd) * px - c1[..., None] * _cross(dphi, x)
             + (d2[..., None] * pd) * ppx
             + c2[..., None] * (_cross(dphi, px) + _cross(phi, _cross(dphi, x))))
@@ -111,7 +116,7 @@ def body_rates(phi: np.ndarray, dphi: np.ndarray, ddphi: np.ndarray | None = Non
     w = jr(phi, dphi)
     if ddphi is None:
         return w, None
-    return w, jr(phi, ddphi) + jr_dot(phi, dphi, dphi)
+    return w, jr(phi, ddphi) + jr_dot(phi, dphi)
 
 
 def rotvec_to_quaternion(phi: np.ndarray) -> np.ndarray:

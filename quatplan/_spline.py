@@ -59,6 +59,20 @@ def slope_system(s: np.ndarray, dt: np.ndarray):
     return ab, rhs
 
 
+def tridiagonal_solve(ab: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """``scipy.linalg.solve_banded((1, 1), ab, rhs)`` for finite ``ab`` (3, n) and ``rhs``
+    (n, k) built here: the same LAPACK ``gtsv`` call (so the same result to the last bit)
+    without solve_banded's checks and copies, which are most of its time at 50 keys.
+    ``ab`` and ``rhs`` are overwritten. ``LinAlgError`` if the matrix is singular."""
+    from scipy.linalg import LinAlgError
+    from scipy.linalg.lapack import dgtsv
+
+    _, _, _, x, info = dgtsv(ab[2, :-1], ab[1], ab[0, 1:], rhs, 1, 1, 1, 1)
+    if info > 0:
+        raise LinAlgError("singular matrix")
+    return x
+
+
 def cubic_pieces(coef: np.ndarray, i: np.ndarray, tau: np.ndarray):
     """Value and first two derivatives of piecewise cubics: ``coef`` (m, 4, 3) in powers
     ``tau^3 .. tau^0`` of each piece ``i`` at local ``tau``. No validation."""

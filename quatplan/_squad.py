@@ -276,7 +276,7 @@ def _body_acceleration(qa, qb, wa, wb, h):
     wa_p = _rotate(_conjugate(p), wa)
     w_p = wb - wa_p
     dpsi = jr_inv(psi, w_p)
-    ddpsi = jr_inv(psi, _cross(w_p, wa_p) - jr_dot(psi, dpsi, dpsi))
+    ddpsi = jr_inv(psi, _cross(w_p, wa_p) - jr_dot(psi, dpsi))
     g = (2.0 * h * (1.0 - h))[:, None]
     dg = (2.0 - 4.0 * h)[:, None]
     phi = g * psi

@@ -61,6 +61,15 @@ def as_float_array(value, name: str, last: int | None = None, min_ndim: int = 0)
     if isinstance(value, (str, bytes)):
         raise ValueError(f"Expected {name} to be a numeric array, got the string "
                          f"{_describe(value)}")
+    if type(value) is np.ndarray and value.dtype == np.float64:
+        arr = value          # nothing to convert or refuse: straight to the shape checks
+    else:
+        arr = _converted(value, name)
+    return _checked_shape(arr, name, last, min_ndim)
+
+
+def _converted(value, name: str) -> np.ndarray:
+    """``value`` as a float64 array, or the ``ValueError`` of :func:`as_float_array`."""
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error", np.exceptions.ComplexWarning)
@@ -83,6 +92,10 @@ def as_float_array(value, name: str, last: int | None = None, min_ndim: int = 0)
     except (TypeError, OverflowError, np.exceptions.ComplexWarning) as exc:
         raise ValueError(f"Expected {name} to be a numeric array, got {_describe(value)}: "
                          f"{exc}") from None
+    return arr
+
+
+def _checked_shape(arr: np.ndarray, name: str, last, min_ndim: int) -> np.ndarray:
     if last is not None and (arr.ndim < 1 or arr.shape[-1] != last):
         raise ValueError(
             f"Expected {name} with shape (..., {last}), got array with shape {arr.shape}"
@@ -153,7 +166,11 @@ def check_quaternion(q, name: str = "q", unit: bool = True, normalize: bool = Fa
         A new array (never a view of the caller's data).
     """
     arr = as_float_array(q, name, last=4)
-    n = safe_norm(arr)
+    # safe_norm and unit_rows in one: the same scaling by the largest component serves both
+    m = np.max(np.abs(arr), axis=-1)
+    scaled = arr / np.where(m > 0, m, 1.0)[..., None]
+    scaled_norm = np.linalg.norm(scaled, axis=-1)
+    n = m * scaled_norm
     zero = n < ZERO_NORM_TOL
     if zero.any():
         raise ValueError(f"{name}{first_bad_index(zero)} is a zero quaternion; it has no rotation")
@@ -169,7 +186,7 @@ def check_quaternion(q, name: str = "q", unit: bool = True, normalize: bool = Fa
                 "unit quaternions are required: pass normalize=True or call quatplan.normalize() "
                 "first (values rounded to 3 decimals, as printed in the paper, need this)"
             )
-    return unit_rows(arr, name, "zero quaternion; it has no rotation")
+    return scaled / scaled_norm[..., None]        # no zero row is left (refused above)
 
 
 def check_keys(keys, name: str = "keys", normalize: bool = False, min_keys: int = 2) -> np.ndarray:
