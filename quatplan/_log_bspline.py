@@ -81,9 +81,11 @@ def _away_from_minus_one_at_ties(k: np.ndarray) -> np.ndarray:
     tie-break of :func:`quatplan.hemisphere_consistent` may give -1, which has no logarithm.
     Then the key and all after it are negated: +1 there, and every later step keeps its sign.
     A key of -1 reached by steps shorter than a half turn (a full turn in three 120 deg steps)
-    stays, and is refused. One pass over the keys (not over samples)."""
+    stays, and is refused. A loop over the keys that are +1 or -1 only: negating keys never
+    makes another key one of them."""
     k = k.copy()
-    for j in range(1, len(k)):
+    candidates = (np.linalg.norm(k[:, 1:], axis=-1) <= 1e-12) & (k[:, 0] != 0)
+    for j in np.flatnonzero(candidates[1:]) + 1:
         step_w = float(np.dot(k[j - 1], k[j]))
         if _is_minus_one(k[j]) and abs(step_w) <= TIE:
             k[j:] *= -1.0

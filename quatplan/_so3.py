@@ -113,10 +113,18 @@ def jr_dot(phi: np.ndarray, dphi: np.ndarray, x: np.ndarray | None = None) -> np
 def body_rates(phi: np.ndarray, dphi: np.ndarray, ddphi: np.ndarray | None = None):
     """Body angular velocity ``J_r(phi) dphi`` and, with ``ddphi``, acceleration
     ``J_r(phi) ddphi + Jdot_r dphi`` of ``Q exp(phi/2)``."""
-    w = jr(phi, dphi)
     if ddphi is None:
-        return w, None
-    return w, jr(phi, ddphi) + jr_dot(phi, dphi)
+        return jr(phi, dphi), None
+    # jr(phi, dphi), jr(phi, ddphi) + jr_dot(phi, dphi) with the coefficients and the cross
+    # products they share computed once (the same operations on the same values)
+    c1, c2, d1, d2 = (c[..., None] for c in _coefficients(phi, derivatives=True))
+    px = _cross(phi, dphi)
+    ppx = _cross(phi, px)
+    w = dphi - c1 * px + c2 * ppx
+    pd = np.einsum("...i,...i->...", phi, dphi)[..., None]
+    jdot = -(d1 * pd) * px + (d2 * pd) * ppx + c2 * _cross(dphi, px)
+    pa = _cross(phi, ddphi)
+    return w, (ddphi - c1 * pa + c2 * _cross(phi, pa)) + jdot
 
 
 def rotvec_to_quaternion(phi: np.ndarray) -> np.ndarray:

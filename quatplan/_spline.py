@@ -14,8 +14,12 @@ rate and acceleration are continuous. What scipy leaves unsaid, stated here:
   converged, and raises nothing. On random keys with large rotations that is often too few: in
   a seeded test of 200 sets of 6 random keys (``tests/test_spline.py``), 75 left an angular
   acceleration jump above 1e-6 of the curve's scale after 10 iterations, 1 after 30, none after
-  100. quatplan runs scipy's own construction with :data:`SPLINE_MAX_ITER` iterations (a
-  subclass that changes nothing else), and still checks the result.
+  100. quatplan runs scipy's construction with :data:`SPLINE_MAX_ITER` iterations, and still
+  checks the result. It runs it itself (:func:`rotation_spline_rates`): the same equations,
+  rotation vectors and iteration, the coefficients equal to scipy's to the last bit
+  (``tests/test_spline.py``), but the iteration's constant matrix factored once instead of at
+  every iteration, which makes the construction about 2x faster than scipy's at any number of
+  keys.
 
 quatplan evaluates scipy's coefficients itself, segment by segment (so a value at a knot is the
 one-sided value of the segment asked for: scipy's own evaluation at a knot always takes the
@@ -29,7 +33,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._algebra import _multiply, _rotation_angle
+from ._algebra import _cross, _multiply, _rotation_angle
 from ._curve import ChartCurve
 from ._so3 import rotvec_to_quaternion
 
@@ -84,14 +88,160 @@ def cubic_pieces(coef: np.ndarray, i: np.ndarray, tau: np.ndarray):
     return p, dp, ddp
 
 
-def _rotation_spline_class():
-    """scipy's RotationSpline with :data:`SPLINE_MAX_ITER` solver iterations."""
-    from scipy.spatial.transform import RotationSpline
+#: scipy's convergence test of the fixed-point iteration (``RotationSpline.TOL``).
+SPLINE_TOL = 1e-9
 
-    class _IteratedRotationSpline(RotationSpline):
-        MAX_ITER = SPLINE_MAX_ITER
 
-    return _IteratedRotationSpline
+def _rate_to_rotvec_dot(r: np.ndarray) -> np.ndarray:
+    """scipy's ``_angular_rate_to_rotvec_dot_matrix``: :math:`J_r^{-1}(r)` as (m, 3, 3)
+    matrices, with scipy's own series below 1e-4 rad and its order of operations."""
+    norm = np.linalg.norm(r, axis=1)
+    big = norm > 1e-4
+    safe = np.where(big, norm, 1.0)
+    k = np.where(big, (1 - 0.5 * safe / np.tan(0.5 * safe)) / safe**2,
+                 1 / 12 + 1 / 720 * norm**2)
+    skew = _skew(r)
+    out = np.empty((len(r), 3, 3))
+    out[:] = np.identity(3)
+    out += 0.5 * skew
+    out += k[:, None, None] * np.matmul(skew, skew)
+    return out
+
+
+def _rotvec_dot_to_rate(r: np.ndarray) -> np.ndarray:
+    """scipy's ``_rotvec_dot_to_angular_rate_matrix``: :math:`J_r(r)` as (m, 3, 3)."""
+    norm = np.linalg.norm(r, axis=1)
+    big = norm > 1e-4
+    safe = np.where(big, norm, 1.0)
+    k1 = np.where(big, (1 - np.cos(safe)) / safe**2, 0.5 - norm**2 / 24)
+    k2 = np.where(big, (safe - np.sin(safe)) / safe**3, 1 / 6 - norm**2 / 120)
+    skew = _skew(r)
+    out = np.empty((len(r), 3, 3))
+    out[:] = np.identity(3)
+    out -= k1[:, None, None] * skew
+    out += k2[:, None, None] * np.matmul(skew, skew)
+    return out
+
+
+def _skew(x: np.ndarray) -> np.ndarray:
+    out = np.zeros((len(x), 3, 3))
+    out[:, 0, 1] = -x[:, 2]
+    out[:, 0, 2] = x[:, 1]
+    out[:, 1, 0] = x[:, 2]
+    out[:, 1, 2] = -x[:, 0]
+    out[:, 2, 0] = -x[:, 1]
+    out[:, 2, 1] = x[:, 0]
+    return out
+
+
+def _nonlinear_coefficients(r: np.ndarray):
+    """The three coefficients (m, 1) of scipy's ``_angular_acceleration_nonlinear_term``,
+    which depend on the rotation vectors only (so on nothing the iteration changes)."""
+    norm = np.linalg.norm(r, axis=1)
+    big = norm > 1e-4
+    nm = np.where(big, norm, 1.0)
+    sin, cos = np.sin(nm), np.cos(nm)
+    k1 = np.where(big, (-nm * sin - 2 * (cos - 1)) / nm**4, 1 / 12 - norm**2 / 180)
+    k2 = np.where(big, (-2 * nm + 3 * sin - nm * cos) / nm**5, -1 / 60 + norm**2 / 12604)
+    k3 = np.where(big, (nm - sin) / nm**3, 1 / 6 - norm**2 / 120)
+    return k1[:, None], k2[:, None], k3[:, None]
+
+
+def _nonlinear_term(r: np.ndarray, rd: np.ndarray, k) -> np.ndarray:
+    """scipy's ``_angular_acceleration_nonlinear_term`` (the quadratic term of the angular
+    acceleration in the rotation vector's derivative ``rd``), in its order of operations,
+    with ``k`` from :func:`_nonlinear_coefficients`."""
+    k1, k2, k3 = k
+    dp = np.sum(r * rd, axis=1)
+    cp = _cross(r, rd)
+    return dp[:, None] * (k1 * cp + k2 * _cross(r, cp)) + k3 * _cross(rd, cp)
+
+
+def _block_tridiagonal(lower: np.ndarray, upper: np.ndarray, d: np.ndarray) -> np.ndarray:
+    """scipy's ``_create_block_3_diagonal_matrix`` in LAPACK's ``gbtrf`` layout (5 sub- and
+    5 superdiagonals, 5 rows of room for the fill-in): blocks ``lower`` (m - 1, 3, 3) below
+    the diagonal, ``upper`` above, and ``d`` (m,) times the identity on it."""
+    m = len(d)
+    shape = (m - 1, 3, 3)
+    rows = np.broadcast_to(np.arange(3)[:, None], shape)
+    cols = np.broadcast_to(np.arange(3), shape)
+    offset = 3 * np.arange(m - 1)[:, None, None]
+    i = np.concatenate(((rows + offset + 3).ravel(), (rows + offset).ravel(), np.arange(3 * m)))
+    j = np.concatenate(((cols + offset).ravel(), (cols + offset + 3).ravel(), np.arange(3 * m)))
+    values = np.concatenate((lower.ravel(), upper.ravel(), np.repeat(d, 3)))
+    ab = np.zeros((16, 3 * m))
+    ab[10 + i - j, j] = values
+    return ab
+
+
+def rotation_spline_rates(rotvecs: np.ndarray, dt: np.ndarray, max_iter: int):
+    r"""scipy's ``RotationSpline`` solve, vectorised over the keys, its matrix factored once:
+    the body angular rates at the segments' starts and the rotation vectors' derivatives at
+    their ends, ``(rates, rotvecs_dot)`` (each (n - 1, 3)), from the segments' rotation
+    vectors (n - 1, 3) and durations.
+
+    The same equations and fixed-point iteration as scipy's ``_solve_for_angular_rates``
+    (at most ``max_iter`` iterations, stopping at its ``TOL``): each iteration solves the
+    block-tridiagonal system of the rate and acceleration continuity at the interior knots
+    with the nonlinear term of the previous rates on the right. scipy refactors the
+    (unchanging) matrix at every iteration (``solve_banded``, LAPACK ``gbsv``); here it is
+    factored once (``gbtrf``) and each iteration only substitutes (``gbtrs``): ``gbsv`` is
+    those two calls, so the rates agree with scipy's to the last bit. Returns also whether
+    the iteration converged. ``LinAlgError`` if the matrix is singular."""
+    from scipy.linalg import LinAlgError
+    from scipy.linalg.lapack import dgbtrf, dgbtrs
+
+    rates = rotvecs / dt[:, None]
+    if len(rotvecs) == 1:
+        return rates, rates.copy(), True
+    first = rates[0].copy()
+    to_dot = _rate_to_rotvec_dot(rotvecs)
+    to_rate = _rotvec_dot_to_rate(rotvecs)
+    ab = _block_tridiagonal(2 * to_rate[1:-1] / dt[1:-1, None, None],
+                            2 * to_dot[1:-1] / dt[1:-1, None, None],
+                            4 * (1 / dt[:-1] + 1 / dt[1:]))
+    lu, piv, info = dgbtrf(ab, 5, 5, overwrite_ab=1)
+    if info > 0:
+        raise LinAlgError("singular matrix")
+    b0 = 6 * (rotvecs[:-1] * dt[:-1, None] ** -2 + rotvecs[1:] * dt[1:, None] ** -2)
+    b0[0] -= 2 / dt[0] * to_rate[0].dot(first)
+    b0[-1] -= 2 / dt[-1] * to_dot[-1].dot(rates[-1])
+    inner = rotvecs[:-1]
+    k = _nonlinear_coefficients(inner)
+    converged = False
+    for _ in range(max_iter):         # a loop over iterations; each is vectorised
+        rotvecs_dot = np.einsum("ijk,ik->ij", to_dot, rates)
+        b = b0 - _nonlinear_term(inner, rotvecs_dot[:-1], k)
+        new, info = dgbtrs(lu, 5, 5, b.ravel(), piv)
+        new = new.reshape((-1, 3))
+        delta = np.abs(new - rates[:-1])
+        rates[:-1] = new
+        if np.all(delta < SPLINE_TOL * (1 + np.abs(new))):
+            converged = True
+            break
+    rotvecs_dot = np.einsum("ijk,ik->ij", to_dot, rates)
+    return np.vstack((first, rates[:-1])), rotvecs_dot, converged
+
+
+def rotation_spline_coefficients(keys: np.ndarray, knots: np.ndarray, max_iter: int):
+    """scipy's ``RotationSpline(knots, keys).interpolator.c`` as (n - 1, 4, 3): each segment's
+    cubic rotation vector in powers ``tau^3 .. tau^0`` (``tau`` the time since its first key),
+    from :func:`rotation_spline_rates`. The segments' rotation vectors are scipy's own
+    (``Rotation``'s composition and ``as_rotvec``), so the coefficients are scipy's to the last
+    bit. No validation."""
+    from scipy.spatial.transform import Rotation
+
+    rot = Rotation.from_quat(np.roll(keys, -1, axis=1))
+    rotvecs = (rot[:-1].inv() * rot[1:]).as_rotvec()
+    dt = np.diff(knots)
+    rates, rotvecs_dot, _ = rotation_spline_rates(rotvecs, dt, max_iter)
+    d = dt[:, None]
+    coef = np.empty((len(dt), 4, 3))
+    coef[:, 0] = (-2 * rotvecs + d * rates + d * rotvecs_dot) / d**3
+    coef[:, 1] = (3 * rotvecs - 2 * d * rates - d * rotvecs_dot) / d**2
+    coef[:, 2] = rates
+    coef[:, 3] = 0
+    return coef
 
 
 class SplineCurve(ChartCurve):
@@ -107,18 +257,13 @@ class SplineCurve(ChartCurve):
     analytic_acceleration = True
 
     def _setup(self):
-        from scipy.spatial.transform import Rotation
-
-        k = self.keys
         try:
             with np.errstate(all="ignore"):
-                spline = _rotation_spline_class()(self.knots,
-                                                  Rotation.from_quat(np.roll(k, -1, axis=1)))
-            coef = np.asarray(spline.interpolator.c, dtype=float)  # (4, n - 1, 3), powers 3..0
-        except Exception as exc:  # scipy's messages name no argument
+                self._coef = rotation_spline_coefficients(self.keys, self.knots,
+                                                          SPLINE_MAX_ITER)
+        except Exception as exc:  # LAPACK's and scipy's messages name no argument
             raise ValueError(f"times: scipy's RotationSpline cannot be built for these keys and "
                              f"key times ({type(exc).__name__}: {exc}); use method='c2'") from None
-        self._coef = np.ascontiguousarray(np.moveaxis(coef, 0, 1))  # (n - 1, 4, 3)
         if not np.all(np.isfinite(self._coef)):
             raise ValueError("times: scipy's RotationSpline solver produced non-finite "
                              "coefficients for these keys and key times; use method='c2'")
@@ -151,17 +296,16 @@ class SplineCurve(ChartCurve):
                 "method='c2'")
         if n < 3:
             return
-        # C2 by the same verdict knot_smoothness gives, so a spline that is accepted is one
-        # that knot_smoothness calls C2
-        from .smoothness import knot_smoothness
+        # C2 by the verdict knot_smoothness gives (its own computation of it), so a spline
+        # that is accepted is one that knot_smoothness calls C2
+        from .smoothness import knot_jumps
 
-        report = knot_smoothness(self, rtol=SPLINE_CHECK_RTOL)
-        for k in report:
-            if not k.c2:
-                name, jump, rel = (("angular velocity", k.omega_jump, k.omega_jump_rel)
-                                   if not k.c1 else
-                                   ("angular acceleration", k.alpha_jump, k.alpha_jump_rel))
-                raise ValueError(
-                    f"times: scipy's RotationSpline did not converge for these keys and key "
-                    f"times: its {name} jumps by {jump:.3g} at keys[{k.knot}] (relative "
-                    f"{rel:.2g}); it is not C2 here; use method='c2'")
+        _, _, _, _, wj, aj, wjr, ajr, c1, c2 = knot_jumps(self, SPLINE_CHECK_RTOL)
+        if not c2.all():
+            m = int(np.argmax(~c2))
+            name, jump, rel = (("angular velocity", wj[m], wjr[m]) if not c1[m] else
+                               ("angular acceleration", aj[m], ajr[m]))
+            raise ValueError(
+                f"times: scipy's RotationSpline did not converge for these keys and key "
+                f"times: its {name} jumps by {jump:.3g} at keys[{m + 1}] (relative "
+                f"{rel:.2g}); it is not C2 here; use method='c2'")

@@ -304,6 +304,34 @@ def curve_scales(curve, per_segment: int = 9, peaks=None):
     return scale_w, max(float(a.max()), scale_w / float(np.median(curve.dt)))
 
 
+def knot_jumps(curve, rtol: float = SMOOTH_RTOL, peaks=None):
+    """What :func:`knot_smoothness` decides at the interior knots of ``curve`` (n >= 3 keys),
+    as arrays (n - 2, ...): the one-sided world angular velocities and accelerations ``wl, wr,
+    al, ar``, the jumps ``wj, aj``, their relative sizes ``wjr, ajr`` and the verdicts ``c1,
+    c2``. ``peaks``: :func:`segment_peaks` of the curve, if already known. No validation."""
+    n = curve.n_keys
+    peaks = segment_peaks(curve) if peaks is None else peaks
+    left = np.arange(n - 2)
+    right = left + 1
+    # both sides of every knot in one evaluation: the end of the segment before, the start
+    # of the one after
+    w, a = curve.rates_on_segments(np.concatenate((left, right)),
+                                   np.concatenate((np.ones(n - 2), np.zeros(n - 2))), "world")
+    wl, wr, al, ar = w[:n - 2], w[n - 2:], a[:n - 2], a[n - 2:]
+    wj = np.linalg.norm(wr - wl, axis=-1)
+    aj = np.linalg.norm(ar - al, axis=-1)
+    # each knot against its own neighbourhood: the two segments beside it (a fast or slow
+    # segment elsewhere does not change its verdict)
+    seg_w = peaks[0]
+    seg_a = np.maximum(peaks[1], peaks[0] / np.asarray(curve.dt, float))
+    wjr = _relative(wj, _reference(wl, wr, np.maximum(seg_w[left], seg_w[right])))
+    ajr = _relative(aj, _reference(al, ar, np.maximum(seg_a[left], seg_a[right])))
+    dt_local = np.minimum(curve.dt[:-1], curve.dt[1:])
+    c1 = (wjr <= rtol) | (wj <= ROUNDING_OMEGA / dt_local)
+    c2 = c1 & ((ajr <= rtol) | (aj <= ROUNDING_ALPHA / dt_local**2))
+    return wl, wr, al, ar, wj, aj, wjr, ajr, c1, c2
+
+
 def knot_smoothness(keys, method=None, rtol: float = SMOOTH_RTOL, *, times=None,
                     hold_tol=None, **options) -> SmoothnessReport:
     r"""Measure the smoothness of a planned curve at each interior knot, and its holds.
@@ -350,26 +378,10 @@ def knot_smoothness(keys, method=None, rtol: float = SMOOTH_RTOL, *, times=None,
     if n < 3:
         return SmoothnessReport(method=curve.method, knots=[], rtol=rtol, param=curve.param,
                                 holds=holds, scale_omega=scale_w, scale_alpha=scale_a)
+    wl, wr, al, ar, wj, aj, wjr, ajr, c1, c2 = knot_jumps(curve, rtol, peaks)
     left = np.arange(n - 2)
-    right = left + 1
-    ones, zeros = np.ones(n - 2), np.zeros(n - 2)
-    wl = curve.on_segments(left, ones, 1, "world")
-    wr = curve.on_segments(right, zeros, 1, "world")
-    al = curve.on_segments(left, ones, 2, "world")
-    ar = curve.on_segments(right, zeros, 2, "world")
-    ql = curve.on_segments(left, ones, 0)
-    qr = curve.on_segments(right, zeros, 0)
-    wj = np.linalg.norm(wr - wl, axis=-1)
-    aj = np.linalg.norm(ar - al, axis=-1)
-    # each knot against its own neighbourhood: the two segments beside it (a fast or slow
-    # segment elsewhere does not change its verdict)
-    seg_w = peaks[0]
-    seg_a = np.maximum(peaks[1], peaks[0] / np.asarray(curve.dt, float))
-    wjr = _relative(wj, _reference(wl, wr, np.maximum(seg_w[left], seg_w[right])))
-    ajr = _relative(aj, _reference(al, ar, np.maximum(seg_a[left], seg_a[right])))
-    dt_local = np.minimum(curve.dt[:-1], curve.dt[1:])
-    c1 = (wjr <= rtol) | (wj <= ROUNDING_OMEGA / dt_local)
-    c2 = c1 & ((ajr <= rtol) | (aj <= ROUNDING_ALPHA / dt_local**2))
+    ql = curve.on_segments(left, np.ones(n - 2), 0)
+    qr = curve.on_segments(left + 1, np.zeros(n - 2), 0)
     # Hopf image velocity: the relabelled velocity of the body y axis, omega x R(q) e_y
     ey = np.array([0.0, 1.0, 0.0])
     hl = _relabel(_cross(wl, _rotate(ql, ey)))

@@ -30,6 +30,18 @@ def test_same_curve_as_scipy_and_its_rate_is_body_frame(rng):
     np.testing.assert_allclose(curve(times[0], 1, "body"), first, atol=1e-12)
 
 
+@pytest.mark.parametrize("n", [2, 3, 7, 60])
+def test_own_solver_gives_scipys_coefficients_to_the_last_bit(n):
+    # quatplan runs scipy's iteration itself (the matrix factored once): the same coefficients,
+    # with unit knots and with uneven times, with keys that turn far (the iteration's work)
+    rng = np.random.default_rng(20 + n)
+    keys = qp.hemisphere_consistent(random_unit_quaternions(rng, n))
+    for times in (np.arange(float(n)), np.cumsum(rng.uniform(0.2, 3.0, n))):
+        curve = qp.Curve(keys, "spline", times=times)
+        ref = np.moveaxis(scipy_spline(curve.keys, times, 100).interpolator.c, 0, 1)
+        np.testing.assert_array_equal(curve._coef, ref)
+
+
 def test_one_sided_values_at_knots_come_from_each_segment():
     # scipy evaluates a knot on the right-hand segment only; quatplan evaluates each side
     keys = qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES)
