@@ -20,8 +20,19 @@ Rows, each at N samples through the same keys (one process, same samples for eve
   of angular velocity). quatplan's ``"spline"`` and ``"log_bspline"`` are the same curves as
   scipy's ``RotationSpline`` and InterpolatePy's ``LogQuaternionInterpolation``: their rows are
   like-for-like.
-- Building each curve through the 50 keys, and ``quatplan.time_optimal`` on the 50-key ``"c2"``
-  curve (omega_max 1 rad/s, alpha_max 2 rad/s^2): time per call (no peer computes it).
+- Building each method's curve through 50, 2,000 and 20,000 keys (``--build-keys``), keys given
+  as (n, 4) numpy arrays to every library and any conversion a library needs counted (scipy's
+  ``Rotation.from_quat``, InterpolatePy's list of ``Quaternion`` objects), beside the peers
+  that build the same kind of curve: scipy's ``Slerp`` for ``"slerp"``, its ``RotationSpline``
+  (100 and its default 10 iterations) for ``"spline"``, InterpolatePy's ``SquadC2`` and
+  ``LogQuaternionInterpolation`` (C2 curves through the keys) for ``"c2"`` and
+  ``"log_bspline"``. ``"squad"`` and ``"squad_timed"`` have no peer: numpy-quaternion's
+  ``squad`` builds nothing, it computes its controls inside every call (timed in the SQUAD
+  rows). InterpolatePy's ``LogQuaternionInterpolation`` grows quadratically with the keys
+  (2 s at 2,000 keys), so it is timed up to ``--build-quadratic-max`` keys (default 2,000).
+  The build time per key across the sizes shows the growth (linear: flat per key).
+- ``quatplan.time_optimal`` on the 50-key ``"c2"`` curve (omega_max 1 rad/s, alpha_max 2
+  rad/s^2): time per call (no peer computes it).
 
 In the rows after the first three the curves are built once, outside the timed calls: the time
 is evaluation only. scipy's ``RotationSpline`` runs its solver for at most ``MAX_ITER = 10``
@@ -75,8 +86,14 @@ except ImportError:  # pragma: no cover
 SAME_TOL = 1e-6
 #: The time_optimal limits of the issue.
 OMEGA_MAX, ALPHA_MAX = 1.0, 2.0
-#: The targets of the issue.
+#: The targets of the issue: peak traced memory over the output on every rate row from
+#: ``MEMORY_FROM`` samples on.
 MEMORY_TARGET = 1.3
+MEMORY_FROM = 1e6
+#: Key counts of the construction rows, and at least this many seconds of repeats per entry
+#: (a 50-key build takes well under a millisecond: best of many calls, not of 3).
+BUILD_KEYS = (50, 2000, 20000)
+BUILD_SECONDS = 0.3
 
 
 def make_keys(n, seed=7):
@@ -103,8 +120,9 @@ def rotation_gap(a, b):
 class Row:
     """One benchmark row: quatplan and its peers, computing values, rates, or one call."""
 
-    def __init__(self, name, kind, n=None):
+    def __init__(self, name, kind, n=None, keys=None, method=None):
         self.name, self.kind, self.n = name, kind, n  # kind: "values", "rates" or "call"
+        self.keys, self.method = keys, method         # of a construction row
         self.libs = []
 
     def add(self, label, fn, same=True):
@@ -250,24 +268,48 @@ def cases(n_samples, curves, scalar_max, notes):
     return out
 
 
+def build_rows(sizes, quadratic_max, notes):
+    """Building each method's curve through ``sizes`` keys, beside the peers that build the
+    same kind of curve (keys as numpy arrays everywhere, conversions counted)."""
+    rows = []
+    for n in sizes:
+        k = make_keys(n)
+        t = np.arange(float(n))
+
+        def row(method, k=k, n=n):
+            r = Row(f"build {method}, {n:,} keys", "call", n=f"{n:,} keys", keys=n,
+                    method=method)
+            return r.add(f"quatplan {method}", lambda: qp.Curve(k, method))
+
+        rows.append(row("slerp").add("scipy Slerp (from_quat counted)",
+                                     lambda k=k, t=t: Slerp(t, scipy_rot(k))))
+        rows.append(row("squad"))
+        rows.append(row("squad_timed"))
+        rows.append(row("spline")
+                    .add("scipy RotationSpline (MAX_ITER=100)",
+                         lambda k=k, t=t: peers.scipy_rotation_spline(k, t, max_iter=100))
+                    .add("scipy RotationSpline (default MAX_ITER=10)",
+                         lambda k=k, t=t: RotationSpline(t, scipy_rot(k))))
+        for method in ("c2", "log_bspline"):
+            r = row(method)
+            if peers.HAS_INTERPOLATEPY:
+                r.add("InterpolatePy SquadC2", lambda k=k, t=t: peers.interpolatepy_squad_c2(k, t))
+                if n <= quadratic_max:
+                    r.add("InterpolatePy LogQuaternionInterpolation",
+                          lambda k=k, t=t: peers.interpolatepy_log_quaternion(k, t))
+            rows.append(r)
+        if peers.HAS_INTERPOLATEPY and n > quadratic_max:
+            notes.add(f"InterpolatePy LogQuaternionInterpolation is not built at more than "
+                      f"{quadratic_max:,} keys (--build-quadratic-max): its build grows "
+                      "quadratically (see its time per key at 50 and 2,000 keys).")
+    notes.add("squad and squad_timed have no construction peer: numpy-quaternion's squad "
+              "computes its controls inside every call (the SQUAD rows time it whole).")
+    return rows
+
+
 def once_rows(curves, notes):
-    """Rows that do not depend on N: building the curves, and time_optimal."""
-    k50 = make_keys(50)
-    t50 = np.arange(50.0)
-    row = Row("build the curve, 50 keys", "call", n="50 keys")
-    row.add("quatplan c2", lambda: qp.Curve(k50, "c2"))
-    row.add("quatplan spline (scipy's solver, 100 iterations, checked)",
-            lambda: qp.Curve(k50, "spline"), same=False)
-    row.add("scipy RotationSpline (MAX_ITER=100)",
-            lambda: peers.scipy_rotation_spline(k50, t50, max_iter=100), same=False)
-    row.add("scipy RotationSpline (default MAX_ITER=10)",
-            lambda: RotationSpline(t50, scipy_rot(k50)), same=False)
-    if peers.HAS_INTERPOLATEPY:
-        row.add("InterpolatePy SquadC2", lambda: peers.interpolatepy_squad_c2(k50, t50),
-                same=False)
-        row.add("InterpolatePy LogQuaternionInterpolation",
-                lambda: peers.interpolatepy_log_quaternion(k50, t50), same=False)
-    rows = [row]
+    """``time_optimal`` (a row that does not depend on N)."""
+    rows = []
     time_optimal = getattr(qp, "time_optimal", None)
     if time_optimal is None:
         notes.add("time_optimal row skipped: quatplan.time_optimal is absent in this checkout "
@@ -280,13 +322,15 @@ def once_rows(curves, notes):
     return rows
 
 
-def best_time(fn, repeat):
-    best = np.inf
-    for _ in range(repeat):
+def best_time(fn, repeat, seconds=0.0):
+    """Best of ``repeat`` calls, and of more while the calls so far took under ``seconds``."""
+    best, spent, calls = np.inf, 0.0, 0
+    while calls < repeat or spent < seconds:
         gc.collect()
         t0 = time.perf_counter()
         fn()
-        best = min(best, time.perf_counter() - t0)
+        dt = time.perf_counter() - t0
+        best, spent, calls = min(best, dt), spent + dt, calls + 1
     return best
 
 
@@ -322,10 +366,11 @@ class Notes:
 
 def run_row(row, n, repeat, emit, records, trace=True):
     t_ref = ref = None
+    seconds = BUILD_SECONDS if row.keys is not None else 0.0
     for label, fn, same in row.libs:
         if trace:
             result, peak = traced_call(fn)
-            t = best_time(fn, repeat)
+            t = best_time(fn, repeat, seconds)
         else:  # the untraced first call is one of the repeats
             gc.collect()
             t0 = time.perf_counter()
@@ -354,21 +399,45 @@ def run_row(row, n, repeat, emit, records, trace=True):
             continue  # a reference cost, not a peer's result
         records.append(dict(row=row.name, n=n, lib=label, t=t, kind=row.kind,
                             quatplan=label.startswith("quatplan"), ratio=t / t_ref,
-                            mem=None if out_bytes is None else peak / out_bytes))
+                            mem=None if out_bytes is None else peak / out_bytes,
+                            keys=row.keys, method=row.method))
 
 
 def summary(records, emit):
-    """The issue's targets, read off the table."""
+    """The issue's targets, read off the table: each stated, with whether it is met."""
     emit("")
-    emit("Targets (issue 9):")
+    emit("Targets (issue 20):")
     slower = [r for r in records if not r["quatplan"] and r["ratio"] < 1.0]
     if slower:
-        emit("- quatplan fastest on every row: no. Faster than quatplan: " + "; ".join(
-            f"{r['lib']} on '{r['row']}' at {r['n']:.0e} ({1 / r['ratio']:.2f}x quatplan's speed)"
-            if r["kind"] != "call" else f"{r['lib']} on '{r['row']}' ({r['ratio']:.2f} of "
-            "quatplan's time)" for r in slower) + ".")
+        emit("- quatplan at or ahead of the fastest peer on every row: no. Faster than "
+             "quatplan: " + "; ".join(
+                 f"{r['lib']} on '{r['row']}' at {r['n']:.0e} ({1 / r['ratio']:.2f}x "
+                 "quatplan's speed)" if r["kind"] != "call" else
+                 f"{r['lib']} on '{r['row']}' ({r['ratio']:.2f} of quatplan's time)"
+                 for r in slower) + ".")
     else:
-        emit("- quatplan fastest on every row: yes.")
+        emit("- quatplan at or ahead of the fastest peer on every row: yes.")
+    builds = [r for r in records if r["keys"] is not None]
+    if builds:
+        parts = []
+        for method in dict.fromkeys(r["method"] for r in builds):
+            mine = {r["keys"]: r["t"] for r in builds if r["method"] == method and r["quatplan"]}
+            text = ", ".join(f"{1e3 * t:.3g} ms" for t in mine.values())
+            peers_here = [r for r in builds if r["method"] == method and not r["quatplan"]]
+            behind = sorted({f"{r['keys']:,}" for r in peers_here if r["ratio"] < 1.0},
+                            key=lambda x: int(x.replace(",", "")))
+            verdict = ("no peer" if not peers_here else "ahead of every peer at every size"
+                       if not behind else f"behind a peer at {', '.join(behind)} keys")
+            sizes = sorted(mine)
+            growth = ""
+            if len(sizes) > 1:
+                per = [mine[s] / s for s in sizes]
+                growth = (f"; per key {per[-1] / per[0]:.2f}x from {sizes[0]:,} to "
+                          f"{sizes[-1]:,} keys, {per[-1] / per[-2]:.2f}x from {sizes[-2]:,}")
+            parts.append(f"{method} {text} ({verdict}{growth})")
+        emit(f"- construction at {', '.join(f'{s:,}' for s in sorted({r['keys'] for r in builds}))}"
+             " keys, at or ahead of the fastest peer, cost linear in the keys (per-key ratio "
+             "near 1 or below): " + "; ".join(parts) + ".")
     mine = [r for r in records if r["quatplan"] and r["kind"] != "call"]
     flat = []
     for name in dict.fromkeys(r["row"] for r in mine):
@@ -378,12 +447,15 @@ def summary(records, emit):
             flat.append(f"{name}: {lo:.0f}-{hi:.0f} ns ({hi / lo:.2f}x)")
     if flat:
         emit("- per-sample cost across sizes (quatplan; min-max, ratio): " + "; ".join(flat) + ".")
-    big = max((r["n"] for r in mine), default=None)
-    if big is not None:
-        over = [f"{r['row']} {r['mem']:.2f}" for r in mine if r["n"] == big
-                and r["mem"] > MEMORY_TARGET]
-        emit(f"- peak memory at most {MEMORY_TARGET} x output at N = {big:.0e}: "
-             + ("yes." if not over else "no: " + "; ".join(over) + "."))
+    rates = [r for r in mine if r["kind"] == "rates" and r["n"] >= MEMORY_FROM]
+    if rates:
+        sizes = sorted({r["n"] for r in rates})
+        over = [f"{r['row']} at {r['n']:.0e} {r['mem']:.2f}" for r in rates
+                if r["mem"] > MEMORY_TARGET]
+        worst = max(r["mem"] for r in rates)
+        emit(f"- peak traced memory at most {MEMORY_TARGET} x output on every rate row at "
+             f"N = {', '.join(f'{s:.0e}' for s in sizes)}: "
+             + (f"yes (at most {worst:.2f})." if not over else "no: " + "; ".join(over) + "."))
 
 
 def versions():
@@ -403,6 +475,11 @@ def main(argv=None):
     ap.add_argument("--no-trace-calls", action="store_true",
                     help="skip tracemalloc on the per-call rows (time_optimal runs ~10x slower "
                          "under it)")
+    ap.add_argument("--build-keys", nargs="+", type=int, default=list(BUILD_KEYS),
+                    help="key counts of the construction rows")
+    ap.add_argument("--build-quadratic-max", type=int, default=2000,
+                    help="most keys at which InterpolatePy's LogQuaternionInterpolation "
+                         "(quadratic build) is built")
     ap.add_argument("--out", type=Path, help="also write the table to this file")
     args = ap.parse_args(argv)
     lines = []
@@ -432,6 +509,8 @@ def main(argv=None):
         for n in (int(s) for s in args.sizes):
             for row in cases(n, curves, args.scalar_max, notes):
                 run_row(row, n, args.repeat, emit, records)
+        for row in build_rows(args.build_keys, args.build_quadratic_max, notes):
+            run_row(row, None, args.repeat, emit, records, trace=not args.no_trace_calls)
         for row in once_rows(curves, notes):
             run_row(row, None, args.repeat, emit, records, trace=not args.no_trace_calls)
     finally:

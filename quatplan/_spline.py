@@ -298,8 +298,10 @@ class SplineCurve(ChartCurve):
             return
         # C2 by the verdict knot_smoothness gives (its own computation of it), so a spline
         # that is accepted is one that knot_smoothness calls C2
-        from .smoothness import knot_jumps
+        from .smoothness import knot_jumps, knots_clearly_c2
 
+        if knots_clearly_c2(self, SPLINE_CHECK_RTOL):  # the knots' rates say so already
+            return
         _, _, _, _, wj, aj, wjr, ajr, c1, c2 = knot_jumps(self, SPLINE_CHECK_RTOL)
         if not c2.all():
             m = int(np.argmax(~c2))

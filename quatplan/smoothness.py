@@ -304,6 +304,34 @@ def curve_scales(curve, per_segment: int = 9, peaks=None):
     return scale_w, max(float(a.max()), scale_w / float(np.median(curve.dt)))
 
 
+def _knot_rates(curve):
+    """The one-sided world angular velocities and accelerations at the interior knots,
+    ``wl, wr, al, ar`` (n - 2, 3) each: both sides in one evaluation (the end of the segment
+    before, the start of the one after)."""
+    m = curve.n_keys - 2
+    seg = np.arange(m)
+    w, a = curve.rates_on_segments(np.concatenate((seg, seg + 1)),
+                                   np.concatenate((np.ones(m), np.zeros(m))), "world")
+    return w[:m], w[m:], a[:m], a[m:]
+
+
+def knots_clearly_c2(curve, rtol: float = SMOOTH_RTOL):
+    """True where :func:`knot_jumps` certainly calls every interior knot C2, from the knots'
+    own rates alone (no samples of the segments): each jump at most half of ``rtol`` times
+    the larger one-sided value (the reference of the verdict is never below that value, so
+    the verdict's relative jump is then below ``rtol`` whatever the segments' peaks), or at
+    the level of rounding. False says nothing: ask :func:`knot_jumps`. No validation."""
+    wl, wr, al, ar = _knot_rates(curve)
+    dt_local = np.minimum(curve.dt[:-1], curve.dt[1:])
+    ok = []
+    for left, right, floor in ((wl, wr, ROUNDING_OMEGA / dt_local),
+                               (al, ar, ROUNDING_ALPHA / dt_local**2)):
+        jump = np.linalg.norm(right - left, axis=-1)
+        local = np.maximum(np.linalg.norm(left, axis=-1), np.linalg.norm(right, axis=-1))
+        ok.append(((local > 0) & (jump <= 0.5 * rtol * local)) | (jump <= floor))
+    return bool(np.all(ok[0] & ok[1]))
+
+
 def knot_jumps(curve, rtol: float = SMOOTH_RTOL, peaks=None):
     """What :func:`knot_smoothness` decides at the interior knots of ``curve`` (n >= 3 keys),
     as arrays (n - 2, ...): the one-sided world angular velocities and accelerations ``wl, wr,
@@ -313,11 +341,7 @@ def knot_jumps(curve, rtol: float = SMOOTH_RTOL, peaks=None):
     peaks = segment_peaks(curve) if peaks is None else peaks
     left = np.arange(n - 2)
     right = left + 1
-    # both sides of every knot in one evaluation: the end of the segment before, the start
-    # of the one after
-    w, a = curve.rates_on_segments(np.concatenate((left, right)),
-                                   np.concatenate((np.ones(n - 2), np.zeros(n - 2))), "world")
-    wl, wr, al, ar = w[:n - 2], w[n - 2:], a[:n - 2], a[n - 2:]
+    wl, wr, al, ar = _knot_rates(curve)
     wj = np.linalg.norm(wr - wl, axis=-1)
     aj = np.linalg.norm(ar - al, axis=-1)
     # each knot against its own neighbourhood: the two segments beside it (a fast or slow

@@ -27,7 +27,8 @@ EXAMPLES = {"paper": (qp.paper_key_poses(), None), "seam": SEAM}
 @pytest.mark.slow
 def test_benchmark_runs_and_writes_every_quatplan_row(tmp_path, capsys):
     out = tmp_path / "interpolation.md"
-    bench.main(["--sizes", "2000", "--repeat", "1", "--no-trace-calls", "--out", str(out)])
+    bench.main(["--sizes", "2000", "--repeat", "1", "--no-trace-calls", "--build-keys", "50",
+                "60", "--out", str(out)])
     text = out.read_text()
     assert text == capsys.readouterr().out
     lines = text.splitlines()
@@ -38,14 +39,16 @@ def test_benchmark_runs_and_writes_every_quatplan_row(tmp_path, capsys):
     for name in ("slerp, 2 keys", "interpolate squad, 50 keys",
                  "angular velocity (body), spline, 50 keys",
                  "angular velocity (world), squad, 50 keys", "values, c2, 50 keys",
-                 "angular velocity (body), c2, 50 keys", "build the curve, 50 keys"):
+                 "angular velocity (body), c2, 50 keys", "build c2, 50 keys",
+                 "build spline, 60 keys", *(f"build {m}, 50 keys" for m in qp.METHODS)):
         assert name in quatplan_rows
     assert any(name.startswith("time_optimal, c2 curve, 50 keys") for name in quatplan_rows)
     for r in rows[1:]:
         assert float(r[3]) > 0 and r[-1].endswith(" |")
         if r[2] == "quatplan":
             assert r[-1] == "1.00 |"
-    assert "Targets (issue 9):" in lines
+    assert "Targets (issue 20):" in lines
+    assert any(line.startswith("- construction at 50, 60 keys") for line in lines)
 
 
 @pytest.mark.slow

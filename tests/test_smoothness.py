@@ -145,3 +145,25 @@ def test_no_swing_where_the_keys_are_far_apart_or_a_hold():
     held = _kuka([0, 0, 0], [90, 0, 0], [90.0001, 0, 0], [0, 0, 45])
     assert qp.segment_swings(held, "squad") == []              # a hold: hold_excursions's
     assert qp.segment_swings(held, "squad", hold_tol=0.0)[0].segment == 1
+
+
+def test_knots_clearly_c2_never_contradicts_the_verdict():
+    # the spline's construction check trusts knots_clearly_c2 instead of the full verdict:
+    # it may only say True where knot_jumps calls every knot C2 (for C1 methods it must say
+    # False, for C2 ones it should say True)
+    from quatplan.smoothness import knot_jumps, knots_clearly_c2
+
+    rng = np.random.default_rng(2020)
+    for trial in range(12):
+        n = int(rng.integers(3, 9))
+        keys = qp.hemisphere_consistent(qp.normalize(rng.normal(size=(n, 4))))
+        times = None if trial % 2 else np.cumsum(rng.uniform(0.1, 5.0, n))
+        for method in qp.METHODS:
+            try:
+                curve = qp.Curve(keys, method, times)
+            except ValueError:
+                continue
+            clear = knots_clearly_c2(curve)
+            assert not clear or bool(knot_jumps(curve)[-1].all()), (trial, method)
+            if method in ("c2", "log_bspline"):
+                assert clear, (trial, method)
