@@ -61,7 +61,7 @@ from ._algebra import (
 )
 from ._curve import ChartCurve
 from ._so3 import rotvec_to_quaternion
-from ._spline import cubic_pieces, slope_system
+from ._spline import cubic_pieces, slope_system, tridiagonal_solve
 from ._validation import check_choice
 
 #: |w| of a step's relative rotation below which the step is a half turn (a tie: both signs of
@@ -81,9 +81,11 @@ def _away_from_minus_one_at_ties(k: np.ndarray) -> np.ndarray:
     tie-break of :func:`quatplan.hemisphere_consistent` may give -1, which has no logarithm.
     Then the key and all after it are negated: +1 there, and every later step keeps its sign.
     A key of -1 reached by steps shorter than a half turn (a full turn in three 120 deg steps)
-    stays, and is refused. One pass over the keys (not over samples)."""
+    stays, and is refused. A loop over the keys that are +1 or -1 only: negating keys never
+    makes another key one of them."""
     k = k.copy()
-    for j in range(1, len(k)):
+    candidates = (np.linalg.norm(k[:, 1:], axis=-1) <= 1e-12) & (k[:, 0] != 0)
+    for j in np.flatnonzero(candidates[1:]) + 1:
         step_w = float(np.dot(k[j - 1], k[j]))
         if _is_minus_one(k[j]) and abs(step_w) <= TIE:
             k[j:] *= -1.0
@@ -97,14 +99,12 @@ def _repeated_end_pieces(p: np.ndarray, dt: np.ndarray) -> np.ndarray:
     :math:`\ddot p = -2\dot p/\Delta t_{n-2}` at the last: for unit intervals the uniform
     cubic B-spline whose end control points are repeated. One banded solve for the slopes
     :math:`m` at the knots; then each segment's Hermite cubic."""
-    from scipy.linalg import solve_banded
-
     s = np.diff(p, axis=0) / dt[:, None]                     # chord slopes (n - 1, 3)
     ab, rhs = slope_system(s, dt)                             # the interior knots
     # the ends: 3 m0 + m1 = 3 s0 and m_{n-2} + 3 m_{n-1} = 3 s_{n-2}
     ab[1, 0], ab[0, 1], rhs[0] = 3.0, 1.0, 3.0 * s[0]
     ab[1, -1], ab[2, -2], rhs[-1] = 3.0, 1.0, 3.0 * s[-1]
-    m = solve_banded((1, 1), ab, rhs)
+    m = tridiagonal_solve(ab, rhs)
     d = dt[:, None]
     c3 = (m[:-1] + m[1:] - 2.0 * s) / d**2
     c2 = (3.0 * s - 2.0 * m[:-1] - m[1:]) / d
