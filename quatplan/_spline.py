@@ -265,8 +265,9 @@ class SplineCurve(ChartCurve):
             raise ValueError(f"times: scipy's RotationSpline cannot be built for these keys and "
                              f"key times ({type(exc).__name__}: {exc}); use method='c2'") from None
         if not np.all(np.isfinite(self._coef)):
-            raise ValueError("times: scipy's RotationSpline solver produced non-finite "
-                             "coefficients for these keys and key times; use method='c2'")
+            raise ValueError("times: scipy's RotationSpline cannot be built for these keys and "
+                             "key times (its solver gives non-finite coefficients); use "
+                             "method='c2'")
         self._check()
 
     def _phi(self, i, h):
