@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from .plotting import COLOURS, _exactly, on_grid, settle_limits
-from .tool_timing import BINDS
+from .tool_timing import bound_intervals
 
 #: The colour of each limit, the same in every figure.
 LIMIT_COLOURS = {"angular velocity": COLOURS[0], "angular acceleration": COLOURS[2],
@@ -87,20 +87,6 @@ def tcp_path_axes(paths: dict, keys, title: str = "", unit: str = "mm"):
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return fig
-
-
-def bound_intervals(t, ratios: dict, binds: float = BINDS) -> dict:
-    """Where each limit binds: per name, the time intervals ``[(t0, t1), ...]`` over which its
-    ratio is at least ``1 - binds``, from samples ``t`` (increasing) and ``ratios`` (name ->
-    array like ``t``), as :meth:`quatplan.Motion.sampled_ratios` gives them."""
-    t = np.asarray(t, float)
-    out = {}
-    for name, r in ratios.items():
-        on = np.asarray(r) >= 1.0 - binds
-        edges = np.flatnonzero(np.diff(np.r_[0, on.astype(int), 0]))
-        out[name] = [(float(t[a]), float(t[b - 1])) for a, b in zip(edges[::2], edges[1::2],
-                                                                     strict=True) if b - 1 > a]
-    return out
 
 
 @_exactly

@@ -70,16 +70,27 @@ def _alone(path, *args, **kwargs):
         raise
 
 
-def binding_shares(t, ratios: dict, binds: float = BINDS) -> dict:
-    """The fraction of the time from ``t[0]`` to ``t[-1]`` during which each limit binds (its
-    ratio at least ``1 - binds``), from increasing samples ``t`` and ``ratios`` (name -> array
-    like ``t``) as :meth:`quatplan.Motion.sampled_ratios` gives them (a sample interval counts
-    where the limit binds at both its ends)."""
+def bound_intervals(t, ratios: dict, binds: float = BINDS) -> dict:
+    """Where each limit binds: per name, the time intervals ``[(t0, t1), ...]`` over which its
+    ratio is at least ``1 - binds``, from increasing samples ``t`` and ``ratios`` (name ->
+    array like ``t``), as :meth:`quatplan.Motion.sampled_ratios` gives them (a run of samples
+    that bind, from its first to its last: a lone sample is no interval)."""
     t = np.asarray(t, float)
-    dt = np.diff(t)
+    out = {}
+    for name, r in ratios.items():
+        on = np.asarray(r) >= 1.0 - binds
+        edges = np.flatnonzero(np.diff(np.r_[0, on.astype(int), 0]))
+        out[name] = [(float(t[a]), float(t[b - 1])) for a, b in zip(edges[::2], edges[1::2],
+                                                                     strict=True) if b - 1 > a]
+    return out
+
+
+def binding_shares(t, ratios: dict, binds: float = BINDS) -> dict:
+    """The fraction of the time from ``t[0]`` to ``t[-1]`` during which each limit binds: the
+    intervals of :func:`bound_intervals`, summed."""
     span = float(t[-1] - t[0])
-    return {name: float(dt[(r[:-1] >= 1 - binds) & (r[1:] >= 1 - binds)].sum() / span)
-            for name, r in ((n, np.asarray(v)) for n, v in ratios.items())}
+    return {name: sum(b - a for a, b in spans) / span
+            for name, spans in bound_intervals(t, ratios, binds).items()}
 
 
 def time_tool(path: ToolPath, omega_max, alpha_max, v_max, a_max, *, per_axis=False,
@@ -88,11 +99,8 @@ def time_tool(path: ToolPath, omega_max, alpha_max, v_max, a_max, *, per_axis=Fa
     both = time_optimal(path, omega_max, alpha_max, v_max=v_max, a_max=a_max,
                         per_axis=per_axis, grid=grid)
     alone = _alone(path.orientation, omega_max, alpha_max, per_axis=per_axis, grid=grid)
-    o = path.orientation
-    held = ToolPath(path.positions, np.tile(o.keys[0], (o.n_keys, 1)), o.method, o.times,
-                    position=path.position_kind, hold_length=path.hold_length)
-    moving = _alone(held, omega_max, alpha_max, v_max=v_max, a_max=a_max, per_axis=per_axis,
-                    grid=grid)
+    moving = _alone(path.with_orientation_held(), omega_max, alpha_max, v_max=v_max,
+                    a_max=a_max, per_axis=per_axis, grid=grid)
     t, ratios = both.sampled_ratios(8)
     return ToolTiming(path, both, alone, moving, binding_shares(t, ratios))
 

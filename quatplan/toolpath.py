@@ -41,6 +41,8 @@ parameter (per second with key times), in the positions' own length unit.
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 
 from ._c2 import _knot_rates, hermite_quintics, quintic_values
@@ -196,6 +198,16 @@ class ToolPath:
             raise ValueError(f"method {o.method!r} has no position counterpart: pass position="
                              f"one of {', '.join(POSITION_KINDS)}")
         return COUNTERPARTS[o.method]
+
+    def with_orientation_held(self) -> ToolPath:
+        """The same position curve with the orientation held at the first key throughout (a
+        SLERP through equal keys: rates exactly zero): the TCP's path alone, for timing it
+        without the orientation (:func:`quatplan.tool_timing.time_tool`)."""
+        o = self.orientation
+        held = copy.copy(self)
+        held.orientation = Curve(np.tile(o.keys[0], (o.n_keys, 1)), "slerp", o.times)
+        held.method = "slerp"
+        return held
 
     @property
     def n_keys(self) -> int:

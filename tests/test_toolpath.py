@@ -432,3 +432,24 @@ def test_a_share_of_the_speed_that_bends_inside_an_interval_is_resolved():
     assert four_ratios(motion, 1.0, 2.0, 100.0, 500.0).max() <= 1 + WITHIN
     _, ratios = motion.sampled_ratios(32)
     assert max(r.max() for r in ratios.values()) <= 1 + WITHIN
+
+
+def test_the_position_alone_keeps_the_tool_path_s_own_position_curve():
+    """time_tool's "position alone" holds the orientation and keeps the position curve as it
+    is, options included: c2 with ends="natural" (it was rebuilt with the default rest ends)."""
+    from quatplan import tool_timing
+
+    rng = np.random.default_rng(8)
+    path = qp.ToolPath(seam_positions(4, rng), random_keys(rng, 4), "c2", ends="natural")
+    held = path.with_orientation_held()
+    u = np.linspace(*path.domain, 101)
+    for order in (0, 1, 2):
+        assert np.array_equal(held.position(u, order), path.position(u, order))
+    assert np.abs(held.orientation(u, 1)).max() == 0
+    x = tool_timing.time_tool(path, 1.0, 2.0, 100.0, 500.0)
+    want = qp.time_optimal(held, 1.0, 2.0, v_max=100.0, a_max=500.0).duration
+    assert x.position.duration == want
+    shares = tool_timing.binding_shares(*x.both.sampled_ratios(8))
+    spans = tool_timing.bound_intervals(*x.both.sampled_ratios(8))
+    assert shares == pytest.approx({k: sum(b - a for a, b in v) / x.both.duration
+                                    for k, v in spans.items()})
