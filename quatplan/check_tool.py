@@ -17,11 +17,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._validation import ANGLE_UNITS
+from .tables import accuracy_text
 from .tool_timing import binding_shares
 
 #: The names of the four limits, in the order the text and the page give them.
 LIMIT_NAMES = ("angular velocity", "angular acceleration", "linear velocity",
                "linear acceleration")
+#: A tool motion stretched by more than this (relative) is warned about.
+STRETCH_WARN = 1e-3
 #: Samples of a motion for its peaks (and every grid point).
 PEAK_SAMPLES = 20_001
 
@@ -87,6 +90,12 @@ def time_tools(analysis, v_max: float, a_max: float, progress=None) -> None:
         ts, ratios = motion.sampled_ratios(8)
         check.tool = ToolCheck(path, motion, motion.duration, peaks,
                                binding_shares(ts, ratios))
+        if motion.scale > 1.0 + STRETCH_WARN:
+            check.warnings.append(
+                f"its tool motion is stretched by {100 * (motion.scale - 1):.3g}% to keep its "
+                "limits: the timing's grid could not be refined where it needed (intervals too "
+                "short to halve in the key times' floating point), so its duration may be that "
+                "much above the optimum.")
         over = {k: v for k, v in peaks.items() if v > 1.001}
         for name, ratio in over.items():       # time_optimal promises 0.1%: a safety net
             check.warnings.append(f"the timed tool motion's {name} is {100 * (ratio - 1):.2f}% "
@@ -119,18 +128,20 @@ def tool_text(analysis) -> list:
     out = ["", f"The tool path, positions and orientations timed together within |w| <= "
                f"{f * W:g} {r}/s, |a| <= {f * A:g} {r}/s^2, |v| <= {V:g} {L}/s and |a| <= "
                f"{Acc:g} {L}/s^2:",
-           f"{'method':12s} {'duration':>9s} {'orient.':>8s} {'+pos.':>7s}  binds (share of "
-           "the time): w  alpha  v  a"]
+           f"{'method':12s} {'duration':>9s} {'within':>8s} {'orient.':>8s} {'+pos.':>7s}  "
+           "binds (share of the time): w  alpha  v  a"]
     for m, c, x in _rows(analysis):
         alone, more = _alone(c, x)
         s = x.shares
-        out.append(f"{m:12s} {x.duration:9.4f} {alone:>8s} {more:>7s}  "
-                   + "  ".join(f"{s[n]:4.0%}" for n in LIMIT_NAMES))
+        out.append(f"{m:12s} {x.duration:9.4f} {accuracy_text(x.accuracy):>8s} {alone:>8s} "
+                   f"{more:>7s}  " + "  ".join(f"{s[n]:4.0%}" for n in LIMIT_NAMES))
     for m, c in analysis.usable.items():
         if getattr(c, "tool_error", None):
             out.append(f"{m:12s} not timed: {c.tool_error}")
-    out.append("orient.: the orientation alone (above; -: not timed, see its warning); +pos.: "
-               "what the positions add; a limit binds where the motion is within 0.1% of it")
+    out.append("within: how far the duration may be above the converged optimum (a motion "
+               "stretched to keep its limits says so here); orient.: the orientation alone "
+               "(above; -: not timed, see its warning); +pos.: what the positions add; a limit "
+               "binds where the motion is within 0.1% of it")
     return out
 
 
@@ -178,13 +189,15 @@ def tool_section(analysis, figures) -> str:
                  f"{L}/s, |a| &le; {Acc:g} {L}/s&sup2; beside the angular ones): the duration, "
                  "the orientation's alone (the section above), what the positions add, and the "
                  "share of the time each limit binds (within 0.1% of it).</p>")
-    head = ["method", "duration (s)", "orientation alone (s)", "+ positions"] + [
+    head = ["method", "duration (s)", "within (of the optimum)", "orientation alone (s)",
+            "+ positions"] + [
         f"binds: {n}" for n in LIMIT_NAMES]
     body = []
     for m, c, x in rows:
         alone, more = _alone(c, x, 3)
         body.append("<tr>" + "".join(f"<td>{v}</td>" for v in (
-            esc(m), f"<strong>{x.duration:.3f}</strong>", alone, more,
+            esc(m), f"<strong>{x.duration:.3f}</strong>", esc(accuracy_text(x.accuracy)),
+            alone, more,
             *(f"{x.shares[n]:.0%}" for n in LIMIT_NAMES))) + "</tr>")
     parts.append('<table class="qp-table"><thead><tr>' + "".join(
         f"<th>{h}</th>" for h in head) + "</tr></thead><tbody>" + "".join(body)

@@ -651,7 +651,7 @@ def test_check_times_the_tool_path_and_writes_its_samples(tmp_path, capsys):
     want = tool_timing.time_tool(seam, 1.0, 2.0, 250.0, 1000.0)
     tool_part = text[text.index("The tool path, positions and orientations"):]
     row = next(line for line in tool_part.splitlines() if line.startswith("c2 "))
-    duration, alone = (float(v) for v in row.split()[1:3])
+    duration, alone = float(row.split()[1]), float(row.split()[-6])   # ("< 0.01%": 2 words)
     assert duration == pytest.approx(want.both.duration, abs=1e-4)
     assert alone == pytest.approx(want.orientation.duration, abs=1e-4)
     assert "The tool path, positions and orientations timed together" in text
@@ -721,6 +721,22 @@ def test_a_tool_that_only_moves_its_tcp_is_timed(tmp_path, capsys):
     text = capsys.readouterr().out
     row = next(line for line in text[text.index("The tool path, positions"):].splitlines()
                if line.startswith("c2 "))
-    assert row.split()[2:4] == ["-", "-"] and "nan" not in text
+    assert row.split()[-6:-4] == ["-", "-"] and "nan" not in text
     # no faster than its length (at least the 700 mm between the keys) at 250 mm/s
     assert float(row.split()[1]) > 700 / 250
+
+
+def test_a_stretched_tool_motion_says_so(tmp_path, capsys):
+    """squad_timed's tool path through keys 1 ms and 1000 s apart: most of its grid is too short
+    to halve in the key times, and its motion is stretched by 27% to keep its limits. The table
+    says how far the duration may be above the optimum, and a warning says why."""
+    csv = tmp_path / "uneven.csv"
+    csv.write_text("time,x,y,z,a,b,c\n0,0,0,0,0,0,0\n0.001,1,0,0,10,0,0\n"
+                   "1000,300,0,0,40,0,0\n1000.5,300,100,0,40,30,0\n")
+    assert cli.main(["check", str(csv), "--method", "squad_timed", "--out",
+                     str(tmp_path / "u.html"), *TOOL_LIMITS]) == 0
+    text = capsys.readouterr().out
+    row = next(line for line in text[text.index("The tool path, positions"):].splitlines()
+               if line.startswith("squad_timed "))
+    assert float(row.split()[2].rstrip("%")) > 20
+    assert "squad_timed: its tool motion is stretched by 27.1% to keep its limits" in text
