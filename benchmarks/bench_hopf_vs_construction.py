@@ -37,15 +37,24 @@ def main(argv=None):
     keys = qp.paper_key_poses()
     q = qp.interpolate(keys, np.linspace(0, 2, args.n), "squad")
     s0 = np.array([1.0, 0.0, 0.0])
-    rows = [("Hopf map, eq. (10): hopf(q)", best(lambda: qp.hopf(q), args.repeat)),
-            ("construction curve, eqs. (12)-(13): construction_curve(P0, q, s0)",
-             best(lambda: qp.construction_curve(keys[0], q, s0), args.repeat))]
+    rows = [
+        ("Hopf map, eq. (10): hopf(q)", best(lambda: qp.hopf(q), args.repeat)),
+        (
+            "construction curve, eqs. (12)-(13): construction_curve(P0, q, s0)",
+            best(lambda: qp.construction_curve(keys[0], q, s0), args.repeat),
+        ),
+    ]
     t_hopf = rows[0][1]
-    lines = [f"N = {args.n} points, best of {args.repeat}; python {platform.python_version()}, "
-             f"numpy {np.__version__}, {platform.machine()}", "",
-             "| computation | time (s) | ns/point | time vs Hopf |", "|---|---|---|---|"]
-    lines += [f"| {name} | {t:.4f} | {1e9 * t / args.n:.1f} | {t / t_hopf:.2f} |"
-              for name, t in rows]
+    lines = [
+        f"N = {args.n} points, best of {args.repeat}; python {platform.python_version()}, "
+        f"numpy {np.__version__}, {platform.machine()}",
+        "",
+        "| computation | time (s) | ns/point | time vs Hopf |",
+        "|---|---|---|---|",
+    ]
+    lines += [
+        f"| {name} | {t:.4f} | {1e9 * t / args.n:.1f} | {t / t_hopf:.2f} |" for name, t in rows
+    ]
     text = "\n".join(lines)
     print(text)
     if args.out:

@@ -122,7 +122,7 @@ class Row:
 
     def __init__(self, name, kind, n=None, keys=None, method=None):
         self.name, self.kind, self.n = name, kind, n  # kind: "values", "rates" or "call"
-        self.keys, self.method = keys, method         # of a construction row
+        self.keys, self.method = keys, method  # of a construction row
         self.libs = []
 
     def add(self, label, fn, same=True):
@@ -163,11 +163,12 @@ def cases(n_samples, curves, scalar_max, notes):
     row.add("scipy Slerp", lambda: np.roll(sl2(t).as_quat(), 1, axis=-1))
     if npq is not None:
         a, b = npq.from_float_array(k2)
-        row.add("numpy-quaternion slerp",
-                lambda: npq.as_float_array(np.slerp_vectorized(a, b, t)))
+        row.add("numpy-quaternion slerp", lambda: npq.as_float_array(np.slerp_vectorized(a, b, t)))
     if quaternion_slerp_batch is not None:
-        row.add("pytransform3d batch slerp",
-                lambda: quaternion_slerp_batch(k2[0], k2[1], t, shortest_path=True))
+        row.add(
+            "pytransform3d batch slerp",
+            lambda: quaternion_slerp_batch(k2[0], k2[1], t, shortest_path=True),
+        )
     out.append(row)
 
     row = Row("interpolate slerp, 50 keys", "values")
@@ -180,6 +181,7 @@ def cases(n_samples, curves, scalar_max, notes):
         def npq_piecewise():
             i = np.minimum(np.floor(u).astype(np.intp), 48)
             return npq.as_float_array(np.slerp_vectorized(R[i], R[i + 1], u - i))
+
         row.add("numpy-quaternion slerp", npq_piecewise)
     if quaternion_slerp_batch is not None:
         bounds = np.searchsorted(u, np.arange(1.0, 49.0), side="left")
@@ -189,9 +191,9 @@ def cases(n_samples, curves, scalar_max, notes):
             res = np.empty((u.size, 4))
             for i in range(49):
                 sl = slice(edges[i], edges[i + 1])
-                res[sl] = quaternion_slerp_batch(k50[i], k50[i + 1], u[sl] - i,
-                                                 shortest_path=True)
+                res[sl] = quaternion_slerp_batch(k50[i], k50[i + 1], u[sl] - i, shortest_path=True)
             return res
+
         row.add("pytransform3d batch slerp", pt3d_piecewise)
     out.append(row)
 
@@ -206,25 +208,31 @@ def cases(n_samples, curves, scalar_max, notes):
     # ---- angular velocity (issue 9, item 5.1) ------------------------------------------------
     cs, csq, cc2, clog = curves["spline"], curves["squad"], curves["c2"], curves["log_bspline"]
     sp = curves["scipy"]
-    out.append(Row("angular velocity (body), spline, 50 keys", "rates")
-               .add("quatplan", lambda: cs(u, 1, frame="body"))
-               .add("scipy RotationSpline (MAX_ITER=100)", lambda: sp(u, 1)))
+    out.append(
+        Row("angular velocity (body), spline, 50 keys", "rates")
+        .add("quatplan", lambda: cs(u, 1, frame="body"))
+        .add("scipy RotationSpline (MAX_ITER=100)", lambda: sp(u, 1))
+    )
 
     row = Row("angular velocity (world), squad, 50 keys", "rates")
     row.add("quatplan", lambda: csq(u, 1))
     if npq is not None:
         R = npq.from_float_array(k50)
         tk = np.arange(50.0)
-        row.add("numpy-quaternion squad + angular_velocity",
-                lambda: npq.angular_velocity(npq.squad(R, tk, u), u))
+        row.add(
+            "numpy-quaternion squad + angular_velocity",
+            lambda: npq.angular_velocity(npq.squad(R, tk, u), u),
+        )
     out.append(row)
 
     # ---- C2 curves (issue 9, item 5.2) -------------------------------------------------------
     scalar = peers.HAS_INTERPOLATEPY and n_samples <= scalar_max
     if peers.HAS_INTERPOLATEPY and not scalar:
-        notes.add(f"InterpolatePy is not timed at N > {scalar_max:.0e} (--scalar-max): it "
-                  "evaluates one time per Python call (~1-2 us with the adapter), 10-25 s per "
-                  "call at 1e7.")
+        notes.add(
+            f"InterpolatePy is not timed at N > {scalar_max:.0e} (--scalar-max): it "
+            "evaluates one time per Python call (~1-2 us with the adapter), 10-25 s per "
+            "call at 1e7."
+        )
     row = Row("values, spline (scipy's curve), 50 keys", "values")
     row.add("quatplan", lambda: cs(u))
     row.add("scipy RotationSpline (MAX_ITER=100)", lambda: peers.scipy_quaternions(sp(u)))
@@ -232,38 +240,49 @@ def cases(n_samples, curves, scalar_max, notes):
 
     if scalar:
         ipl = curves["ip_log"]
-        out.append(Row("values, log_bspline, 50 keys", "values")
-                   .add("quatplan", lambda: clog(u))
-                   .add("InterpolatePy LogQuaternionInterpolation", lambda: ipl.quaternions(u)))
+        out.append(
+            Row("values, log_bspline, 50 keys", "values")
+            .add("quatplan", lambda: clog(u))
+            .add("InterpolatePy LogQuaternionInterpolation", lambda: ipl.quaternions(u))
+        )
 
     row = Row("values, c2, 50 keys", "values")
     row.add("quatplan", lambda: cc2(u))
-    row.add("scipy RotationSpline (MAX_ITER=100)", lambda: peers.scipy_quaternions(sp(u)),
-            same=False)
+    row.add(
+        "scipy RotationSpline (MAX_ITER=100)", lambda: peers.scipy_quaternions(sp(u)), same=False
+    )
     if scalar:
         ips = curves["ip_squad_c2"]
         row.add("InterpolatePy SquadC2", lambda: ips.quaternions(u), same=False)
-        row.add("InterpolatePy LogQuaternionInterpolation", lambda: ipl.quaternions(u),
-                same=False)
+        row.add("InterpolatePy LogQuaternionInterpolation", lambda: ipl.quaternions(u), same=False)
         tl = u.tolist()
 
         def ip_calls_only():
             collections.deque(map(ips._evaluate, tl), maxlen=0)
-        row.add("InterpolatePy SquadC2, its C++ evaluate calls alone (results discarded)",
-                ip_calls_only, same=None)
+
+        row.add(
+            "InterpolatePy SquadC2, its C++ evaluate calls alone (results discarded)",
+            ip_calls_only,
+            same=None,
+        )
     out.append(row)
 
-    out.append(Row("angular velocity (body), c2, 50 keys", "rates")
-               .add("quatplan", lambda: cc2(u, 1, frame="body"))
-               .add("scipy RotationSpline (MAX_ITER=100)", lambda: sp(u, 1), same=False))
+    out.append(
+        Row("angular velocity (body), c2, 50 keys", "rates")
+        .add("quatplan", lambda: cc2(u, 1, frame="body"))
+        .add("scipy RotationSpline (MAX_ITER=100)", lambda: sp(u, 1), same=False)
+    )
     row = Row("angular velocity (world), c2, 50 keys", "rates")
     row.add("quatplan", lambda: cc2(u, 1))
     if scalar:
-        row.add("InterpolatePy SquadC2 evaluate_velocity", lambda: ips.angular_velocity(u),
-                same=False)
-        notes.add("InterpolatePy LogQuaternionInterpolation has no compiled angular velocity "
-                  "(its C++ evaluate_velocity is the derivative of the rotation vector); its "
-                  "get_physical_kinematics is pure Python, ~0.2 ms per sample: not timed.")
+        row.add(
+            "InterpolatePy SquadC2 evaluate_velocity", lambda: ips.angular_velocity(u), same=False
+        )
+        notes.add(
+            "InterpolatePy LogQuaternionInterpolation has no compiled angular velocity "
+            "(its C++ evaluate_velocity is the derivative of the rotation vector); its "
+            "get_physical_kinematics is pure Python, ~0.2 ms per sample: not timed."
+        )
     out.append(row)
     return out
 
@@ -277,33 +296,47 @@ def build_rows(sizes, quadratic_max, notes):
         t = np.arange(float(n))
 
         def row(method, k=k, n=n):
-            r = Row(f"build {method}, {n:,} keys", "call", n=f"{n:,} keys", keys=n,
-                    method=method)
+            r = Row(f"build {method}, {n:,} keys", "call", n=f"{n:,} keys", keys=n, method=method)
             return r.add(f"quatplan {method}", lambda: qp.Curve(k, method))
 
-        rows.append(row("slerp").add("scipy Slerp (from_quat counted)",
-                                     lambda k=k, t=t: Slerp(t, scipy_rot(k))))
+        rows.append(
+            row("slerp").add(
+                "scipy Slerp (from_quat counted)", lambda k=k, t=t: Slerp(t, scipy_rot(k))
+            )
+        )
         rows.append(row("squad"))
         rows.append(row("squad_timed"))
-        rows.append(row("spline")
-                    .add("scipy RotationSpline (MAX_ITER=100)",
-                         lambda k=k, t=t: peers.scipy_rotation_spline(k, t, max_iter=100))
-                    .add("scipy RotationSpline (default MAX_ITER=10)",
-                         lambda k=k, t=t: RotationSpline(t, scipy_rot(k))))
+        rows.append(
+            row("spline")
+            .add(
+                "scipy RotationSpline (MAX_ITER=100)",
+                lambda k=k, t=t: peers.scipy_rotation_spline(k, t, max_iter=100),
+            )
+            .add(
+                "scipy RotationSpline (default MAX_ITER=10)",
+                lambda k=k, t=t: RotationSpline(t, scipy_rot(k)),
+            )
+        )
         for method in ("c2", "log_bspline"):
             r = row(method)
             if peers.HAS_INTERPOLATEPY:
                 r.add("InterpolatePy SquadC2", lambda k=k, t=t: peers.interpolatepy_squad_c2(k, t))
                 if n <= quadratic_max:
-                    r.add("InterpolatePy LogQuaternionInterpolation",
-                          lambda k=k, t=t: peers.interpolatepy_log_quaternion(k, t))
+                    r.add(
+                        "InterpolatePy LogQuaternionInterpolation",
+                        lambda k=k, t=t: peers.interpolatepy_log_quaternion(k, t),
+                    )
             rows.append(r)
         if peers.HAS_INTERPOLATEPY and n > quadratic_max:
-            notes.add(f"InterpolatePy LogQuaternionInterpolation is not built at more than "
-                      f"{quadratic_max:,} keys (--build-quadratic-max): its build grows "
-                      "quadratically (see its time per key at 50 and 2,000 keys).")
-    notes.add("squad and squad_timed have no construction peer: numpy-quaternion's squad "
-              "computes its controls inside every call (the SQUAD rows time it whole).")
+            notes.add(
+                f"InterpolatePy LogQuaternionInterpolation is not built at more than "
+                f"{quadratic_max:,} keys (--build-quadratic-max): its build grows "
+                "quadratically (see its time per key at 50 and 2,000 keys)."
+            )
+    notes.add(
+        "squad and squad_timed have no construction peer: numpy-quaternion's squad "
+        "computes its controls inside every call (the SQUAD rows time it whole)."
+    )
     return rows
 
 
@@ -312,13 +345,20 @@ def once_rows(curves, notes):
     rows = []
     time_optimal = getattr(qp, "time_optimal", None)
     if time_optimal is None:
-        notes.add("time_optimal row skipped: quatplan.time_optimal is absent in this checkout "
-                  "(rerun after merging the branch that adds it).")
+        notes.add(
+            "time_optimal row skipped: quatplan.time_optimal is absent in this checkout "
+            "(rerun after merging the branch that adds it)."
+        )
     else:
         c2 = curves["c2"]
-        rows.append(Row(f"time_optimal, c2 curve, 50 keys, omega_max={OMEGA_MAX:g}, "
-                        f"alpha_max={ALPHA_MAX:g}", "call", n="1 call")
-                    .add("quatplan", lambda: time_optimal(c2, OMEGA_MAX, ALPHA_MAX)))
+        rows.append(
+            Row(
+                f"time_optimal, c2 curve, 50 keys, omega_max={OMEGA_MAX:g}, "
+                f"alpha_max={ALPHA_MAX:g}",
+                "call",
+                n="1 call",
+            ).add("quatplan", lambda: time_optimal(c2, OMEGA_MAX, ALPHA_MAX))
+        )
     return rows
 
 
@@ -393,14 +433,26 @@ def run_row(row, n, repeat, emit, records, trace=True):
             out_bytes = None if result is None else np.asarray(result).nbytes
         ratio = "-" if out_bytes is None else f"{peak / out_bytes:.2f}"
         mib = "-" if peak is None else f"{peak / 2**20:.1f}"
-        emit(f"| {row.name} | {n_text} | {label} | {t:.4f} | {per} | {mib} | "
-             f"{ratio} | {t / t_ref:.2f} |")
+        emit(
+            f"| {row.name} | {n_text} | {label} | {t:.4f} | {per} | {mib} | "
+            f"{ratio} | {t / t_ref:.2f} |"
+        )
         if same is None:
             continue  # a reference cost, not a peer's result
-        records.append(dict(row=row.name, n=n, lib=label, t=t, kind=row.kind,
-                            quatplan=label.startswith("quatplan"), ratio=t / t_ref,
-                            mem=None if out_bytes is None else peak / out_bytes,
-                            keys=row.keys, method=row.method))
+        records.append(
+            dict(
+                row=row.name,
+                n=n,
+                lib=label,
+                t=t,
+                kind=row.kind,
+                quatplan=label.startswith("quatplan"),
+                ratio=t / t_ref,
+                mem=None if out_bytes is None else peak / out_bytes,
+                keys=row.keys,
+                method=row.method,
+            )
+        )
 
 
 def summary(records, emit):
@@ -409,12 +461,18 @@ def summary(records, emit):
     emit("Targets (issue 20):")
     slower = [r for r in records if not r["quatplan"] and r["ratio"] < 1.0]
     if slower:
-        emit("- quatplan at or ahead of the fastest peer on every row: no. Faster than "
-             "quatplan: " + "; ".join(
-                 f"{r['lib']} on '{r['row']}' at {r['n']:.0e} ({1 / r['ratio']:.2f}x "
-                 "quatplan's speed)" if r["kind"] != "call" else
-                 f"{r['lib']} on '{r['row']}' ({r['ratio']:.2f} of quatplan's time)"
-                 for r in slower) + ".")
+        emit(
+            "- quatplan at or ahead of the fastest peer on every row: no. Faster than "
+            "quatplan: "
+            + "; ".join(
+                f"{r['lib']} on '{r['row']}' at {r['n']:.0e} ({1 / r['ratio']:.2f}x "
+                "quatplan's speed)"
+                if r["kind"] != "call"
+                else f"{r['lib']} on '{r['row']}' ({r['ratio']:.2f} of quatplan's time)"
+                for r in slower
+            )
+            + "."
+        )
     else:
         emit("- quatplan at or ahead of the fastest peer on every row: yes.")
     builds = [r for r in records if r["keys"] is not None]
@@ -424,20 +482,31 @@ def summary(records, emit):
             mine = {r["keys"]: r["t"] for r in builds if r["method"] == method and r["quatplan"]}
             text = ", ".join(f"{1e3 * t:.3g} ms" for t in mine.values())
             peers_here = [r for r in builds if r["method"] == method and not r["quatplan"]]
-            behind = sorted({f"{r['keys']:,}" for r in peers_here if r["ratio"] < 1.0},
-                            key=lambda x: int(x.replace(",", "")))
-            verdict = ("no peer" if not peers_here else "ahead of every peer at every size"
-                       if not behind else f"behind a peer at {', '.join(behind)} keys")
+            behind = sorted(
+                {f"{r['keys']:,}" for r in peers_here if r["ratio"] < 1.0},
+                key=lambda x: int(x.replace(",", "")),
+            )
+            verdict = (
+                "no peer"
+                if not peers_here
+                else "ahead of every peer at every size"
+                if not behind
+                else f"behind a peer at {', '.join(behind)} keys"
+            )
             sizes = sorted(mine)
             growth = ""
             if len(sizes) > 1:
                 per = [mine[s] / s for s in sizes]
-                growth = (f"; per key {per[-1] / per[0]:.2f}x from {sizes[0]:,} to "
-                          f"{sizes[-1]:,} keys, {per[-1] / per[-2]:.2f}x from {sizes[-2]:,}")
+                growth = (
+                    f"; per key {per[-1] / per[0]:.2f}x from {sizes[0]:,} to "
+                    f"{sizes[-1]:,} keys, {per[-1] / per[-2]:.2f}x from {sizes[-2]:,}"
+                )
             parts.append(f"{method} {text} ({verdict}{growth})")
-        emit(f"- construction at {', '.join(f'{s:,}' for s in sorted({r['keys'] for r in builds}))}"
-             " keys, at or ahead of the fastest peer, cost linear in the keys (per-key ratio "
-             "near 1 or below): " + "; ".join(parts) + ".")
+        emit(
+            f"- construction at {', '.join(f'{s:,}' for s in sorted({r['keys'] for r in builds}))}"
+            " keys, at or ahead of the fastest peer, cost linear in the keys (per-key ratio "
+            "near 1 or below): " + "; ".join(parts) + "."
+        )
     mine = [r for r in records if r["quatplan"] and r["kind"] != "call"]
     flat = []
     for name in dict.fromkeys(r["row"] for r in mine):
@@ -450,36 +519,56 @@ def summary(records, emit):
     rates = [r for r in mine if r["kind"] == "rates" and r["n"] >= MEMORY_FROM]
     if rates:
         sizes = sorted({r["n"] for r in rates})
-        over = [f"{r['row']} at {r['n']:.0e} {r['mem']:.2f}" for r in rates
-                if r["mem"] > MEMORY_TARGET]
+        over = [
+            f"{r['row']} at {r['n']:.0e} {r['mem']:.2f}" for r in rates if r["mem"] > MEMORY_TARGET
+        ]
         worst = max(r["mem"] for r in rates)
-        emit(f"- peak traced memory at most {MEMORY_TARGET} x output on every rate row at "
-             f"N = {', '.join(f'{s:.0e}' for s in sizes)}: "
-             + (f"yes (at most {worst:.2f})." if not over else "no: " + "; ".join(over) + "."))
+        emit(
+            f"- peak traced memory at most {MEMORY_TARGET} x output on every rate row at "
+            f"N = {', '.join(f'{s:.0e}' for s in sizes)}: "
+            + (f"yes (at most {worst:.2f})." if not over else "no: " + "; ".join(over) + ".")
+        )
 
 
 def versions():
-    return (f"# python {platform.python_version()}, numpy {np.__version__}, scipy "
-            f"{scipy.__version__}, numpy-quaternion {getattr(npq, '__version__', 'absent')}, "
-            f"pytransform3d {getattr(pytransform3d, '__version__', 'absent')}, InterpolatePy "
-            f"{peers.INTERPOLATEPY_VERSION or 'absent'}, quatplan {qp.__version__}, "
-            f"{platform.machine()}")
+    return (
+        f"# python {platform.python_version()}, numpy {np.__version__}, scipy "
+        f"{scipy.__version__}, numpy-quaternion {getattr(npq, '__version__', 'absent')}, "
+        f"pytransform3d {getattr(pytransform3d, '__version__', 'absent')}, InterpolatePy "
+        f"{peers.INTERPOLATEPY_VERSION or 'absent'}, quatplan {qp.__version__}, "
+        f"{platform.machine()}"
+    )
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", nargs="+", type=float, default=[1e5, 1e6, 1e7])
     ap.add_argument("--repeat", type=int, default=3)
-    ap.add_argument("--scalar-max", type=float, default=1e6,
-                    help="largest N at which peers that evaluate one sample per call are timed")
-    ap.add_argument("--no-trace-calls", action="store_true",
-                    help="skip tracemalloc on the per-call rows (time_optimal runs ~10x slower "
-                         "under it)")
-    ap.add_argument("--build-keys", nargs="+", type=int, default=list(BUILD_KEYS),
-                    help="key counts of the construction rows")
-    ap.add_argument("--build-quadratic-max", type=int, default=2000,
-                    help="most keys at which InterpolatePy's LogQuaternionInterpolation "
-                         "(quadratic build) is built")
+    ap.add_argument(
+        "--scalar-max",
+        type=float,
+        default=1e6,
+        help="largest N at which peers that evaluate one sample per call are timed",
+    )
+    ap.add_argument(
+        "--no-trace-calls",
+        action="store_true",
+        help="skip tracemalloc on the per-call rows (time_optimal runs ~10x slower under it)",
+    )
+    ap.add_argument(
+        "--build-keys",
+        nargs="+",
+        type=int,
+        default=list(BUILD_KEYS),
+        help="key counts of the construction rows",
+    )
+    ap.add_argument(
+        "--build-quadratic-max",
+        type=int,
+        default=2000,
+        help="most keys at which InterpolatePy's LogQuaternionInterpolation "
+        "(quadratic build) is built",
+    )
     ap.add_argument("--out", type=Path, help="also write the table to this file")
     args = ap.parse_args(argv)
     lines = []
@@ -489,17 +578,20 @@ def main(argv=None):
         lines.append(line)
 
     emit(versions())
-    emit("| row | N | library | time (s) | ns/sample | peak MiB | peak/output | "
-         "time vs quatplan |")
+    emit("| row | N | library | time (s) | ns/sample | peak MiB | peak/output | time vs quatplan |")
     emit("|---|---|---|---|---|---|---|---|")
     notes, records = Notes(), []
     k50 = make_keys(50)
     curves = build_curves(k50)
     u_check = np.linspace(0.0, 49.0, 20001)
-    gap10 = rotation_gap(peers.scipy_quaternions(curves["scipy10"](u_check)),
-                         peers.scipy_quaternions(curves["scipy"](u_check)))
-    notes.add(f"scipy's default RotationSpline (MAX_ITER=10) and the MAX_ITER=100 one are "
-              f"{np.degrees(gap10):.2g} deg apart on these 50 keys (20001 samples).")
+    gap10 = rotation_gap(
+        peers.scipy_quaternions(curves["scipy10"](u_check)),
+        peers.scipy_quaternions(curves["scipy"](u_check)),
+    )
+    notes.add(
+        f"scipy's default RotationSpline (MAX_ITER=10) and the MAX_ITER=100 one are "
+        f"{np.degrees(gap10):.2g} deg apart on these 50 keys (20001 samples)."
+    )
     # What is alive before the timed calls (modules, the curves, a test session's objects when
     # main runs in-process) is frozen out of the collector, so that the gc.collect() before each
     # timing scans only what the calls made: quick, and the same whatever imported us.

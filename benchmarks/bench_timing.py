@@ -59,18 +59,23 @@ def toppra_call(keys, times, gridpoints):
     path = toppra.SplineInterpolator(ss, way)
     vlim = np.column_stack([-np.full(3, OMEGA_MAX), np.full(3, OMEGA_MAX)])
     alim = np.column_stack([-np.full(3, ALPHA_MAX), np.full(3, ALPHA_MAX)])
-    inst = algo.TOPPRA([constraint.JointVelocityConstraint(vlim),
-                        constraint.JointAccelerationConstraint(alim)], path,
-                       gridpoints=np.linspace(ss[0], ss[-1], gridpoints),
-                       solver_wrapper="seidel", parametrizer="ParametrizeConstAccel")
+    inst = algo.TOPPRA(
+        [constraint.JointVelocityConstraint(vlim), constraint.JointAccelerationConstraint(alim)],
+        path,
+        gridpoints=np.linspace(ss[0], ss[-1], gridpoints),
+        solver_wrapper="seidel",
+        parametrizer="ParametrizeConstAccel",
+    )
     return inst.compute_trajectory(0, 0)
 
 
 def families():
     seam = qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES)
-    return [("weld seam with its key times, 7 keys", seam, qp.examples.WELD_SEAM_TIMES),
-            ("50 random keys", random_keys(50, 50), None),
-            ("2,000 random keys", random_keys(2000, 2000), None)]
+    return [
+        ("weld seam with its key times, 7 keys", seam, qp.examples.WELD_SEAM_TIMES),
+        ("50 random keys", random_keys(50, 50), None),
+        ("2,000 random keys", random_keys(2000, 2000), None),
+    ]
 
 
 def run(repeat, quick=False):
@@ -100,21 +105,27 @@ def run(repeat, quick=False):
 def table(rows):
     from importlib.metadata import version
 
-    lines = [f"# python {platform.python_version()}, numpy {np.__version__}, toppra "
-             f"{version('toppra')}, quatplan {qp.__version__}, {platform.machine()}",
-             "| keys | method | quatplan (ms) | grid points | duration (s) | within | "
-             "toppra, same grid (ms) | quatplan / toppra |",
-             "|---|---|---|---|---|---|---|---|"]
+    lines = [
+        f"# python {platform.python_version()}, numpy {np.__version__}, toppra "
+        f"{version('toppra')}, quatplan {qp.__version__}, {platform.machine()}",
+        "| keys | method | quatplan (ms) | grid points | duration (s) | within | "
+        "toppra, same grid (ms) | quatplan / toppra |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
     for row in rows:
         if len(row) == 3:
             lines.append(f"| {row[0]} | {row[1]} | {row[2]} | | | | | |")
         elif len(row) == 4:
-            lines.append(f"| {row[0]} | toppra's own call at 401 and 1000 grid points | | | | | "
-                         f"{1e3 * row[2]:.1f} and {1e3 * row[3]:.1f} | |")
+            lines.append(
+                f"| {row[0]} | toppra's own call at 401 and 1000 grid points | | | | | "
+                f"{1e3 * row[2]:.1f} and {1e3 * row[3]:.1f} | |"
+            )
         else:
             name, method, ours, m, dur, acc, peer = row
-            lines.append(f"| {name} | {method} | {1e3 * ours:.1f} | {m:,} | {dur:.4f} | "
-                         f"{100 * acc:.3f}% | {1e3 * peer:.1f} | {ours / peer:.2f} |")
+            lines.append(
+                f"| {name} | {method} | {1e3 * ours:.1f} | {m:,} | {dur:.4f} | "
+                f"{100 * acc:.3f}% | {1e3 * peer:.1f} | {ours / peer:.2f} |"
+            )
     return "\n".join(lines) + "\n"
 
 

@@ -55,7 +55,7 @@ def main(argv=None):
                 curve = qp.Curve(keys, method, times=times)
                 if args.tool:
                     curve = qp.ToolPath(positions, keys, method, times)
-            except ValueError:           # scipy's spline refuses some keys
+            except ValueError:  # scipy's spline refuses some keys
                 continue
             extra = {"v_max": V, "a_max": Acc} if args.tool else {}
             start = time.perf_counter()
@@ -75,9 +75,12 @@ def main(argv=None):
             rows += 1
             over += max(rw, ra) > 1.001
             stretched += motion.scale > 1.0
-            print(f"{seed} {method:12s} n={n} T={motion.duration:.6g} "
-                  f"acc={motion.accuracy:.2e} scale={motion.scale:.6f} rw={rw:.6f} "
-                  f"ra={ra:.6f} t={took:.2f}s", flush=True)
+            print(
+                f"{seed} {method:12s} n={n} T={motion.duration:.6g} "
+                f"acc={motion.accuracy:.2e} scale={motion.scale:.6f} rw={rw:.6f} "
+                f"ra={ra:.6f} t={took:.2f}s",
+                flush=True,
+            )
     print(f"{rows} motions: {over} over a limit by more than 0.1%, {stretched} stretched")
 
 

@@ -137,8 +137,9 @@ def _rotation_angle(p: np.ndarray, q: np.ndarray) -> np.ndarray:
     s = np.where(np.einsum("...i,...i->...", p, q) < 0, -1.0, 1.0)[..., None]
     d = p - s * q
     e = p + s * q
-    return 4.0 * np.arctan2(np.sqrt(np.einsum("...i,...i->...", d, d)),
-                            np.sqrt(np.einsum("...i,...i->...", e, e)))
+    return 4.0 * np.arctan2(
+        np.sqrt(np.einsum("...i,...i->...", d, d)), np.sqrt(np.einsum("...i,...i->...", e, e))
+    )
 
 
 def _canonical_sign(q: np.ndarray) -> np.ndarray:
@@ -184,6 +185,7 @@ def _hemisphere_consistent(keys: np.ndarray) -> np.ndarray:
 # Public, validated functions.
 # --------------------------------------------------------------------------------------------
 
+
 def from_axis_angle(axis, angle, degrees: bool = False) -> np.ndarray:
     r"""Unit quaternion of a rotation by ``angle`` about ``axis`` (paper eq. 6).
 
@@ -211,8 +213,9 @@ def from_axis_angle(axis, angle, degrees: bool = False) -> np.ndarray:
     angle = as_float_array(angle, "angle")
     zero = safe_norm(axis) < ZERO_NORM_TOL
     if zero.any():
-        raise ValueError(f"axis{first_bad_index(zero)} is a zero vector; a rotation axis needs "
-                         "a direction")
+        raise ValueError(
+            f"axis{first_bad_index(zero)} is a zero vector; a rotation axis needs a direction"
+        )
     if degrees:
         angle = np.radians(angle)
     half = 0.5 * angle

@@ -48,13 +48,15 @@ HOLDS = ("stop", "pass")
 
 # Quintic Hermite basis on [0, 1] as coefficients of h^0..h^5; rows: d1(0), d2(0), value(1),
 # d1(1), d2(1) (the value at 0 is 0 in the segment's chart).
-_BASIS = np.array([
-    [0.0, 1.0, 0.0, -6.0, 8.0, -3.0],
-    [0.0, 0.0, 0.5, -1.5, 1.5, -0.5],
-    [0.0, 0.0, 0.0, 10.0, -15.0, 6.0],
-    [0.0, 0.0, 0.0, -4.0, 7.0, -3.0],
-    [0.0, 0.0, 0.0, 0.5, -1.0, 0.5],
-])
+_BASIS = np.array(
+    [
+        [0.0, 1.0, 0.0, -6.0, 8.0, -3.0],
+        [0.0, 0.0, 0.5, -1.5, 1.5, -0.5],
+        [0.0, 0.0, 0.0, 10.0, -15.0, 6.0],
+        [0.0, 0.0, 0.0, -4.0, 7.0, -3.0],
+        [0.0, 0.0, 0.0, 0.5, -1.0, 0.5],
+    ]
+)
 
 
 def hermite_quintics(d0, dd0, d, d1, dd1):
@@ -103,8 +105,7 @@ def quintic_values(forward, backward, whole, i, h, derivatives=2):
     back = h > 0.5
     if not back.any():
         return _horner(np.take(forward, i, axis=0), h, derivatives)
-    out = [np.empty((len(h), forward.shape[2])) if k <= derivatives else None
-           for k in range(3)]
+    out = [np.empty((len(h), forward.shape[2])) if k <= derivatives else None for k in range(3)]
     for mask, coef, x in ((~back, forward, h), (back, backward, 1.0 - h)):
         if not mask.any():
             continue
@@ -123,7 +124,7 @@ def _knot_rates(v: np.ndarray, dt: np.ndarray, ends: str, stops=None):
     from the cubic-spline system over the chord rates ``v`` (n - 1, 3); keys where ``stops``
     (n,) is True get ``m = alpha = 0``. No validation."""
     n = len(dt) + 1
-    ab, rhs = slope_system(v, dt)      # the interior knots; the ends and stops below
+    ab, rhs = slope_system(v, dt)  # the interior knots; the ends and stops below
     if ends == "rest":
         ab[1, 0] = ab[1, -1] = 1.0
     else:
@@ -133,9 +134,9 @@ def _knot_rates(v: np.ndarray, dt: np.ndarray, ends: str, stops=None):
         for j in np.flatnonzero(stops):  # row j becomes m_j = 0 (banded storage)
             ab[1, j] = 1.0
             if j >= 1:
-                ab[2, j - 1] = 0.0       # a[j, j-1]
+                ab[2, j - 1] = 0.0  # a[j, j-1]
             if j + 1 < n:
-                ab[0, j + 1] = 0.0       # a[j, j+1]
+                ab[0, j + 1] = 0.0  # a[j, j+1]
             rhs[j] = 0.0
     m = tridiagonal_solve(ab, rhs)
     # the rows m_j = 0 hold exactly: the solver's row pivoting (an end row's 1 beside a
@@ -188,8 +189,8 @@ class C2Curve(ChartCurve):
         self.hold_tol = check_positive(hold_tol, "hold_tol", minimum=0.0)
         k = self.keys
         dt = self.dt
-        r = quaternion_to_rotvec(_multiply(_conjugate(k[:-1]), k[1:]))       # (n - 1, 3) body
-        v = _rotate(k[:-1], r) / dt[:, None]                                  # world chords
+        r = quaternion_to_rotvec(_multiply(_conjugate(k[:-1]), k[1:]))  # (n - 1, 3) body
+        v = _rotate(k[:-1], r) / dt[:, None]  # world chords
         stops = None
         if self.holds == "stop":
             held = _rotation_angle(k[:-1], k[1:]) <= self.hold_tol
@@ -197,9 +198,9 @@ class C2Curve(ChartCurve):
             stops[:-1] |= held
             stops[1:] |= held
         m, alpha = _knot_rates(v, dt, self.ends, stops)
-        self.knot_velocity, self.knot_acceleration = m, alpha                # world frame
+        self.knot_velocity, self.knot_acceleration = m, alpha  # world frame
         kc = _conjugate(k)
-        wb = _rotate(kc, m)                                                   # body at each key
+        wb = _rotate(kc, m)  # body at each key
         ab = _rotate(kc, alpha)
         dts = dt[:, None]
         d0 = dts * wb[:-1]

@@ -121,18 +121,23 @@ class Curve:
             cls = method_class("squad" if method is None else method)
         return super().__new__(cls)
 
-    def __init__(self, keys, method=None, times=None, *, shortest_path=True, normalize=False,
-                 **options):
+    def __init__(
+        self, keys, method=None, times=None, *, shortest_path=True, normalize=False, **options
+    ):
         if method is not None:
             check_choice(method, "method", _registered())
             if method != self.method:
-                raise ValueError(f"{type(self).__name__} is method {self.method!r}, "
-                                 f"not {method!r}: use quatplan.Curve(keys, {method!r})")
+                raise ValueError(
+                    f"{type(self).__name__} is method {self.method!r}, "
+                    f"not {method!r}: use quatplan.Curve(keys, {method!r})"
+                )
         unknown = sorted(set(options) - set(self.options))
         if unknown:
             accepted = ", ".join(self.options) if self.options else "none"
-            raise ValueError(f"Unknown option(s) {', '.join(unknown)} for method "
-                             f"{self.method!r} (its options: {accepted})")
+            raise ValueError(
+                f"Unknown option(s) {', '.join(unknown)} for method "
+                f"{self.method!r} (its options: {accepted})"
+            )
         check_bool(shortest_path, "shortest_path")
         self.normalize = check_bool(normalize, "normalize")
         self.shortest_path = bool(shortest_path)
@@ -241,8 +246,9 @@ class Curve:
             out[sl] = self.on_segments(i, h, order, frame)
         return out.reshape(u.shape + (width,))
 
-    def on_segments(self, i: np.ndarray, h: np.ndarray, order: int = 0,
-                    frame: str = "world") -> np.ndarray:
+    def on_segments(
+        self, i: np.ndarray, h: np.ndarray, order: int = 0, frame: str = "world"
+    ) -> np.ndarray:
         """Values or rates on given segments ``i`` (1-D int) at local ``h`` (1-D, in [0, 1]).
 
         Unlike :meth:`__call__`, the segment is explicit, so ``h = 1`` on segment ``k - 1`` is
@@ -285,16 +291,19 @@ class Curve:
         nseg = self.n_keys - 1
         i = np.repeat(np.arange(nseg), per)
         hh = np.tile(h, nseg)
-        values = np.concatenate([self.on_segments(i[sl], hh[sl], order, frame)
-                                 for sl in blocks(i.size)])
+        values = np.concatenate(
+            [self.on_segments(i[sl], hh[sl], order, frame) for sl in blocks(i.size)]
+        )
         u = self.knots[i] + hh * self.dt[i]
-        u[per - 1::per] = self.knots[1:]
-        return [(u[k * per:(k + 1) * per], values[k * per:(k + 1) * per]) for k in range(nseg)]
+        u[per - 1 :: per] = self.knots[1:]
+        return [(u[k * per : (k + 1) * per], values[k * per : (k + 1) * per]) for k in range(nseg)]
 
     def __repr__(self) -> str:
         lo, hi = self.domain
-        return (f"{type(self).__name__}(method={self.method!r}, {self.n_keys} keys, "
-                f"{self.param} in [{lo:g}, {hi:g}])")
+        return (
+            f"{type(self).__name__}(method={self.method!r}, {self.n_keys} keys, "
+            f"{self.param} in [{lo:g}, {hi:g}])"
+        )
 
 
 def _registered():
@@ -305,6 +314,7 @@ def _registered():
 
 # ---- the functional face: thin users of one Curve --------------------------------------------
 
+
 def as_curve(keys, method=None, times=None, **options) -> Curve:
     """``keys`` if it is already a :class:`Curve` (then no method, times or options may be
     given), else ``Curve(keys, method or "squad", times, **options)``."""
@@ -313,8 +323,10 @@ def as_curve(keys, method=None, times=None, **options) -> Curve:
         extra += ["times"] if times is not None else []
         extra += sorted(options)
         if extra:
-            raise ValueError(f"A Curve was given: {', '.join(extra)} cannot be changed here "
-                             f"(build a new quatplan.Curve instead)")
+            raise ValueError(
+                f"A Curve was given: {', '.join(extra)} cannot be changed here "
+                f"(build a new quatplan.Curve instead)"
+            )
         return keys
     return Curve(keys, "squad" if method is None else method, times, **options)
 
@@ -362,8 +374,16 @@ def interpolate(keys, u, method: str | None = None, *, times=None, **options) ->
     return as_curve(keys, method, times, **options)(u)
 
 
-def angular_velocity(keys, u, method: str | None = None, frame: str = "world", side: str = "right",
-                     *, times=None, **options) -> np.ndarray:
+def angular_velocity(
+    keys,
+    u,
+    method: str | None = None,
+    frame: str = "world",
+    side: str = "right",
+    *,
+    times=None,
+    **options,
+) -> np.ndarray:
     r"""Angular velocity of the curve of :func:`interpolate`, in closed form.
 
     .. math:: \omega_\mathrm{world} = 2\,\dot q\, q^*, \qquad \omega_\mathrm{body} = 2\, q^* \dot q
@@ -402,8 +422,16 @@ def angular_velocity(keys, u, method: str | None = None, frame: str = "world", s
     return as_curve(keys, method, times, **options)(u, 1, frame, side)
 
 
-def angular_acceleration(keys, u, method: str | None = None, frame: str = "world",
-                         side: str = "right", *, times=None, **options) -> np.ndarray:
+def angular_acceleration(
+    keys,
+    u,
+    method: str | None = None,
+    frame: str = "world",
+    side: str = "right",
+    *,
+    times=None,
+    **options,
+) -> np.ndarray:
     r"""Angular acceleration :math:`d\omega/du` (per unit of time squared with ``times``).
 
     Closed form for every method in :data:`quatplan.METHODS` (a method registered without one
@@ -422,9 +450,16 @@ def angular_acceleration(keys, u, method: str | None = None, frame: str = "world
     return as_curve(keys, method, times, **options)(u, 2, frame, side)
 
 
-def angular_velocity_segments(keys, per_segment: int = 201, method: str | None = None,
-                              frame: str = "world", quantity: str = "omega", *, times=None,
-                              **options):
+def angular_velocity_segments(
+    keys,
+    per_segment: int = 201,
+    method: str | None = None,
+    frame: str = "world",
+    quantity: str = "omega",
+    *,
+    times=None,
+    **options,
+):
     """Angular velocity (or acceleration) sampled segment by segment, with one-sided ends.
 
     See :meth:`Curve.segment_samples`; ``quantity`` is ``"omega"`` or ``"alpha"``.

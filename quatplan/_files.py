@@ -42,7 +42,7 @@ def atomic_file(path, mode: str = "w"):
             yield f
         os.replace(tmp, path)
     finally:
-        if tmp.exists():        # ours: open(..., "x") above fails rather than take one over
+        if tmp.exists():  # ours: open(..., "x") above fails rather than take one over
             tmp.unlink()
 
 

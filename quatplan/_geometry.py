@@ -35,8 +35,9 @@ def body_axes(q) -> np.ndarray:
     return _rotate(q[..., None, :], np.eye(3))
 
 
-def axis_velocities(keys, u, method=None, side: str = "right", *, times=None,
-                    **options) -> np.ndarray:
+def axis_velocities(
+    keys, u, method=None, side: str = "right", *, times=None, **options
+) -> np.ndarray:
     r"""Velocities of the traces of the three body axes, :math:`\omega_w \times R(q) e_j`.
 
     Parameters
@@ -69,8 +70,7 @@ def axis_tangent_angles(keys, method=None, *, times=None, **options) -> np.ndarr
     wl = curve.on_segments(left, ones, 1, "world")
     wr = curve.on_segments(right, zeros, 1, "world")
     vl = _cross(wl[:, None, :], _rotate(curve.on_segments(left, ones, 0)[:, None, :], np.eye(3)))
-    vr = _cross(wr[:, None, :], _rotate(curve.on_segments(right, zeros, 0)[:, None, :],
-                                          np.eye(3)))
+    vr = _cross(wr[:, None, :], _rotate(curve.on_segments(right, zeros, 0)[:, None, :], np.eye(3)))
     scale = np.maximum(np.linalg.norm(wl, axis=-1), np.linalg.norm(wr, axis=-1))[:, None]
     return vector_angle(vl, vr, scale)
 

@@ -28,8 +28,9 @@ from ._validation import as_float_array, check_quaternion
 def _hopf(q: np.ndarray) -> np.ndarray:
     """Eq. (10) as read above, for (..., 4) arrays. No validation."""
     w, x, y, z = np.moveaxis(q, -1, 0)
-    return np.stack((2.0 * (w * x + y * z), 2.0 * (w * z - x * y), w * w - x * x + y * y - z * z),
-                    axis=-1)
+    return np.stack(
+        (2.0 * (w * x + y * z), 2.0 * (w * z - x * y), w * w - x * x + y * y - z * z), axis=-1
+    )
 
 
 def _relabel(v: np.ndarray) -> np.ndarray:
@@ -149,8 +150,9 @@ def hopf_curve(keys, u, method=None, *, times=None, **options) -> np.ndarray:
     return _hopf(as_curve(keys, method, times, **options)(u))
 
 
-def hopf_velocity(keys, u, method=None, side: str = "right", *, times=None,
-                  **options) -> np.ndarray:
+def hopf_velocity(
+    keys, u, method=None, side: str = "right", *, times=None, **options
+) -> np.ndarray:
     r"""Velocity :math:`dp/du` of the Hopf image :math:`p(u) = \mathrm{hopf}(q(u))`.
 
     With :math:`v = R(q)\,e_y` (the body y-axis) and the relabelling of :func:`hopf`,

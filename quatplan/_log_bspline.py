@@ -99,8 +99,8 @@ def _repeated_end_pieces(p: np.ndarray, dt: np.ndarray) -> np.ndarray:
     :math:`\ddot p = -2\dot p/\Delta t_{n-2}` at the last: for unit intervals the uniform
     cubic B-spline whose end control points are repeated. One banded solve for the slopes
     :math:`m` at the knots; then each segment's Hermite cubic."""
-    s = np.diff(p, axis=0) / dt[:, None]                     # chord slopes (n - 1, 3)
-    ab, rhs = slope_system(s, dt)                             # the interior knots
+    s = np.diff(p, axis=0) / dt[:, None]  # chord slopes (n - 1, 3)
+    ab, rhs = slope_system(s, dt)  # the interior knots
     # the ends: 3 m0 + m1 = 3 s0 and m_{n-2} + 3 m_{n-1} = 3 s_{n-2}
     ab[1, 0], ab[0, 1], rhs[0] = 3.0, 1.0, 3.0 * s[0]
     ab[1, -1], ab[2, -2], rhs[-1] = 3.0, 1.0, 3.0 * s[-1]
@@ -139,10 +139,10 @@ class LogBSplineCurve(ChartCurve):
     options = ("ends",)
     analytic_acceleration = True
 
-    def __init__(self, keys, method=None, times=None, *, shortest_path=True, normalize=False,
-                 **options):
-        super().__init__(keys, method, times, shortest_path=False, normalize=normalize,
-                         **options)
+    def __init__(
+        self, keys, method=None, times=None, *, shortest_path=True, normalize=False, **options
+    ):
+        super().__init__(keys, method, times, shortest_path=False, normalize=normalize, **options)
         if shortest_path:
             k = self.keys * _canonical_sign(self.keys[:1])[:, None]
             self.keys = _away_from_minus_one_at_ties(_hemisphere_consistent(k))
@@ -159,9 +159,11 @@ class LogBSplineCurve(ChartCurve):
         minus_one = _is_minus_one(k)
         if minus_one.any():
             j = int(np.argmax(minus_one))
-            raise ValueError(f"keys[{j}] is (numerically) -1, a turn of 360 degrees: its "
-                             "logarithm has no unique axis, so the log-quaternion B-spline "
-                             "cannot pass through it")
+            raise ValueError(
+                f"keys[{j}] is (numerically) -1, a turn of 360 degrees: its "
+                "logarithm has no unique axis, so the log-quaternion B-spline "
+                "cannot pass through it"
+            )
         logs = _log_vec(k)
         self.logs = logs
         if self.ends == "repeated":
@@ -173,7 +175,8 @@ class LogBSplineCurve(ChartCurve):
         start = self.knots[:-1]
         d = [bspline(start, nu) for nu in (3, 2, 1, 0)]
         self._coef = np.ascontiguousarray(
-            np.stack((d[0] / 6.0, d[1] / 2.0, d[2], d[3]), axis=1))  # (n - 1, 4, 3)
+            np.stack((d[0] / 6.0, d[1] / 2.0, d[2], d[3]), axis=1)
+        )  # (n - 1, 4, 3)
 
     def rotation_vectors(self, u, order: int = 0, side: str = "right") -> np.ndarray:
         r"""The spline in :math:`\mathbb{R}^3` itself: the rotation vector :math:`2p(u)`

@@ -13,11 +13,16 @@ from ._slerp import SlerpCurve
 from ._spline import SplineCurve
 from ._squad import SquadCurve, SquadTimedCurve
 
-METHODS = MappingProxyType({cls.method: cls for cls in (
-    SlerpCurve,
-    SquadCurve,
-    SquadTimedCurve,
-    SplineCurve,
-    C2Curve,
-    LogBSplineCurve,
-)})
+METHODS = MappingProxyType(
+    {
+        cls.method: cls
+        for cls in (
+            SlerpCurve,
+            SquadCurve,
+            SquadTimedCurve,
+            SplineCurve,
+            C2Curve,
+            LogBSplineCurve,
+        )
+    }
+)

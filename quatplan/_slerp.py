@@ -136,8 +136,10 @@ def slerp(q0, q1, t, shortest_path: bool = True) -> np.ndarray:
     try:
         np.broadcast_shapes(q0.shape[:-1], q1.shape[:-1], t.shape)
     except ValueError:
-        raise ValueError(f"q0 {q0.shape}, q1 {q1.shape} and t {t.shape} do not broadcast "
-                         "together (the quaternions' leading axes against t's)") from None
+        raise ValueError(
+            f"q0 {q0.shape}, q1 {q1.shape} and t {t.shape} do not broadcast "
+            "together (the quaternions' leading axes against t's)"
+        ) from None
     dot = np.einsum("...i,...i->...", q0, q1)
     if shortest_path:
         q1 = np.where((dot < 0)[..., None], -q1, q1)
@@ -178,7 +180,8 @@ class SlerpCurve(Curve):
             raise ValueError(
                 f"keys[{j}] and keys[{j + 1}] are opposite quaternions with shortest_path="
                 "False: the 4-D great arc between them is not unique (they are the same pose; "
-                "use shortest_path=True)")
+                "use shortest_path=True)"
+            )
         self._arcs = _Arcs(k[:-1], k[1:])
         body = 2.0 * _log_vec(_multiply(_conjugate(k[:-1]), k[1:])) * self._inv_dt[:, None]
         self._rate = {"body": body, "world": _rotate(k[:-1], body)}
@@ -208,7 +211,7 @@ class SlerpCurve(Curve):
                 n = e - b
                 x, c, t = xbuf[:n], cbuf[:n], tbuf[:n]
                 np.subtract(flat[b:e], knots[k], out=x)
-                x *= scale             # in [0, theta] to rounding: the samples are sorted
+                x *= scale  # in [0, theta] to rounding: the samples are sorted
                 np.cos(x, out=c)
                 np.sin(x, out=x)
                 o = out[b:e]

@@ -26,16 +26,71 @@ from ._algebra import _cross
 SERIES_ANGLE = 0.5
 
 # Taylor coefficients in a^0, a^2, ..., a^16 (sympy series of the closed forms).
-_C1 = np.array([1 / 2, -1 / 24, 1 / 720, -1 / 40320, 1 / 3628800, -1 / 479001600,
-                1 / 87178291200, -1 / 20922789888000, 1 / 6402373705728000])
-_C2 = np.array([1 / 6, -1 / 120, 1 / 5040, -1 / 362880, 1 / 39916800, -1 / 6227020800,
-                1 / 1307674368000, -1 / 355687428096000, 1 / 121645100408832000])
-_D1 = np.array([-1 / 12, 1 / 180, -1 / 6720, 1 / 453600, -1 / 47900160, 1 / 7264857600,
-                -1 / 1494484992000, 1 / 400148356608000, -1 / 135161222676480000])
-_D2 = np.array([-1 / 60, 1 / 1260, -1 / 60480, 1 / 4989600, -1 / 622702080, 1 / 108972864000,
-                -1 / 25406244864000, 1 / 7602818775552000, -1 / 2838385676206080000])
-_CINV = np.array([1 / 12, 1 / 720, 1 / 30240, 1 / 1209600, 1 / 47900160, 691 / 1307674368000,
-                  1 / 74724249600, 3617 / 10670622842880000, 43867 / 5109094217170944000])
+_C1 = np.array(
+    [
+        1 / 2,
+        -1 / 24,
+        1 / 720,
+        -1 / 40320,
+        1 / 3628800,
+        -1 / 479001600,
+        1 / 87178291200,
+        -1 / 20922789888000,
+        1 / 6402373705728000,
+    ]
+)
+_C2 = np.array(
+    [
+        1 / 6,
+        -1 / 120,
+        1 / 5040,
+        -1 / 362880,
+        1 / 39916800,
+        -1 / 6227020800,
+        1 / 1307674368000,
+        -1 / 355687428096000,
+        1 / 121645100408832000,
+    ]
+)
+_D1 = np.array(
+    [
+        -1 / 12,
+        1 / 180,
+        -1 / 6720,
+        1 / 453600,
+        -1 / 47900160,
+        1 / 7264857600,
+        -1 / 1494484992000,
+        1 / 400148356608000,
+        -1 / 135161222676480000,
+    ]
+)
+_D2 = np.array(
+    [
+        -1 / 60,
+        1 / 1260,
+        -1 / 60480,
+        1 / 4989600,
+        -1 / 622702080,
+        1 / 108972864000,
+        -1 / 25406244864000,
+        1 / 7602818775552000,
+        -1 / 2838385676206080000,
+    ]
+)
+_CINV = np.array(
+    [
+        1 / 12,
+        1 / 720,
+        1 / 30240,
+        1 / 1209600,
+        1 / 47900160,
+        691 / 1307674368000,
+        1 / 74724249600,
+        3617 / 10670622842880000,
+        43867 / 5109094217170944000,
+    ]
+)
 
 
 _C12 = np.stack((_C1, _C2))
@@ -70,8 +125,7 @@ def _coefficients(phi: np.ndarray, derivatives: bool = False):
     if not derivatives:
         return c1, c2
     d1 = np.where(small, series[2], sin / (s2 * s) - 2.0 * one_minus_cos / (s2 * s2))
-    d2 = np.where(small, series[3],
-                  one_minus_cos / (s2 * s2) - 3.0 * (s - sin) / (s2 * s2 * s))
+    d2 = np.where(small, series[3], one_minus_cos / (s2 * s2) - 3.0 * (s - sin) / (s2 * s2 * s))
     return c1, c2, d1, d2
 
 
@@ -103,11 +157,17 @@ def jr_dot(phi: np.ndarray, dphi: np.ndarray, x: np.ndarray | None = None) -> np
     px = _cross(phi, dphi if x is None else x)
     ppx = _cross(phi, px)
     if x is None:
-        return (-(d1[..., None] * pd) * px + (d2[..., None] * pd) * ppx
-                + c2[..., None] * _cross(dphi, px))
-    return (-(d1[..., None] * pd) * px - c1[..., None] * _cross(dphi, x)
+        return (
+            -(d1[..., None] * pd) * px
             + (d2[..., None] * pd) * ppx
-            + c2[..., None] * (_cross(dphi, px) + _cross(phi, _cross(dphi, x))))
+            + c2[..., None] * _cross(dphi, px)
+        )
+    return (
+        -(d1[..., None] * pd) * px
+        - c1[..., None] * _cross(dphi, x)
+        + (d2[..., None] * pd) * ppx
+        + c2[..., None] * (_cross(dphi, px) + _cross(phi, _cross(dphi, x)))
+    )
 
 
 def body_rates(phi: np.ndarray, dphi: np.ndarray, ddphi: np.ndarray | None = None):

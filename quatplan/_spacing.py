@@ -105,15 +105,19 @@ def spaced_times(keys, times, spacing: str):
     if spacing == "keys" or (spacing == "uniform" and times is None):
         return times, ""
     n = len(keys)
-    start, span = (0.0, float(n - 1)) if times is None else (float(times[0]),
-                                                             float(times[-1] - times[0]))
+    start, span = (
+        (0.0, float(n - 1)) if times is None else (float(times[0]), float(times[-1] - times[0]))
+    )
     new = start + centripetal_times(keys, span, SPACINGS[spacing])
     new[-1] = start + span if times is None else float(times[-1])
-    what = {"uniform": "equal intervals",
-            "chord": "intervals in proportion to each segment's turn (chord length)",
-            "centripetal": "intervals in proportion to the square root of each segment's turn "
-                           "(centripetal)"}[spacing]
-    base = ("" if times is not None else
-            " (the file has no times: 1 s per segment on average)")
-    return new, (f", key times from --spacing {spacing}: {what}, from {new[0]:.15g} to "
-                 f"{new[-1]:.15g} s{base}")
+    what = {
+        "uniform": "equal intervals",
+        "chord": "intervals in proportion to each segment's turn (chord length)",
+        "centripetal": "intervals in proportion to the square root of each segment's turn "
+        "(centripetal)",
+    }[spacing]
+    base = "" if times is not None else " (the file has no times: 1 s per segment on average)"
+    return new, (
+        f", key times from --spacing {spacing}: {what}, from {new[0]:.15g} to "
+        f"{new[-1]:.15g} s{base}"
+    )

@@ -57,8 +57,8 @@ def slope_system(s: np.ndarray, dt: np.ndarray):
     rhs = np.zeros((n, 3))
     j = np.arange(1, n - 1)
     ab[1, j] = 2.0 * (dt[j - 1] + dt[j])
-    ab[0, j + 1] = dt[j - 1]              # coefficient of m_(j+1) in row j
-    ab[2, j - 1] = dt[j]                  # coefficient of m_(j-1) in row j
+    ab[0, j + 1] = dt[j - 1]  # coefficient of m_(j+1) in row j
+    ab[2, j - 1] = dt[j]  # coefficient of m_(j-1) in row j
     rhs[j] = 3.0 * (dt[j, None] * s[j - 1] + dt[j - 1, None] * s[j])
     return ab, rhs
 
@@ -98,8 +98,7 @@ def _rate_to_rotvec_dot(r: np.ndarray) -> np.ndarray:
     norm = np.linalg.norm(r, axis=1)
     big = norm > 1e-4
     safe = np.where(big, norm, 1.0)
-    k = np.where(big, (1 - 0.5 * safe / np.tan(0.5 * safe)) / safe**2,
-                 1 / 12 + 1 / 720 * norm**2)
+    k = np.where(big, (1 - 0.5 * safe / np.tan(0.5 * safe)) / safe**2, 1 / 12 + 1 / 720 * norm**2)
     skew = _skew(r)
     out = np.empty((len(r), 3, 3))
     out[:] = np.identity(3)
@@ -197,9 +196,11 @@ def rotation_spline_rates(rotvecs: np.ndarray, dt: np.ndarray, max_iter: int):
     first = rates[0].copy()
     to_dot = _rate_to_rotvec_dot(rotvecs)
     to_rate = _rotvec_dot_to_rate(rotvecs)
-    ab = _block_tridiagonal(2 * to_rate[1:-1] / dt[1:-1, None, None],
-                            2 * to_dot[1:-1] / dt[1:-1, None, None],
-                            4 * (1 / dt[:-1] + 1 / dt[1:]))
+    ab = _block_tridiagonal(
+        2 * to_rate[1:-1] / dt[1:-1, None, None],
+        2 * to_dot[1:-1] / dt[1:-1, None, None],
+        4 * (1 / dt[:-1] + 1 / dt[1:]),
+    )
     lu, piv, info = dgbtrf(ab, 5, 5, overwrite_ab=1)
     if info > 0:
         raise LinAlgError("singular matrix")
@@ -209,7 +210,7 @@ def rotation_spline_rates(rotvecs: np.ndarray, dt: np.ndarray, max_iter: int):
     inner = rotvecs[:-1]
     k = _nonlinear_coefficients(inner)
     converged = False
-    for _ in range(max_iter):         # a loop over iterations; each is vectorised
+    for _ in range(max_iter):  # a loop over iterations; each is vectorised
         rotvecs_dot = np.einsum("ijk,ik->ij", to_dot, rates)
         b = b0 - _nonlinear_term(inner, rotvecs_dot[:-1], k)
         new, info = dgbtrs(lu, 5, 5, b.ravel(), piv)
@@ -259,15 +260,18 @@ class SplineCurve(ChartCurve):
     def _setup(self):
         try:
             with np.errstate(all="ignore"):
-                self._coef = rotation_spline_coefficients(self.keys, self.knots,
-                                                          SPLINE_MAX_ITER)
+                self._coef = rotation_spline_coefficients(self.keys, self.knots, SPLINE_MAX_ITER)
         except Exception as exc:  # LAPACK's and scipy's messages name no argument
-            raise ValueError(f"times: scipy's RotationSpline cannot be built for these keys and "
-                             f"key times ({type(exc).__name__}: {exc}); use method='c2'") from None
+            raise ValueError(
+                f"times: scipy's RotationSpline cannot be built for these keys and "
+                f"key times ({type(exc).__name__}: {exc}); use method='c2'"
+            ) from None
         if not np.all(np.isfinite(self._coef)):
-            raise ValueError("times: scipy's RotationSpline cannot be built for these keys and "
-                             "key times (its solver gives non-finite coefficients); use "
-                             "method='c2'")
+            raise ValueError(
+                "times: scipy's RotationSpline cannot be built for these keys and "
+                "key times (its solver gives non-finite coefficients); use "
+                "method='c2'"
+            )
         self._check()
 
     def _phi(self, i, h):
@@ -294,7 +298,8 @@ class SplineCurve(ChartCurve):
             raise ValueError(
                 f"times: scipy's RotationSpline misses keys[{j}] by "
                 f"{np.degrees(err[j - 1]):.3g} deg with these keys and key times; use "
-                "method='c2'")
+                "method='c2'"
+            )
         if n < 3:
             return
         # C2 by the verdict knot_smoothness gives (its own computation of it), so a spline
@@ -306,9 +311,13 @@ class SplineCurve(ChartCurve):
         _, _, _, _, wj, aj, wjr, ajr, c1, c2 = knot_jumps(self, SPLINE_CHECK_RTOL)
         if not c2.all():
             m = int(np.argmax(~c2))
-            name, jump, rel = (("angular velocity", wj[m], wjr[m]) if not c1[m] else
-                               ("angular acceleration", aj[m], ajr[m]))
+            name, jump, rel = (
+                ("angular velocity", wj[m], wjr[m])
+                if not c1[m]
+                else ("angular acceleration", aj[m], ajr[m])
+            )
             raise ValueError(
                 f"times: scipy's RotationSpline did not converge for these keys and key "
                 f"times: its {name} jumps by {jump:.3g} at keys[{m + 1}] (relative "
-                f"{rel:.2g}); it is not C2 here; use method='c2'")
+                f"{rel:.2g}); it is not C2 here; use method='c2'"
+            )

@@ -70,8 +70,8 @@ def _squad_timed_controls(keys: np.ndarray, times: np.ndarray):
     if len(keys) > 2:
         L = _log_vec(_multiply(_conjugate(keys[:-1]), keys[1:]))
         dt = np.diff(times)
-        w_out = (dt[1:] / (dt[:-1] + dt[1:]))[:, None]   # dt_i / (dt_(i-1) + dt_i)
-        w_in = 1.0 - w_out                               # dt_(i-1) / (dt_(i-1) + dt_i)
+        w_out = (dt[1:] / (dt[:-1] + dt[1:]))[:, None]  # dt_i / (dt_(i-1) + dt_i)
+        w_in = 1.0 - w_out  # dt_(i-1) / (dt_(i-1) + dt_i)
         span = L[:-1] + L[1:]
         q = keys[1:-1]
         a[1:-1] = _multiply(q, _exp_vec(0.5 * (w_out * span - L[1:])))
@@ -87,7 +87,8 @@ def _refuse_opposite(c: np.ndarray, s: np.ndarray, segments=None) -> None:
         raise ValueError(
             f"SQUAD is undefined {where}: its two inner SLERPs are at opposite quaternions, so the "
             "outer great arc between them is not unique (keys a half turn apart with aligned "
-            "tangents); use method='c2' or add a key in between")
+            "tangents); use method='c2' or add a key in between"
+        )
 
 
 def _outer(qa: np.ndarray, qb: np.ndarray, g: np.ndarray, segments=None) -> np.ndarray:
@@ -112,7 +113,8 @@ def _check_control_arcs(start: np.ndarray, end: np.ndarray, what: str):
             f"SQUAD is undefined on segment {j} (keys[{j}] -> keys[{j + 1}]): its {what} "
             f"controls are opposite quaternions, so the great arc between them is not unique "
             "(this happens when consecutive keys are half turns apart); use method='c2' or add "
-            "a key in between")
+            "a key in between"
+        )
 
 
 def squad_controls(keys, shortest_path: bool = True, normalize: bool = False) -> np.ndarray:
@@ -218,12 +220,15 @@ def squad_segment(q_i, q_next, s_i, s_next, h) -> np.ndarray:
     try:
         shape = np.broadcast_shapes(qi.shape, qn.shape, si.shape, sn.shape, h.shape + (4,))
     except ValueError:
-        raise ValueError(f"q_i {qi.shape}, q_next {qn.shape}, s_i {si.shape}, s_next "
-                         f"{sn.shape} and h {h.shape} do not broadcast together") from None
+        raise ValueError(
+            f"q_i {qi.shape}, q_next {qn.shape}, s_i {si.shape}, s_next "
+            f"{sn.shape} and h {h.shape} do not broadcast together"
+        ) from None
     for a, b, what in ((qi, qn, "q_i and q_next"), (si, sn, "s_i and s_next")):
         if np.any(_antipodal(*np.broadcast_arrays(a, b))):
-            raise ValueError(f"{what} are opposite quaternions: the great arc between them "
-                             "is not unique")
+            raise ValueError(
+                f"{what} are opposite quaternions: the great arc between them is not unique"
+            )
     flat = [np.broadcast_to(x, shape).reshape(-1, 4) for x in (qi, qn, si, sn)]
     hh = np.broadcast_to(h[..., None], shape)[..., 0].reshape(-1)
     qa = _slerp(flat[0], flat[1], hh)
@@ -314,8 +319,9 @@ class SquadCurve(Curve):
         else:
             s_out = s_in = check_quaternion(controls, "controls", normalize=self.normalize)
             if s_out.shape != self.keys.shape:
-                raise ValueError(f"Expected controls with the shape of keys {self.keys.shape}, "
-                                 f"got {s_out.shape}")
+                raise ValueError(
+                    f"Expected controls with the shape of keys {self.keys.shape}, got {s_out.shape}"
+                )
         self._build(s_out, s_in)
 
     def _build(self, s_out, s_in):

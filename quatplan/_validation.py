@@ -32,8 +32,6 @@ def first_bad_index(mask: np.ndarray) -> str:
     return "" if idx.size == 0 else "[" + ", ".join(str(int(i)) for i in idx) + "]"
 
 
-
-
 def _describe(value) -> str:
     text = repr(value)
     return text if len(text) <= 60 else text[:57] + "..."
@@ -59,10 +57,11 @@ def as_float_array(value, name: str, last: int | None = None, min_ndim: int = 0)
     if value is None:
         raise ValueError(f"Expected {name} to be a numeric array, got None")
     if isinstance(value, (str, bytes)):
-        raise ValueError(f"Expected {name} to be a numeric array, got the string "
-                         f"{_describe(value)}")
+        raise ValueError(
+            f"Expected {name} to be a numeric array, got the string {_describe(value)}"
+        )
     if type(value) is np.ndarray and value.dtype == np.float64:
-        arr = value          # nothing to convert or refuse: straight to the shape checks
+        arr = value  # nothing to convert or refuse: straight to the shape checks
     else:
         arr = _converted(value, name)
     return _checked_shape(arr, name, last, min_ndim)
@@ -77,21 +76,27 @@ def _converted(value, name: str) -> np.ndarray:
             if np.iscomplexobj(raw):
                 raise ValueError(
                     f"Expected {name} to be real, got complex values {_describe(value)}: "
-                    "quaternions and angles are real numbers")
-            if raw.dtype.kind in "USV" or raw.dtype == object and any(
-                    isinstance(v, (str, bytes, complex)) or v is None
-                    for v in raw.ravel().tolist()):
-                raise ValueError(
-                    f"Expected {name} to be a numeric array, got {_describe(value)}")
+                    "quaternions and angles are real numbers"
+                )
+            if (
+                raw.dtype.kind in "USV"
+                or raw.dtype == object
+                and any(
+                    isinstance(v, (str, bytes, complex)) or v is None for v in raw.ravel().tolist()
+                )
+            ):
+                raise ValueError(f"Expected {name} to be a numeric array, got {_describe(value)}")
             arr = np.asarray(raw, dtype=np.float64)
     except ValueError as exc:
         if str(exc).startswith("Expected"):
             raise
-        raise ValueError(f"Expected {name} to be a numeric array, got {_describe(value)}: "
-                         f"{exc}") from None
+        raise ValueError(
+            f"Expected {name} to be a numeric array, got {_describe(value)}: {exc}"
+        ) from None
     except (TypeError, OverflowError, np.exceptions.ComplexWarning) as exc:
-        raise ValueError(f"Expected {name} to be a numeric array, got {_describe(value)}: "
-                         f"{exc}") from None
+        raise ValueError(
+            f"Expected {name} to be a numeric array, got {_describe(value)}: {exc}"
+        ) from None
     return arr
 
 
@@ -186,7 +191,7 @@ def check_quaternion(q, name: str = "q", unit: bool = True, normalize: bool = Fa
                 "unit quaternions are required: pass normalize=True or call quatplan.normalize() "
                 "first (values rounded to 3 decimals, as printed in the paper, need this)"
             )
-    return scaled / scaled_norm[..., None]        # no zero row is left (refused above)
+    return scaled / scaled_norm[..., None]  # no zero row is left (refused above)
 
 
 def check_keys(keys, name: str = "keys", normalize: bool = False, min_keys: int = 2) -> np.ndarray:
@@ -195,8 +200,9 @@ def check_keys(keys, name: str = "keys", normalize: bool = False, min_keys: int 
     if arr.ndim != 2:
         raise ValueError(f"Expected {name} with shape (n, 4), got array with shape {arr.shape}")
     if arr.shape[0] < min_keys:
-        raise ValueError(f"Expected at least {min_keys} key quaternions in {name}, "
-                         f"got {arr.shape[0]}")
+        raise ValueError(
+            f"Expected at least {min_keys} key quaternions in {name}, got {arr.shape[0]}"
+        )
     return arr
 
 
@@ -221,35 +227,46 @@ def check_times(times, n_keys: int, name: str = "times", lines=None) -> np.ndarr
     bad = ~(dt > 0)
     if bad.any() and lines is not None:
         j = int(np.argmax(bad)) + 1
-        raise ValueError(f"line {int(lines[j])}: time {float(t[j])!r} is not greater than "
-                         f"{float(t[j - 1])!r} on line {int(lines[j - 1])}: key times must "
-                         "be strictly increasing")
+        raise ValueError(
+            f"line {int(lines[j])}: time {float(t[j])!r} is not greater than "
+            f"{float(t[j - 1])!r} on line {int(lines[j - 1])}: key times must "
+            "be strictly increasing"
+        )
     if bad.any():
         j = int(np.argmax(bad)) + 1
-        raise ValueError(f"{name}[{j}] = {float(t[j])!r} is not greater than {name}[{j - 1}] = "
-                         f"{float(t[j - 1])!r}: key times must be strictly increasing")
+        raise ValueError(
+            f"{name}[{j}] = {float(t[j])!r} is not greater than {name}[{j - 1}] = "
+            f"{float(t[j - 1])!r}: key times must be strictly increasing"
+        )
     with np.errstate(over="ignore"):
         span = float(t[-1] - t[0])
     if not (1.0 / TIME_SPAN_LIMIT <= span <= TIME_SPAN_LIMIT):
         what = name if lines is None else f"lines {int(lines[0])} to {int(lines[-1])}: times"
-        raise ValueError(f"{what} span {span:g} (from {float(t[0]):g} to {float(t[-1]):g}) is "
-                         f"outside [{1 / TIME_SPAN_LIMIT:g}, {TIME_SPAN_LIMIT:g}]: rates in "
-                         "that unit would overflow; rescale the times")
+        raise ValueError(
+            f"{what} span {span:g} (from {float(t[0]):g} to {float(t[-1]):g}) is "
+            f"outside [{1 / TIME_SPAN_LIMIT:g}, {TIME_SPAN_LIMIT:g}]: rates in "
+            "that unit would overflow; rescale the times"
+        )
     short = dt < TIME_RESOLUTION * span
     if short.any() and lines is not None:
         j = int(np.argmax(short)) + 1
-        def shown(x):       # as the file likely has it: shortest round trip, no ".0"
+
+        def shown(x):  # as the file likely has it: shortest round trip, no ".0"
             return repr(float(x)).removesuffix(".0")
 
-        raise ValueError(f"line {int(lines[j])}: time {shown(t[j])} is {float(dt[j - 1]):g} "
-                         f"after {shown(t[j - 1])} on line {int(lines[j - 1])}, less than "
-                         f"{TIME_RESOLUTION:g} of the whole span {span:g}: the two keys are "
-                         "numerically at the same time")
+        raise ValueError(
+            f"line {int(lines[j])}: time {shown(t[j])} is {float(dt[j - 1]):g} "
+            f"after {shown(t[j - 1])} on line {int(lines[j - 1])}, less than "
+            f"{TIME_RESOLUTION:g} of the whole span {span:g}: the two keys are "
+            "numerically at the same time"
+        )
     if short.any():
         j = int(np.argmax(short)) + 1
-        raise ValueError(f"{name}[{j}] - {name}[{j - 1}] = {float(dt[j - 1]):g} is shorter than "
-                         f"{TIME_RESOLUTION:g} of the whole span {span:g}: the two keys are "
-                         "numerically at the same time")
+        raise ValueError(
+            f"{name}[{j}] - {name}[{j - 1}] = {float(dt[j - 1]):g} is shorter than "
+            f"{TIME_RESOLUTION:g} of the whole span {span:g}: the two keys are "
+            "numerically at the same time"
+        )
     return t
 
 

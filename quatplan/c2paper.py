@@ -51,9 +51,11 @@ from ._algebra import _log_vec, keys_from_axis_angles
 from ._so3 import rotvec_to_quaternion
 from ._validation import as_float_array, check_choice
 
-CITATION = ('Y. Pu, Y. Shi, X. Lin, Y. Hu, Z. Li, "C2-Continuous Orientation Planning for Robot '
-            'End-Effector with B-Spline Curve Based on Logarithmic Quaternion", Mathematical '
-            "Problems in Engineering 2020, article 2543824")
+CITATION = (
+    'Y. Pu, Y. Shi, X. Lin, Y. Hu, Z. Li, "C2-Continuous Orientation Planning for Robot '
+    'End-Effector with B-Spline Curve Based on Logarithmic Quaternion", Mathematical '
+    "Problems in Engineering 2020, article 2543824"
+)
 DOI = "10.1155/2020/2543824"
 
 #: Where each table was read (the article's table pages).
@@ -67,8 +69,12 @@ SOURCES = {
 COLUMNS = ("SN", "u", "x", "y", "z", "theta", "a", "b", "c", "q0", "q1", "q2", "q3")
 
 #: The groups of the columns x..q3 of Tables 3-5, for :func:`quatplan.tables.format_rows`.
-ROW_GROUPS = (("point", "x y z"), ("angle", "theta"), ("axis", "a b c"),
-              ("quaternion", "q0 q1 q2 q3"))
+ROW_GROUPS = (
+    ("point", "x y z"),
+    ("angle", "theta"),
+    ("axis", "a b c"),
+    ("quaternion", "q0 q1 q2 q3"),
+)
 
 #: The local parameters of the rows of Tables 3-5, as printed.
 PRINTED_U = np.array([0.0, 0.2, 0.5, 0.8, 1.0])
@@ -112,47 +118,55 @@ TABLE5_RAW = (
 # ---- the same, typed by hand -------------------------------------------------------------------
 
 #: Table 2's key knots P1..P4, the keys' logarithm points (rotation vectors).
-PRINTED_KNOTS = np.array([
-    [0.000, 0.000, 1.047],
-    [0.000, 0.785, 0.000],
-    [1.571, 0.000, 0.000],
-    [0.468, 0.937, 1.171],
-])
+PRINTED_KNOTS = np.array(
+    [
+        [0.000, 0.000, 1.047],
+        [0.000, 0.785, 0.000],
+        [1.571, 0.000, 0.000],
+        [0.468, 0.937, 1.171],
+    ]
+)
 
 #: Table 2's control points, in printed order, with their printed labels: the fifth is
 #: labelled "d5" but is d4 (six control points d0..d5 define three segments).
 PRINTED_CONTROL_LABELS = ("d0", "d1", "d2", "d3", "d5", "d5")
-PRINTED_CONTROL_POINTS = np.array([
-    [0.132, -0.283, 0.307],     # d0 (z: a misprint of 1.307, see notebook 10)
-    [0.132, -0.283, 0.307],     # d1 (the same misprint)
-    [-0.659, 1.416, -0.251],    # d2
-    [2.506, -0.668, -0.304],    # d3
-    [0.061, 1.258, 1.466],      # printed "d5": d4
-    [0.061, 1.258, 1.466],      # d5
-])
+PRINTED_CONTROL_POINTS = np.array(
+    [
+        [0.132, -0.283, 0.307],  # d0 (z: a misprint of 1.307, see notebook 10)
+        [0.132, -0.283, 0.307],  # d1 (the same misprint)
+        [-0.659, 1.416, -0.251],  # d2
+        [2.506, -0.668, -0.304],  # d3
+        [0.061, 1.258, 1.466],  # printed "d5": d4
+        [0.061, 1.258, 1.466],  # d5
+    ]
+)
 
 #: Table 3 (segment 1, P1 -> P2): not retrieved.
 PRINTED_TABLE3 = None
 
 #: Table 4 (segment 2, P2 -> P3), columns :data:`COLUMNS`.
-PRINTED_TABLE4 = np.array([
-    # SN u    x      y       z      theta  a      b      c       q0     q1     q2     q3
-    [1, 0.0, 0.000, 0.785, 0.000, 0.785, 0.000, 1.000, 0.000, 0.924, 0.000, 0.383, 0.000],
-    [2, 0.2, 0.269, 0.697, -0.120, 0.757, 0.355, 0.921, -0.159, 0.929, 0.131, 0.340, -0.059],
-    [3, 0.5, 0.849, 0.401, -0.207, 0.962, 0.883, 0.417, -0.216, 0.887, 0.409, 0.193, -0.100],
-    [4, 0.8, 1.373, 0.101, -0.145, 1.384, 0.992, 0.073, -0.105, 0.770, 0.633, 0.046, -0.067],
-    [5, 1.0, 1.571, 0.000, 0.000, 1.571, 1.000, 0.000, 0.000, 0.707, 0.707, 0.000, 0.000],
-])
+PRINTED_TABLE4 = np.array(
+    [
+        # SN u    x      y       z      theta  a      b      c       q0     q1     q2     q3
+        [1, 0.0, 0.000, 0.785, 0.000, 0.785, 0.000, 1.000, 0.000, 0.924, 0.000, 0.383, 0.000],
+        [2, 0.2, 0.269, 0.697, -0.120, 0.757, 0.355, 0.921, -0.159, 0.929, 0.131, 0.340, -0.059],
+        [3, 0.5, 0.849, 0.401, -0.207, 0.962, 0.883, 0.417, -0.216, 0.887, 0.409, 0.193, -0.100],
+        [4, 0.8, 1.373, 0.101, -0.145, 1.384, 0.992, 0.073, -0.105, 0.770, 0.633, 0.046, -0.067],
+        [5, 1.0, 1.571, 0.000, 0.000, 1.571, 1.000, 0.000, 0.000, 0.707, 0.707, 0.000, 0.000],
+    ]
+)
 
 #: Table 5 (segment 3, P3 -> P4), columns :data:`COLUMNS`.
-PRINTED_TABLE5 = np.array([
-    # SN u    x      y      z      theta  a      b      c      q0     q1     q2     q3
-    [1, 0.0, 1.571, 0.000, 0.000, 1.571, 1.000, 0.000, 0.000, 0.707, 0.707, 0.000, 0.000],
-    [2, 0.2, 1.553, 0.045, 0.181, 1.564, 0.993, 0.029, 0.115, 0.710, 0.700, 0.020, 0.081],
-    [3, 0.5, 1.246, 0.315, 0.556, 1.400, 0.890, 0.225, 0.397, 0.765, 0.573, 0.145, 0.256],
-    [4, 0.8, 0.782, 0.689, 0.940, 1.403, 0.557, 0.491, 0.670, 0.764, 0.360, 0.317, 0.432],
-    [5, 1.0, 0.468, 0.937, 1.171, 1.571, 0.298, 0.596, 0.745, 0.707, 0.211, 0.422, 0.527],
-])
+PRINTED_TABLE5 = np.array(
+    [
+        # SN u    x      y      z      theta  a      b      c      q0     q1     q2     q3
+        [1, 0.0, 1.571, 0.000, 0.000, 1.571, 1.000, 0.000, 0.000, 0.707, 0.707, 0.000, 0.000],
+        [2, 0.2, 1.553, 0.045, 0.181, 1.564, 0.993, 0.029, 0.115, 0.710, 0.700, 0.020, 0.081],
+        [3, 0.5, 1.246, 0.315, 0.556, 1.400, 0.890, 0.225, 0.397, 0.765, 0.573, 0.145, 0.256],
+        [4, 0.8, 0.782, 0.689, 0.940, 1.403, 0.557, 0.491, 0.670, 0.764, 0.360, 0.317, 0.432],
+        [5, 1.0, 0.468, 0.937, 1.171, 1.571, 0.298, 0.596, 0.745, 0.707, 0.211, 0.422, 0.527],
+    ]
+)
 
 #: The printed segment tables by segment (0-based: segment 1 is P2 -> P3).
 PRINTED_SEGMENTS = {1: PRINTED_TABLE4, 2: PRINTED_TABLE5}
@@ -171,26 +185,38 @@ KEY_POSES = (
 TABLE1_RECONSTRUCTED = {
     "angle": np.array([1.047, 0.785, 1.571, 1.571]),
     "axis": np.array([[0, 0, 1], [0, 1, 0], [1, 0, 0], [0.298, 0.596, 0.745]], dtype=float),
-    "quaternion": np.array([
-        [0.866, 0.000, 0.000, 0.500],
-        [0.924, 0.000, 0.383, 0.000],
-        [0.707, 0.707, 0.000, 0.000],
-        [0.707, 0.211, 0.422, 0.527],
-    ]),
-    "source": ("computed from Table 2's P1 (not printed)", "Table 4, row 1",
-               "Table 4, row 5 = Table 5, row 1", "Table 5, row 5"),
+    "quaternion": np.array(
+        [
+            [0.866, 0.000, 0.000, 0.500],
+            [0.924, 0.000, 0.383, 0.000],
+            [0.707, 0.707, 0.000, 0.000],
+            [0.707, 0.211, 0.422, 0.527],
+        ]
+    ),
+    "source": (
+        "computed from Table 2's P1 (not printed)",
+        "Table 4, row 1",
+        "Table 4, row 5 = Table 5, row 1",
+        "Table 5, row 5",
+    ),
 }
 
 #: The names of :func:`row_checks`' columns.
-ROW_CHECKS = ("|point| = theta", "|axis| = 1", "point = theta axis", "q0 = cos(theta/2)",
-              "q1..q3 = sin(theta/2) axis", "|q| = 1")
+ROW_CHECKS = (
+    "|point| = theta",
+    "|axis| = 1",
+    "point = theta axis",
+    "q0 = cos(theta/2)",
+    "q1..q3 = sin(theta/2) axis",
+    "|q| = 1",
+)
 
 #: The most rounding can make a row check deviate: each combines several cells rounded to 3
 #: decimals (an angle and an axis component, say: 0.0005 each and their product's).
 ROW_CHECK_BOUND = 0.0015
 
-_CELL = re.compile(r"-?\d\.\d{3}|-?\d")        # a 3-decimal number, else a bare digit
-_U = re.compile(r"0\.[0-9](?=-?\d)|[01]")       # u: one decimal, or a bare 0 or 1
+_CELL = re.compile(r"-?\d\.\d{3}|-?\d")  # a 3-decimal number, else a bare digit
+_U = re.compile(r"0\.[0-9](?=-?\d)|[01]")  # u: one decimal, or a bare 0 or 1
 
 
 def parse_row(raw: str) -> np.ndarray:
@@ -205,7 +231,7 @@ def parse_row(raw: str) -> np.ndarray:
     m = _U.match(rest)
     if not sn.isdigit() or m is None:
         raise ValueError(f"Expected a row starting with SN and u, got {raw!r}")
-    u, rest = m.group(0), rest[m.end():]
+    u, rest = m.group(0), rest[m.end() :]
     cells, pos = [], 0
     while pos < len(rest):
         c = _CELL.match(rest, pos)
@@ -225,8 +251,10 @@ def parse_table2(raw: str = TABLE2_RAW):
     num = r"(-?\d+(?:\.\d+)?)"
     triple = rf"\(\s*{num},\s*{num},\s*{num}\)"
     knots = [tuple(map(float, m.groups()[1:])) for m in re.finditer(rf"P(\d)\s*{triple}", s)]
-    ctrl = [(m.group(1), tuple(map(float, m.groups()[1:])))
-            for m in re.finditer(rf"(d\d)\s*{triple}", s)]
+    ctrl = [
+        (m.group(1), tuple(map(float, m.groups()[1:])))
+        for m in re.finditer(rf"(d\d)\s*{triple}", s)
+    ]
     return np.array(knots), tuple(c[0] for c in ctrl), np.array([c[1] for c in ctrl])
 
 
@@ -237,17 +265,21 @@ def row_checks(table) -> np.ndarray:
     Rounding alone keeps each within :data:`ROW_CHECK_BOUND`."""
     t = as_float_array(table, "table")
     if t.ndim != 2 or t.shape[1] != len(COLUMNS):
-        raise ValueError(f"Expected a table with {len(COLUMNS)} columns ({', '.join(COLUMNS)}),"
-                         f" got shape {t.shape}")
+        raise ValueError(
+            f"Expected a table with {len(COLUMNS)} columns ({', '.join(COLUMNS)}),"
+            f" got shape {t.shape}"
+        )
     p, th, ax, q = t[:, 2:5], t[:, 5], t[:, 6:9], t[:, 9:13]
-    return np.column_stack((
-        np.abs(np.linalg.norm(p, axis=1) - th),
-        np.abs(np.linalg.norm(ax, axis=1) - 1.0),
-        np.abs(p - th[:, None] * ax).max(axis=1),
-        np.abs(q[:, 0] - np.cos(th / 2)),
-        np.abs(q[:, 1:] - np.sin(th / 2)[:, None] * ax).max(axis=1),
-        np.abs(np.linalg.norm(q, axis=1) - 1.0),
-    ))
+    return np.column_stack(
+        (
+            np.abs(np.linalg.norm(p, axis=1) - th),
+            np.abs(np.linalg.norm(ax, axis=1) - 1.0),
+            np.abs(p - th[:, None] * ax).max(axis=1),
+            np.abs(q[:, 0] - np.cos(th / 2)),
+            np.abs(q[:, 1:] - np.sin(th / 2)[:, None] * ax).max(axis=1),
+            np.abs(np.linalg.norm(q, axis=1) - 1.0),
+        )
+    )
 
 
 def key_poses() -> np.ndarray:
@@ -276,8 +308,12 @@ def rows_of_points(points) -> np.ndarray:
 
 
 #: The uniform cubic B-spline basis: a segment's point is ``[1, u, u^2, u^3] @ BASIS @ d[j:j+4]``.
-BASIS = np.array([[1.0, 4.0, 1.0, 0.0], [-3.0, 0.0, 3.0, 0.0],
-                  [3.0, -6.0, 3.0, 0.0], [-1.0, 3.0, -3.0, 1.0]]) / 6.0
+BASIS = (
+    np.array(
+        [[1.0, 4.0, 1.0, 0.0], [-3.0, 0.0, 3.0, 0.0], [3.0, -6.0, 3.0, 0.0], [-1.0, 3.0, -3.0, 1.0]]
+    )
+    / 6.0
+)
 
 #: The end rows of :func:`control_points`: ``(c0, c1, c2)`` with ``c0 d0 + c1 d1 + c2 d2 = 0``
 #: (mirrored at the end).
@@ -325,14 +361,15 @@ def bspline_points(d, segment: int, u, order: int = 0) -> np.ndarray:
     shape (m, 3)."""
     d = as_float_array(d, "d")
     if not 0 <= segment <= len(d) - 4:
-        raise ValueError(f"Expected segment in 0..{len(d) - 4} for {len(d)} control points, "
-                         f"got {segment!r}")
+        raise ValueError(
+            f"Expected segment in 0..{len(d) - 4} for {len(d)} control points, got {segment!r}"
+        )
     u = np.atleast_1d(as_float_array(u, "u"))
-    powers = np.stack([u**k for k in range(4)], axis=-1)       # (m, 4): 1, u, u^2, u^3
+    powers = np.stack([u**k for k in range(4)], axis=-1)  # (m, 4): 1, u, u^2, u^3
     deriv = {0: np.eye(4), 1: np.diag([1.0, 2.0, 3.0], 1), 2: np.diag([2.0, 6.0], 2)}
     if order not in deriv:
         raise ValueError(f"Expected order to be 0, 1 or 2, got {order!r}")
-    return powers @ deriv[order] @ BASIS @ d[segment:segment + 4]
+    return powers @ deriv[order] @ BASIS @ d[segment : segment + 4]
 
 
 def segment_parameters(shift: float = PRINT_SHIFT, u=PRINTED_U) -> np.ndarray:
@@ -347,7 +384,7 @@ def segment_rows(curve, segment: int, u) -> np.ndarray:
     """The columns x..q3 of a segment table recomputed from a ``log_bspline`` curve: segment
     ``segment`` (0-based) at local parameters ``u``, shape (m, 11)."""
     u = np.atleast_1d(as_float_array(u, "u"))
-    return rows_of_points(curve.rotation_vectors(segment + u))   # continuous at the knots
+    return rows_of_points(curve.rotation_vectors(segment + u))  # continuous at the knots
 
 
 def printed_differences(curve, shift: float = PRINT_SHIFT) -> np.ndarray:
@@ -365,8 +402,12 @@ def within_rounding(diff) -> np.ndarray:
 def shift_scan(curve, shifts) -> np.ndarray:
     """For each shift, how many of the 110 cells of Tables 4-5 are within rounding when the
     interior rows are recomputed at u - shift."""
-    return np.array([int(within_rounding(printed_differences(curve, s)).sum())
-                     for s in np.atleast_1d(as_float_array(shifts, "shifts"))])
+    return np.array(
+        [
+            int(within_rounding(printed_differences(curve, s)).sum())
+            for s in np.atleast_1d(as_float_array(shifts, "shifts"))
+        ]
+    )
 
 
 def cubic_fit_residuals(table, u) -> float:
@@ -384,14 +425,15 @@ def cubic_fit_residuals(table, u) -> float:
 class Fit:
     """A least-squares fit to the printed points of Tables 4-5 (x, y, z of the 10 rows)."""
 
-    x: np.ndarray          # the fitted parameters
-    residual_max: float    # largest |fitted - printed| over the 30 point cells
-    cells: int             # 30
+    x: np.ndarray  # the fitted parameters
+    residual_max: float  # largest |fitted - printed| over the 30 point cells
+    cells: int  # 30
 
 
 def _points_residual(d, u):
-    return np.concatenate([(bspline_points(d, s, u) - t[:, 2:5]).ravel()
-                           for s, t in PRINTED_SEGMENTS.items()])
+    return np.concatenate(
+        [(bspline_points(d, s, u) - t[:, 2:5]).ravel() for s, t in PRINTED_SEGMENTS.items()]
+    )
 
 
 def fit_shift(knots, ends: str = "repeated") -> Fit:
@@ -400,8 +442,13 @@ def fit_shift(knots, ends: str = "repeated") -> Fit:
     from scipy.optimize import least_squares
 
     d = control_points(knots, ends)
-    sol = least_squares(lambda x: _points_residual(d, segment_parameters(x[0])), [0.0],
-                        xtol=1e-14, ftol=1e-14, gtol=1e-14)
+    sol = least_squares(
+        lambda x: _points_residual(d, segment_parameters(x[0])),
+        [0.0],
+        xtol=1e-14,
+        ftol=1e-14,
+        gtol=1e-14,
+    )
     res = np.abs(_points_residual(d, segment_parameters(sol.x[0])))
     return Fit(x=sol.x, residual_max=float(res.max()), cells=res.size)
 

@@ -79,8 +79,19 @@ ROUNDING = 1e-12
 #: Listed items (knots, holds) in one warning, at most.
 LISTED = 10
 
-SAMPLE_COLUMNS = ("t_s", "w", "x", "y", "z", "wx_rad_s", "wy_rad_s", "wz_rad_s",
-                  "ax_rad_s2", "ay_rad_s2", "az_rad_s2")
+SAMPLE_COLUMNS = (
+    "t_s",
+    "w",
+    "x",
+    "y",
+    "z",
+    "wx_rad_s",
+    "wy_rad_s",
+    "wz_rad_s",
+    "ax_rad_s2",
+    "ay_rad_s2",
+    "az_rad_s2",
+)
 
 
 @dataclass
@@ -116,14 +127,14 @@ class MethodCheck:
     method: str
     curve: object = None
     refused: str | None = None
-    smoothness: object = None           # SmoothnessReport
+    smoothness: object = None  # SmoothnessReport
     swings: list = field(default_factory=list)
-    metrics: object = None              # PathMetrics
-    timing: object = None               # metrics.TimedPath
+    metrics: object = None  # PathMetrics
+    timing: object = None  # metrics.TimedPath
     timing_error: str | None = None
     warnings: list = field(default_factory=list)
     drawing: dict = field(default_factory=dict)
-    tool: object = None                 # check_tool.ToolCheck
+    tool: object = None  # check_tool.ToolCheck
     tool_error: str | None = None
 
 
@@ -192,6 +203,7 @@ class CheckAnalysis:
 
 # ------------------------------------------------------------------------------ analysis ----
 
+
 def metric_samples_per_segment(n_keys: int) -> int:
     """Samples per segment for :func:`quatplan.path_metrics`: 201, fewer for many keys so that a
     method costs about :data:`METRIC_SAMPLES` samples, at least 3."""
@@ -230,9 +242,11 @@ def _drawing(curve) -> dict:
         u = np.linspace(lo, hi, DRAW_POINTS)
         out["omega"] = [(u, curve(u, 1))]
         out["alpha"] = [(u, curve(u, 2))]
-        out["rates_note"] = (f"decimated: {DRAW_POINTS:,} samples evenly in {curve.param} over "
-                             f"{nseg:,} segments, so jumps at knots are not resolved (the knot "
-                             "table measures them)")
+        out["rates_note"] = (
+            f"decimated: {DRAW_POINTS:,} samples evenly in {curve.param} over "
+            f"{nseg:,} segments, so jumps at knots are not resolved (the knot "
+            "table measures them)"
+        )
     return out
 
 
@@ -260,8 +274,10 @@ def kink_kinds(report):
     zr = nr <= zero
     angle = np.nan_to_num(vector_angle(wl, wr), nan=0.0)
     corner = (zl != zr) | (~zl & ~zr & (angle > KINK_ANGLE))
-    return ([k for k, c in zip(bad, corner, strict=True) if c],
-            [k for k, c in zip(bad, corner, strict=True) if not c])
+    return (
+        [k for k, c in zip(bad, corner, strict=True) if c],
+        [k for k, c in zip(bad, corner, strict=True) if not c],
+    )
 
 
 def _per(param: str) -> str:
@@ -269,8 +285,13 @@ def _per(param: str) -> str:
     return "s" if param == "t" else "u"
 
 
-def _warnings(check: MethodCheck, analysis_lines, slerp_length: float,
-              centripetal_length: float | None = None, angle_unit: str = "rad") -> list:
+def _warnings(
+    check: MethodCheck,
+    analysis_lines,
+    slerp_length: float,
+    centripetal_length: float | None = None,
+    angle_unit: str = "rad",
+) -> list:
     from ._validation import angle_unit_scale
 
     f, r = angle_unit_scale(angle_unit), angle_unit
@@ -281,49 +302,70 @@ def _warnings(check: MethodCheck, analysis_lines, slerp_length: float,
 
     def jumps(what, kinks, consequence):
         worst = max(kinks, key=lambda k: k.omega_jump)
-        out.append(f"{what} at {len(kinks):,} knot(s): {_listed(k.knot for k in kinks)}; the "
-                   f"largest, {f * worst.omega_jump:.4g} {r}/{t} at knot {worst.knot}"
-                   f"{_knot_line(analysis_lines, worst.knot)}. {consequence}")
+        out.append(
+            f"{what} at {len(kinks):,} knot(s): {_listed(k.knot for k in kinks)}; the "
+            f"largest, {f * worst.omega_jump:.4g} {r}/{t} at knot {worst.knot}"
+            f"{_knot_line(analysis_lines, worst.knot)}. {consequence}"
+        )
 
     if corners:
-        jumps("kinks (angular velocity jumps)", corners,
-              "The direction of the angular velocity jumps there: the arm must stop there, or "
-              "its angular velocity jumps (an impulse of acceleration).")
+        jumps(
+            "kinks (angular velocity jumps)",
+            corners,
+            "The direction of the angular velocity jumps there: the arm must stop there, or "
+            "its angular velocity jumps (an impulse of acceleration).",
+        )
     if speed:
-        jumps("the angular speed jumps", speed,
-              "The direction of the angular velocity is continuous there: the path turns on "
-              "smoothly and the key times make the jump, so a motion timed along the path "
-              "(--omega-max and --alpha-max) passes these knots without stopping.")
+        jumps(
+            "the angular speed jumps",
+            speed,
+            "The direction of the angular velocity is continuous there: the path turns on "
+            "smoothly and the key times make the jump, so a motion timed along the path "
+            "(--omega-max and --alpha-max) passes these knots without stopping.",
+        )
+
     def lines_of(h, before):
-        return ("" if analysis_lines is None else
-                f"{before}lines {int(analysis_lines[h.segment])} and "
-                f"{int(analysis_lines[h.segment + 1])}")
+        return (
+            ""
+            if analysis_lines is None
+            else f"{before}lines {int(analysis_lines[h.segment])} and "
+            f"{int(analysis_lines[h.segment + 1])}"
+        )
 
     moving = [h for h in rep.holds if h.max_angle_deg > HOLD_WARN_DEG]
     for h in moving[:LISTED]:
-        out.append(f"the hold on segment {h.segment} (keys {h.segment} and {h.segment + 1}"
-                   f"{lines_of(h, ', ')}, {p} {h.u_start:g} to {h.u_end:g}"
-                   + (f"; {np.degrees(h.step):.2g} deg apart" if h.step > 0 else "")
-                   + f") moves: the curve leaves the held pose by up to {h.max_angle_deg:.3g} "
-                   f"deg (at {p} = {h.at:.4g}); the tool would wander while it should dwell.")
+        out.append(
+            f"the hold on segment {h.segment} (keys {h.segment} and {h.segment + 1}"
+            f"{lines_of(h, ', ')}, {p} {h.u_start:g} to {h.u_end:g}"
+            + (f"; {np.degrees(h.step):.2g} deg apart" if h.step > 0 else "")
+            + f") moves: the curve leaves the held pose by up to {h.max_angle_deg:.3g} "
+            f"deg (at {p} = {h.at:.4g}); the tool would wander while it should dwell."
+        )
     if len(moving) > LISTED:
-        out.append(f"... and {len(moving) - LISTED:,} more holds that move (over "
-                   f"{HOLD_WARN_DEG:g} deg).")
+        out.append(
+            f"... and {len(moving) - LISTED:,} more holds that move (over {HOLD_WARN_DEG:g} deg)."
+        )
     swings = [h for h in check.swings if h.max_angle_deg > HOLD_WARN_DEG]
     for h in swings[:LISTED]:
         where = lines_of(h, " (") + (")" if analysis_lines is not None else "")
-        out.append(f"between keys {h.segment} and {h.segment + 1}{where}, "
-                   f"{np.degrees(h.step):.3g} deg apart, the curve swings up to "
-                   f"{h.max_angle_deg:.3g} deg away from both (at {p} = {h.at:.4g}): it "
-                   "detours between them (SLERP does not).")
+        out.append(
+            f"between keys {h.segment} and {h.segment + 1}{where}, "
+            f"{np.degrees(h.step):.3g} deg apart, the curve swings up to "
+            f"{h.max_angle_deg:.3g} deg away from both (at {p} = {h.at:.4g}): it "
+            "detours between them (SLERP does not)."
+        )
     if len(swings) > LISTED:
-        out.append(f"... and {len(swings) - LISTED:,} more segments where the curve swings "
-                   "farther from both keys than they are apart.")
+        out.append(
+            f"... and {len(swings) - LISTED:,} more segments where the curve swings "
+            "farther from both keys than they are apart."
+        )
     if slerp_length > 0 and met.path_length > LONG_PATH_RATIO * slerp_length:
-        out.append(f"the path is {met.path_length / slerp_length:.2f} times as long as SLERP's "
-                   f"({met.path_length:.4g} rad against {slerp_length:.4g} rad, the shortest "
-                   "through the keys): it detours between the keys."
-                   + _spacing_hint(check.method, slerp_length, centripetal_length))
+        out.append(
+            f"the path is {met.path_length / slerp_length:.2f} times as long as SLERP's "
+            f"({met.path_length:.4g} rad against {slerp_length:.4g} rad, the shortest "
+            "through the keys): it detours between the keys."
+            + _spacing_hint(check.method, slerp_length, centripetal_length)
+        )
     if not met.starts_and_ends_at_rest:
         # rounding is no speed: below 1e-9 of the peak, or ROUNDING of the path's own scale
         # (its length, at least 1 rad, over its span): 1.7e-17 rad/u between equal keys
@@ -331,17 +373,21 @@ def _warnings(check: MethodCheck, analysis_lines, slerp_length: float,
         span = hi - lo
         scale = max(met.path_length, 1.0)
         tol_w = max(1e-9 * met.peak_speed, ROUNDING * scale / span)
-        tol_a = max(1e-9 * met.peak_acceleration, ROUNDING * scale / span ** 2)
+        tol_a = max(1e-9 * met.peak_acceleration, ROUNDING * scale / span**2)
         ends = []
-        for where, w, a in (("starts", met.start_speed, met.start_acceleration),
-                            ("ends", met.end_speed, met.end_acceleration)):
+        for where, w, a in (
+            ("starts", met.start_speed, met.start_acceleration),
+            ("ends", met.end_speed, met.end_acceleration),
+        ):
             if w > tol_w:
                 ends.append(f"{where} at |w| = {f * w:.4g} {r}/{t}")
             elif a > tol_a:
                 ends.append(f"{where} at rest but with |a| = {f * a:.4g} {r}/{t}^2")
         if ends:
-            out.append(" and ".join(ends) + ": not at rest; an arm at rest must jump to that "
-                       "speed (or acceleration) at the end keys.")
+            out.append(
+                " and ".join(ends) + ": not at rest; an arm at rest must jump to that "
+                "speed (or acceleration) at the end keys."
+            )
     return out
 
 
@@ -350,10 +396,12 @@ def _spacing_hint(method: str, slerp_length: float, centripetal_length) -> str:
     :data:`LONG_PATH_RATIO` of SLERP's ('' otherwise, or without it)."""
     if centripetal_length is None or not centripetal_length <= LONG_PATH_RATIO * slerp_length:
         return ""
-    return (f" The key times make the detour: on times from the keys' geometry (--spacing "
-            f"centripetal) {method}'s path is {centripetal_length:.4g} rad "
-            f"({centripetal_length / slerp_length:.2f} times SLERP's), and --omega-max with "
-            "--alpha-max give that path its time-optimal timing.")
+    return (
+        f" The key times make the detour: on times from the keys' geometry (--spacing "
+        f"centripetal) {method}'s path is {centripetal_length:.4g} rad "
+        f"({centripetal_length / slerp_length:.2f} times SLERP's), and --omega-max with "
+        "--alpha-max give that path its time-optimal timing."
+    )
 
 
 def _centripetal_length(curve, per: int):
@@ -370,33 +418,37 @@ def _centripetal_length(curve, per: int):
         return None
 
 
-def _timed(check: MethodCheck, omega_max: float, alpha_max: float,
-           angle_unit: str = "rad") -> None:
+def _timed(check: MethodCheck, omega_max: float, alpha_max: float, angle_unit: str = "rad") -> None:
     """Time the method's path (as :func:`quatplan.metrics.compare_timings` does, with the
     sample counts bounded); sets ``check.timing``, or ``timing_error``."""
     from .metrics import time_path
 
     curve, met = check.curve, check.metrics
     try:
-        timing = time_path(curve, omega_max, alpha_max,
-                           samples=int(min(TIMED_SAMPLES, max(4001, 4 * (curve.n_keys - 1) + 1))),
-                           uniform_samples=int(min(max(4001, 200 * (curve.n_keys - 1) + 1),
-                                                   4 * METRIC_SAMPLES)), metrics=met)
+        timing = time_path(
+            curve,
+            omega_max,
+            alpha_max,
+            samples=int(min(TIMED_SAMPLES, max(4001, 4 * (curve.n_keys - 1) + 1))),
+            uniform_samples=int(min(max(4001, 200 * (curve.n_keys - 1) + 1), 4 * METRIC_SAMPLES)),
+            metrics=met,
+        )
     except ValueError as exc:
         check.timing_error = str(exc)
         check.warnings.append(f"its path could not be timed: {exc}")
         return
     check.timing = timing
     f = ANGLE_UNITS[angle_unit]
-    for name, peak, limit, unit in (("angular speed", timing.peak_speed, omega_max,
-                                     f"{angle_unit}/s"),
-                                    ("angular acceleration", timing.peak_acceleration, alpha_max,
-                                     f"{angle_unit}/s^2")):
-        if peak > 1.001 * limit:     # time_optimal promises 0.1%: a safety net
+    for name, peak, limit, unit in (
+        ("angular speed", timing.peak_speed, omega_max, f"{angle_unit}/s"),
+        ("angular acceleration", timing.peak_acceleration, alpha_max, f"{angle_unit}/s^2"),
+    ):
+        if peak > 1.001 * limit:  # time_optimal promises 0.1%: a safety net
             check.warnings.append(
                 f"the timed motion's {name} reaches {f * peak:.4g} {unit}, "
                 f"{100 * (peak / limit - 1):.2f}% over the limit {f * limit:g} when sampled "
-                "densely, beyond the 0.1% quatplan.time_optimal promises.")
+                "densely, beyond the 0.1% quatplan.time_optimal promises."
+            )
 
 
 def _checked_positions(positions, length_unit, n):
@@ -409,8 +461,10 @@ def _checked_positions(positions, length_unit, n):
             raise ValueError(f"Expected no length_unit without positions, got {length_unit!r}")
         return None, None
     if not isinstance(length_unit, str) or length_unit not in LENGTH_UNITS:
-        raise ValueError(f"Expected length_unit to be one of {', '.join(LENGTH_UNITS)} with "
-                         f"positions, got {length_unit!r}")
+        raise ValueError(
+            f"Expected length_unit to be one of {', '.join(LENGTH_UNITS)} with "
+            f"positions, got {length_unit!r}"
+        )
     arr = as_float_array(positions, "positions", last=3)
     if arr.shape != (n, 3):
         raise ValueError(f"Expected positions of shape ({n}, 3), one per key, got {arr.shape}")
@@ -419,10 +473,23 @@ def _checked_positions(positions, length_unit, n):
     return arr, length_unit
 
 
-def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
-                  alpha_max=None, progress=None, spacing="keys",
-                  hold_tol=None, positions=None, length_unit=None,
-                  angle_unit="rad", v_max=None, a_max=None) -> CheckAnalysis:
+def analyse_poses(
+    keys,
+    methods=None,
+    *,
+    times=None,
+    lines=None,
+    omega_max=None,
+    alpha_max=None,
+    progress=None,
+    spacing="keys",
+    hold_tol=None,
+    positions=None,
+    length_unit=None,
+    angle_unit="rad",
+    v_max=None,
+    a_max=None,
+) -> CheckAnalysis:
     """Everything ``python -m quatplan check`` reports, for each method.
 
     Parameters
@@ -489,8 +556,9 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
     if (v_max is None) != (a_max is None):
         raise ValueError("Expected v_max and a_max together (both or neither)")
     if v_max is not None and (omega_max is None or positions is None):
-        raise ValueError("v_max and a_max time a tool path: they need positions and "
-                         "omega_max, alpha_max")
+        raise ValueError(
+            "v_max and a_max time a tool path: they need positions and omega_max, alpha_max"
+        )
     from ._spacing import SPACINGS
     from ._validation import angle_unit_scale, check_choice
 
@@ -500,13 +568,17 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
     if omega_max is not None:
         from .timing.solve import check_limit
 
-        limits = (float(check_limit(omega_max, "omega_max", False)),
-                  float(check_limit(alpha_max, "alpha_max", False)))
+        limits = (
+            float(check_limit(omega_max, "omega_max", False)),
+            float(check_limit(alpha_max, "alpha_max", False)),
+        )
     linear = None
     if v_max is not None:
         unit = "length units/s or /s^2"
-        linear = (float(check_limit(v_max, "v_max", False, unit)),
-                  float(check_limit(a_max, "a_max", False, unit)))
+        linear = (
+            float(check_limit(v_max, "v_max", False, unit)),
+            float(check_limit(a_max, "a_max", False, unit)),
+        )
     # SLERP: the shortest path through the keys, and the check of the keys and times
     reference = Curve(keys, "slerp", times)
     positions, length_unit = _checked_positions(positions, length_unit, reference.n_keys)
@@ -519,31 +591,50 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
         check = MethodCheck(method=m)
         out[m] = check
         try:
-            curve = (reference if m == "slerp" else
-                     Curve(keys, m, times, **({"hold_tol": hold_tol}
-                                              if m == "c2" and hold_tol is not None else {})))
+            curve = (
+                reference
+                if m == "slerp"
+                else Curve(
+                    keys,
+                    m,
+                    times,
+                    **({"hold_tol": hold_tol} if m == "c2" and hold_tol is not None else {}),
+                )
+            )
             check.curve = curve
             check.smoothness = knot_smoothness(curve, hold_tol=hold_tol)
             check.swings = segment_swings(curve, hold_tol=hold_tol)
             check.metrics = path_metrics(curve, per_segment=per)
             check.drawing = _drawing(curve)
         except ValueError as exc:
-            out[m] = MethodCheck(method=m, refused=str(exc),
-                                 warnings=[f"refused for these keys: {exc}"])
+            out[m] = MethodCheck(
+                method=m, refused=str(exc), warnings=[f"refused for these keys: {exc}"]
+            )
             continue
         detour = slerp_length > 0 and check.metrics.path_length > LONG_PATH_RATIO * slerp_length
-        geometric = (_centripetal_length(curve, per)
-                     if detour and spacing != "centripetal" else None)
+        geometric = _centripetal_length(curve, per) if detour and spacing != "centripetal" else None
         check.warnings.extend(_warnings(check, lines, slerp_length, geometric, angle_unit))
-    analysis = CheckAnalysis(keys=k, times=reference.times, lines=lines, methods=out,
-                             slerp_length=slerp_length, per_segment=per, limits=limits,
-                             spacing=spacing, positions=positions, length_unit=length_unit,
-                             angle_unit=angle_unit, linear_limits=linear)
+    analysis = CheckAnalysis(
+        keys=k,
+        times=reference.times,
+        lines=lines,
+        methods=out,
+        slerp_length=slerp_length,
+        per_segment=per,
+        limits=limits,
+        spacing=spacing,
+        positions=positions,
+        length_unit=length_unit,
+        angle_unit=angle_unit,
+        linear_limits=linear,
+    )
     if limits is not None:
         for m, check in analysis.usable.items():
             if progress is not None:
-                progress(f"timing {m} within |w| <= {f * limits[0]:g} {angle_unit}/s, |a| <= "
-                         f"{f * limits[1]:g} {angle_unit}/s^2 ...")
+                progress(
+                    f"timing {m} within |w| <= {f * limits[0]:g} {angle_unit}/s, |a| <= "
+                    f"{f * limits[1]:g} {angle_unit}/s^2 ..."
+                )
             _timed(check, *limits, angle_unit)
     if linear is not None:
         from .check_tool import time_tools
@@ -553,6 +644,7 @@ def analyse_poses(keys, methods=None, *, times=None, lines=None, omega_max=None,
 
 
 # ---------------------------------------------------------------------------------- text ----
+
 
 def short_verdict(report) -> str:
     """:attr:`SmoothnessReport.verdict` with at most :data:`LISTED` knots named."""
@@ -580,12 +672,12 @@ def knot_summary(report) -> str:
     n = len(report)
     c2 = sum(k.c2 for k in report)
     c1 = sum(k.c1 and not k.c2 for k in report)
-    return (f"{n:,} interior knots: {c2:,} C2, {c1:,} C1 but not C2, {n - c2 - c1:,} kinks "
-            "(not C1)")
+    return f"{n:,} interior knots: {c2:,} C2, {c1:,} C1 but not C2, {n - c2 - c1:,} kinks (not C1)"
 
 
-def knot_table_text(report, full: bool | None = None, short: bool = False,
-                    angle_unit: str = "rad") -> str:
+def knot_table_text(
+    report, full: bool | None = None, short: bool = False, angle_unit: str = "rad"
+) -> str:
     """The knot table of one method as text: ``repr(report)`` in full up to
     :data:`FULL_TABLE_KNOTS` knots (or with ``full=True``; ``short=True`` names at most
     :data:`LISTED` knots in its verdict); else the header, a summary line, the
@@ -593,21 +685,32 @@ def knot_table_text(report, full: bool | None = None, short: bool = False,
     if full is None:
         full = len(report) <= FULL_TABLE_KNOTS
     per = _per(report.param)
-    head = (f"Knot smoothness of {report.method} (rtol {report.rtol:g}; w in "
-            f"{angle_unit}/{per}, a in {angle_unit}/{per}^2, Hopf tangent angle in deg): "
-            f"{short_verdict(report)}")
+    head = (
+        f"Knot smoothness of {report.method} (rtol {report.rtol:g}; w in "
+        f"{angle_unit}/{per}, a in {angle_unit}/{per}^2, Hopf tangent angle in deg): "
+        f"{short_verdict(report)}"
+    )
     if full:
         lines = report.table_lines(per=per, angle_unit=angle_unit)
         return "\n".join([head] + lines[1:]) if short else "\n".join(lines)
     worst = _worst_knots(report)
     # only the lines shown are formatted
     lines = report.table_lines(worst, per=per, angle_unit=angle_unit)
-    rows = lines[2:2 + len(worst)]
-    holds = lines[2 + len(worst):]
-    shown = holds[:LISTED] + ([f"... and {len(holds) - LISTED:,} more holds"]
-                              if len(holds) > LISTED else [])
-    return "\n".join([head, knot_summary(report) + f"; the {len(rows)} with the largest "
-                      "relative jumps (all of them on the page):", lines[1]] + rows + shown)
+    rows = lines[2 : 2 + len(worst)]
+    holds = lines[2 + len(worst) :]
+    shown = holds[:LISTED] + (
+        [f"... and {len(holds) - LISTED:,} more holds"] if len(holds) > LISTED else []
+    )
+    return "\n".join(
+        [
+            head,
+            knot_summary(report) + f"; the {len(rows)} with the largest "
+            "relative jumps (all of them on the page):",
+            lines[1],
+        ]
+        + rows
+        + shown
+    )
 
 
 def recommendation(analysis: CheckAnalysis):
@@ -624,26 +727,38 @@ def recommendation(analysis: CheckAnalysis):
     usable = analysis.usable
     clean = [m for m, c in usable.items() if not c.warnings and c.smoothness.c2]
     warned = {m: len(c.warnings) for m, c in analysis.methods.items() if c.warnings}
-    others = (f" {sum(warned.values()):,} warning(s) on " + ", ".join(
-        f"{m} ({k})" for m, k in warned.items()) + "." if warned else " No warnings.")
+    others = (
+        f" {sum(warned.values()):,} warning(s) on "
+        + ", ".join(f"{m} ({k})" for m, k in warned.items())
+        + "."
+        if warned
+        else " No warnings."
+    )
     if not clean:
-        return None, ("Verdict: no method is C2 without warnings for these poses; read the "
-                      "warnings." + others)
+        return None, (
+            "Verdict: no method is C2 without warnings for these poses; read the warnings." + others
+        )
     timed = {m: usable[m].timing for m in clean if usable[m].timing is not None}
     if timed:
         best, ties = fastest(timed)
         pick = "c2" if "c2" in timed and (best == "c2" or "c2" in ties) else best
         t = timed[pick]
-        timing = (f", {t.duration:.4g} s within the limits ("
-                  f"{accuracy_text(t.accuracy)} from the optimum"
-                  + (", as fast as " + ", ".join(m for m in [best, *ties] if m != pick)
-                     if len(ties) else "") + ")")
+        timing = (
+            f", {t.duration:.4g} s within the limits ("
+            f"{accuracy_text(t.accuracy)} from the optimum"
+            + (
+                ", as fast as " + ", ".join(m for m in [best, *ties] if m != pick)
+                if len(ties)
+                else ""
+            )
+            + ")"
+        )
     else:
         pick = "c2" if "c2" in clean else next(m for m in METHODS if m in clean)
-        timing = ("" if analysis.limits is not None else
-                  "; --omega-max and --alpha-max time it")
-    return pick, (f"Verdict: {pick} (C2 at every knot, at rest at both ends, no warnings"
-                  f"{timing})." + others)
+        timing = "" if analysis.limits is not None else "; --omega-max and --alpha-max time it"
+    return pick, (
+        f"Verdict: {pick} (C2 at every knot, at rest at both ends, no warnings{timing})." + others
+    )
 
 
 def format_check_text(analysis: CheckAnalysis) -> str:
@@ -660,27 +775,42 @@ def format_check_text(analysis: CheckAnalysis) -> str:
             out.append(knot_table_text(c.smoothness, angle_unit=analysis.angle_unit))
     usable = analysis.usable
     if usable:
-        out += ["", f"Path metrics ({analysis.per_segment} samples per segment; the shortest "
-                    f"path through the keys, SLERP's, is {analysis.slerp_length:.4f} rad"
-                    + _spacing_words(analysis) + "):",
-                format_method_comparison({m: (c.smoothness, c.metrics)
-                                          for m, c in usable.items()},
-                                         per=_per(analysis.param),
-                                         angle_unit=analysis.angle_unit)]
+        out += [
+            "",
+            f"Path metrics ({analysis.per_segment} samples per segment; the shortest "
+            f"path through the keys, SLERP's, is {analysis.slerp_length:.4f} rad"
+            + _spacing_words(analysis)
+            + "):",
+            format_method_comparison(
+                {m: (c.smoothness, c.metrics) for m, c in usable.items()},
+                per=_per(analysis.param),
+                angle_unit=analysis.angle_unit,
+            ),
+        ]
     if analysis.limits is not None:
         timed = {m: c.timing for m, c in usable.items() if c.timing is not None}
         f, r = ANGLE_UNITS[analysis.angle_unit], analysis.angle_unit
-        out += ["", f"Time-optimal rest-to-rest motion within |w| <= "
-                    f"{f * analysis.limits[0]:g} {r}/s and |a| <= {f * analysis.limits[1]:g} "
-                    f"{r}/s^2 (time_optimal):"]
+        out += [
+            "",
+            f"Time-optimal rest-to-rest motion within |w| <= "
+            f"{f * analysis.limits[0]:g} {r}/s and |a| <= {f * analysis.limits[1]:g} "
+            f"{r}/s^2 (time_optimal):",
+        ]
         if timed:
             # format_timings lists every stop: at most LISTED here, the count below
             many = {m: x for m, x in timed.items() if len(x.stops) > LISTED}
-            out.append(format_timings({m: replace(x, stops=x.stops[:LISTED]) if m in many else x
-                                       for m, x in timed.items()},
-                                      angle_unit=analysis.angle_unit))
-            out += [f"{m} stops at {len(x.stops):,} knots: {_listed(x.stops)}"
-                    for m, x in many.items()]
+            out.append(
+                format_timings(
+                    {
+                        m: replace(x, stops=x.stops[:LISTED]) if m in many else x
+                        for m, x in timed.items()
+                    },
+                    angle_unit=analysis.angle_unit,
+                )
+            )
+            out += [
+                f"{m} stops at {len(x.stops):,} knots: {_listed(x.stops)}" for m, x in many.items()
+            ]
             out.append(timing_grid_note(analysis))
         else:
             out.append("(no method could be timed)")
@@ -703,11 +833,15 @@ def _spacing_words(analysis: CheckAnalysis) -> str:
 
 def timing_grid_note(analysis: CheckAnalysis) -> str:
     """How close each duration is to the converged optimum (time_optimal's accuracy)."""
-    worst = max((c.timing.accuracy for c in analysis.usable.values() if c.timing is not None),
-                default=float("nan"))
-    return ("Each duration is within the time-optimal motion's accuracy of the converged "
-            f"optimum (at most {100 * worst:.3g}% here: the change of the duration when its "
-            "grid is halved), and the motion is within the limits wherever it is sampled.")
+    worst = max(
+        (c.timing.accuracy for c in analysis.usable.values() if c.timing is not None),
+        default=float("nan"),
+    )
+    return (
+        "Each duration is within the time-optimal motion's accuracy of the converged "
+        f"optimum (at most {100 * worst:.3g}% here: the change of the duration when its "
+        "grid is halved), and the motion is within the limits wherever it is sampled."
+    )
 
 
 # ---------------------------------------------------------------------------------- page ----
@@ -740,12 +874,18 @@ def _esc(text) -> str:
 
 def _table(head, rows, bad=None) -> str:
     """An HTML table; ``rows`` of cell strings (already escaped); ``bad`` marks rows."""
-    out = [f'<div class="qp-scroll"><table class="{_TABLE_RE}"><thead><tr>'
-           + "".join(f"<th>{h}</th>" for h in head) + "</tr></thead><tbody>"]
+    out = [
+        f'<div class="qp-scroll"><table class="{_TABLE_RE}"><thead><tr>'
+        + "".join(f"<th>{h}</th>" for h in head)
+        + "</tr></thead><tbody>"
+    ]
     for j, row in enumerate(rows):
         cls = ' class="qp-bad"' if bad is not None and bad[j] else ""
-        out.append(f"<tr{cls}>" + "".join(
-            c if c.startswith("<td") else f"<td>{c}</td>" for c in row) + "</tr>")
+        out.append(
+            f"<tr{cls}>"
+            + "".join(c if c.startswith("<td") else f"<td>{c}</td>" for c in row)
+            + "</tr>"
+        )
     out.append("</tbody></table></div>")
     return "\n".join(out)
 
@@ -757,16 +897,20 @@ def _knot_rows(report, lines, indices, angle_unit="rad"):
     rows, bad = [], []
     for j in indices:
         k = report[j]
-        angle = ("undefined" if np.isnan(k.hopf_tangent_angle)
-                 else f"{k.hopf_tangent_angle_deg:.3f}")
+        angle = "undefined" if np.isnan(k.hopf_tangent_angle) else f"{k.hopf_tangent_angle_deg:.3f}"
         row = [str(k.knot)]
         if lines is not None:
             row.append(str(int(lines[k.knot])))
-        row += [f"{k.u:.6g}", _shown(f * k.omega_jump, k.omega_jump_rel, 0, 3),
-                _shown(k.omega_jump_rel, k.omega_jump_rel, 0, 2, True),
-                _shown(f * k.alpha_jump, k.alpha_jump_rel, 0, 3),
-                _shown(k.alpha_jump_rel, k.alpha_jump_rel, 0, 2, True), angle,
-                "yes" if k.c1 else "no", "yes" if k.c2 else "no"]
+        row += [
+            f"{k.u:.6g}",
+            _shown(f * k.omega_jump, k.omega_jump_rel, 0, 3),
+            _shown(k.omega_jump_rel, k.omega_jump_rel, 0, 2, True),
+            _shown(f * k.alpha_jump, k.alpha_jump_rel, 0, 3),
+            _shown(k.alpha_jump_rel, k.alpha_jump_rel, 0, 2, True),
+            angle,
+            "yes" if k.c1 else "no",
+            "yes" if k.c2 else "no",
+        ]
         rows.append([_esc(c) for c in row])
         bad.append(not k.c1)
     return rows, bad
@@ -777,13 +921,25 @@ def knot_table_html(report, lines=None, angle_unit: str = "rad") -> str:
     its jumps in ``angle_unit`` ("rad" or "deg") per unit of the parameter."""
     p = _per(report.param)
     r = _esc(angle_unit)
-    head = ["knot"] + (["line"] if lines is not None else []) + [
-        _esc(report.param) + (" (s)" if p == "s" else ""), f"|&omega; jump| ({r}/{p})", "rel",
-        f"|&alpha; jump| ({r}/{p}&sup2;)", "rel",
-        "Hopf tangent angle (deg)", "C1", "C2"]
+    head = (
+        ["knot"]
+        + (["line"] if lines is not None else [])
+        + [
+            _esc(report.param) + (" (s)" if p == "s" else ""),
+            f"|&omega; jump| ({r}/{p})",
+            "rel",
+            f"|&alpha; jump| ({r}/{p}&sup2;)",
+            "rel",
+            "Hopf tangent angle (deg)",
+            "C1",
+            "C2",
+        ]
+    )
     n = len(report)
-    verdict = (f'<p><strong>Verdict: {_esc(short_verdict(report))}</strong> '
-               f'(relative tolerance {report.rtol:g}).</p>')
+    verdict = (
+        f"<p><strong>Verdict: {_esc(short_verdict(report))}</strong> "
+        f"(relative tolerance {report.rtol:g}).</p>"
+    )
     if n == 0:
         return verdict + "<p>Two keys: no interior knot.</p>"
     if n <= FULL_TABLE_KNOTS:
@@ -792,26 +948,38 @@ def knot_table_html(report, lines=None, angle_unit: str = "rad") -> str:
     idx = _worst_knots(report)
     rows, bad = _knot_rows(report, lines, idx, angle_unit)
     full = knot_table_text(report, full=True, short=True, angle_unit=angle_unit)
-    return (verdict + f"<p>{_esc(knot_summary(report))}. The table shows the {len(idx)} knots "
-            f"with the largest relative jumps; all {n:,} rows are in the collapsed section "
-            "below (plain text).</p>" + _table(head, rows, bad)
-            + f'<details class="qp-full"><summary>all {n:,} knots of {_esc(report.method)}'
-            f"</summary><pre>{_esc(full)}</pre>"
-            "</details>")
+    return (
+        verdict + f"<p>{_esc(knot_summary(report))}. The table shows the {len(idx)} knots "
+        f"with the largest relative jumps; all {n:,} rows are in the collapsed section "
+        "below (plain text).</p>"
+        + _table(head, rows, bad)
+        + f'<details class="qp-full"><summary>all {n:,} knots of {_esc(report.method)}'
+        f"</summary><pre>{_esc(full)}</pre>"
+        "</details>"
+    )
 
 
 def _metrics_table(analysis: CheckAnalysis) -> str:
     p = _per(analysis.param)
     f, u = ANGLE_UNITS[analysis.angle_unit], _esc(analysis.angle_unit)
-    head = ["method", "verdict", "path (rad)", "&times; SLERP's", f"peak |&omega;| ({u}/{p})",
-            f"peak |&alpha;| ({u}/{p}&sup2;)", f"|&omega;| at the ends ({u}/{p})",
-            f"|&alpha;| at the ends ({u}/{p}&sup2;)", f"largest |&omega;| jump ({u}/{p})",
-            "hold excursion (deg)"]
+    head = [
+        "method",
+        "verdict",
+        "path (rad)",
+        "&times; SLERP's",
+        f"peak |&omega;| ({u}/{p})",
+        f"peak |&alpha;| ({u}/{p}&sup2;)",
+        f"|&omega;| at the ends ({u}/{p})",
+        f"|&alpha;| at the ends ({u}/{p}&sup2;)",
+        f"largest |&omega;| jump ({u}/{p})",
+        "hold excursion (deg)",
+    ]
     rows, bad = [], []
     for m, c in analysis.methods.items():
         if c.refused is not None:
-            rows.append([_esc(m), f'<td class="qp-text" colspan="9">refused: {_esc(c.refused)}'
-                                  "</td>"])
+            rows.append(
+                [_esc(m), f'<td class="qp-text" colspan="9">refused: {_esc(c.refused)}</td>']
+            )
             bad.append(True)
             continue
         r, t = c.smoothness, c.metrics
@@ -822,41 +990,65 @@ def _metrics_table(analysis: CheckAnalysis) -> str:
             return "0" if x <= tol else f"{f * x:.4g}"
 
         ratio = t.path_length / analysis.slerp_length if analysis.slerp_length > 0 else 1.0
-        hold = (f"{np.degrees(r.max_hold_excursion):.3g}" if r.holds else "-")
-        rows.append([_esc(m), f'<td class="qp-text">{_esc(short_verdict(r))}</td>',
-                     f"{t.path_length:.4f}", f"{ratio:.3f}", f"{f * t.peak_speed:.4f}",
-                     # where the angular velocity jumps, its acceleration is an impulse
-                     f"{f * t.peak_acceleration:.4f}" if r.c1 else "impulse",
-                     f"{end(t.start_speed, tol_w)}, {end(t.end_speed, tol_w)}",
-                     f"{end(t.start_acceleration, tol_a)}, {end(t.end_acceleration, tol_a)}",
-                     f"{f * t.max_velocity_jump:.4g}", hold])
+        hold = f"{np.degrees(r.max_hold_excursion):.3g}" if r.holds else "-"
+        rows.append(
+            [
+                _esc(m),
+                f'<td class="qp-text">{_esc(short_verdict(r))}</td>',
+                f"{t.path_length:.4f}",
+                f"{ratio:.3f}",
+                f"{f * t.peak_speed:.4f}",
+                # where the angular velocity jumps, its acceleration is an impulse
+                f"{f * t.peak_acceleration:.4f}" if r.c1 else "impulse",
+                f"{end(t.start_speed, tol_w)}, {end(t.end_speed, tol_w)}",
+                f"{end(t.start_acceleration, tol_a)}, {end(t.end_acceleration, tol_a)}",
+                f"{f * t.max_velocity_jump:.4g}",
+                hold,
+            ]
+        )
         bad.append(bool(c.warnings))
     return _table(head, rows, bad)
 
 
 def _timing_table(analysis: CheckAnalysis) -> str:
     f, u = ANGLE_UNITS[analysis.angle_unit], _esc(analysis.angle_unit)
-    head = ["method", "duration (s)", "within (of the optimum)", "&ge; L/W (s)",
-            "uniform scaling (s)", f"peak |&omega;| ({u}/s)", f"peak |&alpha;| ({u}/s&sup2;)",
-            "stops at knots"]
+    head = [
+        "method",
+        "duration (s)",
+        "within (of the optimum)",
+        "&ge; L/W (s)",
+        "uniform scaling (s)",
+        f"peak |&omega;| ({u}/s)",
+        f"peak |&alpha;| ({u}/s&sup2;)",
+        "stops at knots",
+    ]
     rows = []
     for m, c in analysis.usable.items():
         x = c.timing
         if x is None:
-            rows.append([_esc(m), f'<td class="qp-text" colspan="7">not timed: '
-                                  f"{_esc(c.timing_error)}</td>"])
+            rows.append(
+                [_esc(m), f'<td class="qp-text" colspan="7">not timed: {_esc(c.timing_error)}</td>']
+            )
             continue
+
         def num(v, decimals):
-            return _cell(v, 9, decimals).strip()     # as in the text table
+            return _cell(v, 9, decimals).strip()  # as in the text table
 
         stops = _listed(x.stops) if x.stops else "none"
         if x.cusps:
             stops += f"; at {len(x.cusps)} cusp(s) inside segments"
-        rows.append([_esc(m), f"<strong>{num(x.duration, 3)}</strong>",
-                     _esc(accuracy_text(x.accuracy)), num(x.lower_bound, 3),
-                     num(x.uniform_duration, 3) + ("*" if x.path_at_rest else ""),
-                     num(f * x.peak_speed, 4), num(f * x.peak_acceleration, 4),
-                     f'<td class="qp-text">{_esc(stops)}</td>'])
+        rows.append(
+            [
+                _esc(m),
+                f"<strong>{num(x.duration, 3)}</strong>",
+                _esc(accuracy_text(x.accuracy)),
+                num(x.lower_bound, 3),
+                num(x.uniform_duration, 3) + ("*" if x.path_at_rest else ""),
+                num(f * x.peak_speed, 4),
+                num(f * x.peak_acceleration, 4),
+                f'<td class="qp-text">{_esc(stops)}</td>',
+            ]
+        )
     return _table(head, rows)
 
 
@@ -864,25 +1056,41 @@ def _key_markers(points: np.ndarray, name: str):
     """A marker trace for many key points (every k-th, at most DRAW_POINTS), no labels."""
     import plotly.graph_objects as go
 
-    idx = np.unique(np.linspace(0, len(points) - 1, min(len(points), DRAW_POINTS)).round()
-                    .astype(int))
+    idx = np.unique(
+        np.linspace(0, len(points) - 1, min(len(points), DRAW_POINTS)).round().astype(int)
+    )
     p = points[idx].astype(np.float32)
-    return go.Scatter3d(x=p[:, 0], y=p[:, 1], z=p[:, 2], mode="markers", name=name,
-                        marker={"size": 2.5, "color": "#000000"}, hoverinfo="skip")
+    return go.Scatter3d(
+        x=p[:, 0],
+        y=p[:, 1],
+        z=p[:, 2],
+        mode="markers",
+        name=name,
+        marker={"size": 2.5, "color": "#000000"},
+        hoverinfo="skip",
+    )
 
 
-def _sphere(curves: dict, key_points: np.ndarray, title: str, size=(700, 600),
-            labels: bool = True, marker_name: str = "keys"):
+def _sphere(
+    curves: dict,
+    key_points: np.ndarray,
+    title: str,
+    size=(700, 600),
+    labels: bool = True,
+    marker_name: str = "keys",
+):
     """plotting.sphere_figure with the camera on the key points (plotting.viewpoint), the keys
     labelled by their index (the knot numbers of the tables) if few and ``labels``, else drawn
     as unlabelled markers (every k-th of many)."""
     from .plotting import camera_eye_towards, sphere_figure, viewpoint
 
     n = len(key_points)
-    labelled = ({str(i): p for i, p in enumerate(key_points)}
-                if labels and n <= LABELLED_KEYS else None)
-    fig = sphere_figure(curves, labelled, title=title,
-                        camera_eye=camera_eye_towards(viewpoint(key_points)))
+    labelled = (
+        {str(i): p for i, p in enumerate(key_points)} if labels and n <= LABELLED_KEYS else None
+    )
+    fig = sphere_figure(
+        curves, labelled, title=title, camera_eye=camera_eye_towards(viewpoint(key_points))
+    )
     if labelled is None:
         fig.add_trace(_key_markers(key_points, marker_name))
     fig.update_layout(width=size[0], height=size[1])
@@ -937,9 +1145,11 @@ class _Figures:
         name = f"quatplan-check-{self.count}"
         # no "<" in a script element's data: nothing in it can close it (or open a comment)
         text = json.dumps(data, separators=(",", ":")).replace("<", "\\u003c")
-        return (f'<div id="{name}" class="qp-figure" style="width:{int(layout["width"])}px;'
-                f'max-width:100%;height:{int(layout["height"])}px"></div>\n'
-                f'<script type="application/json" id="{name}-json">{text}</script>')
+        return (
+            f'<div id="{name}" class="qp-figure" style="width:{int(layout["width"])}px;'
+            f'max-width:100%;height:{int(layout["height"])}px"></div>\n'
+            f'<script type="application/json" id="{name}-json">{text}</script>'
+        )
 
 
 def _inline_head(page: str) -> str:
@@ -950,25 +1160,34 @@ def _inline_head(page: str) -> str:
     replaced = page
     link_css = f'<link rel="stylesheet" href="{html_page.STATIC}/quatplan.css">'
     swaps = [
-        (html_page.head(html_page.STATIC, plotly=True),
-         "<style>\n" + html_page.CSS + CHECK_CSS + "</style>\n"
-         + '<script>window.PlotlyConfig = {MathJaxConfig: "local"};</script>\n<script>'
-         + html_page.plotly_js_file().read_text(encoding="utf-8") + "</script>"),
+        (
+            html_page.head(html_page.STATIC, plotly=True),
+            "<style>\n"
+            + html_page.CSS
+            + CHECK_CSS
+            + "</style>\n"
+            + '<script>window.PlotlyConfig = {MathJaxConfig: "local"};</script>\n<script>'
+            + html_page.plotly_js_file().read_text(encoding="utf-8")
+            + "</script>",
+        ),
         (html_page.nav(None, None, index=None), ""),
         (html_page.nav(None, None, index=None, bottom=True), ""),
     ]
     for old, new in swaps:
         if replaced.count(old) != 1:
-            raise RuntimeError("quatplan.html_page.page() changed: the check page cannot "
-                               f"inline its head ({old[:60]!r} not found once)")
+            raise RuntimeError(
+                "quatplan.html_page.page() changed: the check page cannot "
+                f"inline its head ({old[:60]!r} not found once)"
+            )
         replaced = replaced.replace(old, new)
     if link_css in replaced or "<script src=" in replaced:
         raise RuntimeError("the check page would load a file from elsewhere")
     return replaced
 
 
-def build_check_page(analysis: CheckAnalysis, title: str, source: str = "",
-                     description: str = "") -> str:
+def build_check_page(
+    analysis: CheckAnalysis, title: str, source: str = "", description: str = ""
+) -> str:
     """The standalone offline HTML page of ``python -m quatplan check``.
 
     Parameters
@@ -998,32 +1217,42 @@ def build_check_page(analysis: CheckAnalysis, title: str, source: str = "",
     n = analysis.n_keys
     keys = analysis.keys
     hopf_keys = hopf(keys)
-    axes_keys = body_axes(keys)                       # (n, 3, 3)
+    axes_keys = body_axes(keys)  # (n, 3, 3)
     toc, body = [], []
     f, r = ANGLE_UNITS[analysis.angle_unit], analysis.angle_unit
     unit = f"{r}/s" if p == "t" else f"{r} per unit of u"
     intro = (
         f"<p>{_esc(description or f'{n:,} key poses' + (f' from {source}' if source else ''))}. "
-        + (f"Parameter: the key times t (s), so rates are in {r}/s." if p == "t"
-           and analysis.spacing == "keys" else
-           f"Parameter: the key times t (s) of --spacing {analysis.spacing}, from the keys' "
-           f"geometry, not the file's, so rates are in {r}/s of those times." if p == "t" else
-           "Parameter: u, one unit per segment (the file has no key times), so rates are per "
-           "unit of u, not per second.")
+        + (
+            f"Parameter: the key times t (s), so rates are in {r}/s."
+            if p == "t" and analysis.spacing == "keys"
+            else f"Parameter: the key times t (s) of --spacing {analysis.spacing}, from the keys' "
+            f"geometry, not the file's, so rates are in {r}/s of those times."
+            if p == "t"
+            else "Parameter: u, one unit per segment (the file has no key times), so rates are per "
+            "unit of u, not per second."
+        )
         + " Knot j is key j, counted from 0 (line: its line in the file). A smooth-looking "
-          "Hopf image is not proof of a smooth motion (notebook 06): the tables measure the "
-          "jumps of angular velocity and acceleration at every knot.</p>")
+        "Hopf image is not proof of a smooth motion (notebook 06): the tables measure the "
+        "jumps of angular velocity and acceleration at every knot.</p>"
+    )
     notes = [f"path metrics from {analysis.per_segment} samples per segment"]
     if n > LABELLED_KEYS:
-        notes.append("keys drawn as unlabelled markers"
-                     + (f" (every {math.ceil(n / DRAW_POINTS)}-th)" if n > DRAW_POINTS else ""))
+        notes.append(
+            "keys drawn as unlabelled markers"
+            + (f" (every {math.ceil(n / DRAW_POINTS)}-th)" if n > DRAW_POINTS else "")
+        )
     if n - 2 > FULL_TABLE_KNOTS:
-        notes.append(f"knot tables over {FULL_TABLE_KNOTS} knots summarised, in full in "
-                     "collapsed sections")
+        notes.append(
+            f"knot tables over {FULL_TABLE_KNOTS} knots summarised, in full in collapsed sections"
+        )
     if n - 2 > KNOT_LINES:
         notes.append(f"knots not marked in the rate plots (over {KNOT_LINES})")
-    intro += ("<p class=\"qp-muted\">Drawn: at most " f"{DRAW_POINTS:,} points per curve, evenly "
-              f"in {p}; " + "; ".join(_esc(x) for x in notes) + ".</p>")
+    intro += (
+        '<p class="qp-muted">Drawn: at most '
+        f"{DRAW_POINTS:,} points per curve, evenly "
+        f"in {p}; " + "; ".join(_esc(x) for x in notes) + ".</p>"
+    )
     body.append(intro)
 
     body.append(f'<p class="qp-verdict">{_esc(recommendation(analysis)[1])}</p>')
@@ -1033,18 +1262,25 @@ def build_check_page(analysis: CheckAnalysis, title: str, source: str = "",
     warn = [(m, w) for m, c in analysis.methods.items() for w in c.warnings]
     body.append('<h2 id="warnings">Warnings</h2>')
     if warn:
-        body.append('<ul class="qp-warnings">' + "\n".join(
-            f"<li><strong>{_esc(m)}</strong>: {_esc(w)}</li>" for m, w in warn) + "</ul>")
+        body.append(
+            '<ul class="qp-warnings">'
+            + "\n".join(f"<li><strong>{_esc(m)}</strong>: {_esc(w)}</li>" for m, w in warn)
+            + "</ul>"
+        )
     else:
-        body.append('<p class="qp-fine">No warnings: no kink, no moving hold, no detour, '
-                    "every curve starts and ends at rest.</p>")
+        body.append(
+            '<p class="qp-fine">No warnings: no kink, no moving hold, no detour, '
+            "every curve starts and ends at rest.</p>"
+        )
 
     # the metrics of every method
     toc.append((2, "summary", "Every method"))
     body.append('<h2 id="summary">Every method</h2>')
-    body.append(f"<p>Path length, peak rates and the rates at the first and last key "
-                f"(quatplan.path_metrics); SLERP's path, {analysis.slerp_length:.4f} rad, is "
-                "the shortest through the keys. Red rows have warnings.</p>")
+    body.append(
+        f"<p>Path length, peak rates and the rates at the first and last key "
+        f"(quatplan.path_metrics); SLERP's path, {analysis.slerp_length:.4f} rad, is "
+        "the shortest through the keys. Red rows have warnings.</p>"
+    )
     body.append(_metrics_table(analysis))
 
     if analysis.limits is not None:
@@ -1061,15 +1297,23 @@ def build_check_page(analysis: CheckAnalysis, title: str, source: str = "",
             "travel jumps (a corner) or reverses (a cusp). "
             "L/W: path length over the speed limit, a lower bound. "
             "Uniform scaling: the same path at one constant time scale (* "
-            f"{_esc(UNIFORM_NOTE)}).</p>")
+            f"{_esc(UNIFORM_NOTE)}).</p>"
+        )
         body.append(_timing_table(analysis))
         timed = {m: c.timing for m, c in analysis.usable.items() if c.timing is not None}
         if timed:
             from .plotting import timed_rates_figure
 
-            body.append(figs.html(timed_rates_figure(
-                timed, title="timed motions, one method a row (limits dashed)",
-                samples=DRAW_POINTS, angle_unit=r)))
+            body.append(
+                figs.html(
+                    timed_rates_figure(
+                        timed,
+                        title="timed motions, one method a row (limits dashed)",
+                        samples=DRAW_POINTS,
+                        angle_unit=r,
+                    )
+                )
+            )
 
     if analysis.positions is not None:
         from .check_tool import tool_section
@@ -1082,45 +1326,68 @@ def build_check_page(analysis: CheckAnalysis, title: str, source: str = "",
     if usable:
         toc.append((2, "hopf", "Hopf images"))
         body.append('<h2 id="hopf">Hopf images of every method</h2>')
-        body.append("<p>The paper's picture (eq. 10): the body y axis, relabelled. It forgets "
-                    "the rotation about that axis; the per-method sections add the traces of "
-                    "all three body axes.</p>")
-        body.append(figs.html(_sphere({m: c.drawing["hopf"] for m, c in usable.items()},
-                                      hopf_keys, f"Hopf images: {title}")))
+        body.append(
+            "<p>The paper's picture (eq. 10): the body y axis, relabelled. It forgets "
+            "the rotation about that axis; the per-method sections add the traces of "
+            "all three body axes.</p>"
+        )
+        body.append(
+            figs.html(
+                _sphere(
+                    {m: c.drawing["hopf"] for m, c in usable.items()},
+                    hopf_keys,
+                    f"Hopf images: {title}",
+                )
+            )
+        )
 
     for m, c in analysis.methods.items():
         anchor = f"method-{m}"
         toc.append((2, anchor, _esc(m)))
         body.append(f'<h2 id="{anchor}">{_esc(m)}</h2>')
         if c.refused is not None:
-            body.append(f'<ul class="qp-warnings"><li>refused for these keys: '
-                        f"{_esc(c.refused)}</li></ul>")
+            body.append(
+                f'<ul class="qp-warnings"><li>refused for these keys: {_esc(c.refused)}</li></ul>'
+            )
             continue
         if c.warnings:
-            body.append('<ul class="qp-warnings">' + "\n".join(
-                f"<li>{_esc(w)}</li>" for w in c.warnings) + "</ul>")
+            body.append(
+                '<ul class="qp-warnings">'
+                + "\n".join(f"<li>{_esc(w)}</li>" for w in c.warnings)
+                + "</ul>"
+            )
         body.append(knot_table_html(c.smoothness, analysis.lines, r))
         d = c.drawing
         axes = {f"body {a}": d["axes"][:, j, :] for j, a in enumerate("xyz")}
         hopf_fig = _sphere({m: d["hopf"]}, hopf_keys, f"{m}: Hopf image", size=(480, 440))
-        axes_fig = _sphere(axes, axes_keys.reshape(-1, 3), f"{m}: body axes x, y, z",
-                           size=(480, 440), labels=False, marker_name="keys (x, y, z axes)")
-        body.append('<div class="qp-pair">' + figs.html(hopf_fig) + figs.html(axes_fig)
-                    + "</div>")
+        axes_fig = _sphere(
+            axes,
+            axes_keys.reshape(-1, 3),
+            f"{m}: body axes x, y, z",
+            size=(480, 440),
+            labels=False,
+            marker_name="keys (x, y, z axes)",
+        )
+        body.append('<div class="qp-pair">' + figs.html(hopf_fig) + figs.html(axes_fig) + "</div>")
         knots = c.curve.knots[1:-1] if n - 2 <= KNOT_LINES else ()
-        rates = rates_figure({m: [(x, f * v) for x, v in d["omega"]]},
-                             {m: [(x, f * v) for x, v in d["alpha"]]}, knots=knots,
-                             title=f"{m}: angular speed and acceleration (world frame)",
-                             xlabel="t (s)" if p == "t" else "u",
-                             speed_unit=unit, acceleration_unit=(
-                                 f"{r}/s\u00b2" if p == "t" else f"{r} per unit of u squared"))
+        rates = rates_figure(
+            {m: [(x, f * v) for x, v in d["omega"]]},
+            {m: [(x, f * v) for x, v in d["alpha"]]},
+            knots=knots,
+            title=f"{m}: angular speed and acceleration (world frame)",
+            xlabel="t (s)" if p == "t" else "u",
+            speed_unit=unit,
+            acceleration_unit=(f"{r}/s\u00b2" if p == "t" else f"{r} per unit of u squared"),
+        )
         body.append(figs.html(rates))
         body.append(f'<p class="qp-muted">Rates: {_esc(d["rates_note"])}.</p>')
 
     body.append('<h2 id="text">The same, as text</h2>')
     toc.append((2, "text", "As text"))
-    body.append(f'<details><summary>what the command printed</summary><pre class="qp-text">'
-                f"{_esc(format_check_text(analysis))}</pre></details>")
+    body.append(
+        f'<details><summary>what the command printed</summary><pre class="qp-text">'
+        f"{_esc(format_check_text(analysis))}</pre></details>"
+    )
     body.append(LAZY_SCRIPT)
     page = html_page.page(title, "\n".join(body), plotly=True, index=None, toc=toc)
     return _inline_head(page)
@@ -1128,14 +1395,15 @@ def build_check_page(analysis: CheckAnalysis, title: str, source: str = "",
 
 # ------------------------------------------------------------------------------- samples ----
 
+
 @dataclass(frozen=True)
 class TimeBase:
     """Where the sampled trajectory's time comes from (see :func:`time_base`)."""
 
-    kind: str          # "motion" (time-optimal), "times" (the key times)
+    kind: str  # "motion" (time-optimal), "times" (the key times)
     start: float
     end: float
-    what: str          # for messages and the page
+    what: str  # for messages and the page
 
 
 def time_base(analysis: CheckAnalysis, method: str) -> TimeBase:
@@ -1147,21 +1415,32 @@ def time_base(analysis: CheckAnalysis, method: str) -> TimeBase:
     if analysis.limits is not None:
         if analysis.linear_limits is not None:
             if c.tool is None:
-                raise ValueError(f"method {method}'s tool path could not be timed: "
-                                 f"{c.tool_error}")
-            return TimeBase("motion", 0.0, c.tool.duration,
-                            f"the time-optimal tool motion ({c.tool.duration:.6g} s)")
+                raise ValueError(f"method {method}'s tool path could not be timed: {c.tool_error}")
+            return TimeBase(
+                "motion",
+                0.0,
+                c.tool.duration,
+                f"the time-optimal tool motion ({c.tool.duration:.6g} s)",
+            )
         if c.timing is None:
             raise ValueError(f"method {method}'s path could not be timed: {c.timing_error}")
-        return TimeBase("motion", 0.0, c.timing.duration,
-                        f"the time-optimal motion ({c.timing.duration:.6g} s)")
+        return TimeBase(
+            "motion", 0.0, c.timing.duration, f"the time-optimal motion ({c.timing.duration:.6g} s)"
+        )
     if analysis.times is not None:
-        return TimeBase("times", float(analysis.times[0]), float(analysis.times[-1]),
-                        "the key times" if analysis.spacing == "keys" else
-                        f"the key times of --spacing {analysis.spacing}")
-    raise ValueError("the keys have no times: u (one unit per segment) is not time; pass "
-                     "--omega-max and --alpha-max (the time-optimal motion), "
-                     "--seconds-per-segment S, or a time column")
+        return TimeBase(
+            "times",
+            float(analysis.times[0]),
+            float(analysis.times[-1]),
+            "the key times"
+            if analysis.spacing == "keys"
+            else f"the key times of --spacing {analysis.spacing}",
+        )
+    raise ValueError(
+        "the keys have no times: u (one unit per segment) is not time; pass "
+        "--omega-max and --alpha-max (the time-optimal motion), "
+        "--seconds-per-segment S, or a time column"
+    )
 
 
 def sample_times(start: float, end: float, rate: float, rows=None) -> np.ndarray:
@@ -1206,8 +1485,12 @@ def sample_formats() -> tuple:
     return (*POSE_FORMATS, RATES)
 
 
-def sample_columns(format: str = RATES, positions: bool = False, angle_unit: str = "rad",
-                   length_unit: str | None = None) -> tuple:
+def sample_columns(
+    format: str = RATES,
+    positions: bool = False,
+    angle_unit: str = "rad",
+    length_unit: str | None = None,
+) -> tuple:
     """The header of a samples file (:func:`write_samples`).
 
     Parameters
@@ -1234,9 +1517,15 @@ def sample_columns(format: str = RATES, positions: bool = False, angle_unit: str
         rates = tuple(c.replace("_rad_", f"_{angle_unit}_") for c in SAMPLE_COLUMNS)
         if not positions:
             return rates
-        return rates + tuple(f"{c}_{length_unit}" for c in POSITION_COLUMNS) + tuple(
-            f"{k}{c}_{length_unit}_{per}" for k, per in (("v", "s"), ("a", "s2"))
-            for c in POSITION_COLUMNS)
+        return (
+            rates
+            + tuple(f"{c}_{length_unit}" for c in POSITION_COLUMNS)
+            + tuple(
+                f"{k}{c}_{length_unit}_{per}"
+                for k, per in (("v", "s"), ("a", "s2"))
+                for c in POSITION_COLUMNS
+            )
+        )
     spec = _FORMATS[format]
     cols = spec.alternatives[0] if positions and not spec.position else spec.columns
     cols = (POSITION_COLUMNS if positions else ()) + tuple(cols)
@@ -1258,8 +1547,10 @@ class SampleSource:
 
     def __call__(self, t, order: int = 0):
         """``(orientation, position or None)`` of ``order`` at the times ``t``."""
-        return (self.orientation(t, order),
-                None if self.position is None else self.position(t, order))
+        return (
+            self.orientation(t, order),
+            None if self.position is None else self.position(t, order),
+        )
 
 
 def sample_source(analysis: CheckAnalysis, method: str) -> SampleSource:
@@ -1278,9 +1569,14 @@ def sample_source(analysis: CheckAnalysis, method: str) -> SampleSource:
         motion = c.tool.motion if c.tool is not None else c.timing.motion
         if getattr(motion, "tool", None) is not None:
             return SampleSource(motion.orientation, motion.position)
-        return SampleSource(motion, None, "" if analysis.positions is None else
-                            "the time-optimal motion times the orientation alone (no --v-max "
-                            "and --a-max), so it has no positions")
+        return SampleSource(
+            motion,
+            None,
+            ""
+            if analysis.positions is None
+            else "the time-optimal motion times the orientation alone (no --v-max "
+            "and --a-max), so it has no positions",
+        )
     curve = c.curve
 
     def orientation(t, order):
@@ -1309,13 +1605,22 @@ def sample_values(q, format: str, positions=None, rates=None, angle_unit: str = 
         parts = [q, scale * rates[0], scale * rates[1]]
         linear = [] if positions is None else [positions, rates[2], rates[3]]
         return np.column_stack(parts + linear)
-    return np.column_stack(([] if positions is None else [positions])
-                           + [format_from_keys(q, format)])
+    return np.column_stack(
+        ([] if positions is None else [positions]) + [format_from_keys(q, format)]
+    )
 
 
-def write_samples(path, analysis: CheckAnalysis, method: str, rate: float,
-                  block: int = 65536, max_rows: int | None = None, format: str = RATES,
-                  angle_unit: str = "rad", source: SampleSource | None = None) -> int:
+def write_samples(
+    path,
+    analysis: CheckAnalysis,
+    method: str,
+    rate: float,
+    block: int = 65536,
+    max_rows: int | None = None,
+    format: str = RATES,
+    angle_unit: str = "rad",
+    source: SampleSource | None = None,
+) -> int:
     """Write the sampled trajectory of one method as CSV; return the number of rows.
 
     Columns :func:`sample_columns`: time ``t_s`` (s), then in ``format``. A pose format of
@@ -1342,9 +1647,11 @@ def write_samples(path, analysis: CheckAnalysis, method: str, rate: float,
     source = sample_source(analysis, method) if source is None else source
     max_rows = MAX_SAMPLE_ROWS if max_rows is None else max_rows
     rows = sample_row_count(base.start, base.end, rate)
-    if rows > max_rows:             # counted before the times are built
-        raise ValueError(f"{rows:,} rows at {rate:g} Hz over {base.end - base.start:g} s: "
-                         f"more than {max_rows:,}; lower the rate")
+    if rows > max_rows:  # counted before the times are built
+        raise ValueError(
+            f"{rows:,} rows at {rate:g} Hz over {base.end - base.start:g} s: "
+            f"more than {max_rows:,}; lower the rate"
+        )
     has_positions = source.position is not None
     columns = sample_columns(format, has_positions, angle_unit, analysis.length_unit)
     with atomic_file(path) as f:
@@ -1355,10 +1662,10 @@ def write_samples(path, analysis: CheckAnalysis, method: str, rate: float,
             # past the last key (the last row, on the rate's grid) the end pose is held
             at = np.minimum(ts, base.end)
             if s + block >= rows:
-                at[-1] = base.end                 # the end pose, whatever the last bits
+                at[-1] = base.end  # the end pose, whatever the last bits
             q, p = source(at, 0)
             rates = (*source(at, 1), *source(at, 2)) if format == RATES else None
-            if rates is not None:       # (angular velocity, acceleration, linear v, a)
+            if rates is not None:  # (angular velocity, acceleration, linear v, a)
                 rates = (rates[0], rates[2], rates[1], rates[3])
             values = sample_values(q, format, p, rates, angle_unit)
             # times to the last bit in the fewest digits (key times may be clock readings,

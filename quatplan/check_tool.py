@@ -21,8 +21,7 @@ from .tables import accuracy_text
 from .tool_timing import binding_shares
 
 #: The names of the four limits, in the order the text and the page give them.
-LIMIT_NAMES = ("angular velocity", "angular acceleration", "linear velocity",
-               "linear acceleration")
+LIMIT_NAMES = ("angular velocity", "angular acceleration", "linear velocity", "linear acceleration")
 #: A tool motion stretched by more than this (relative) is warned about.
 STRETCH_WARN = 1e-3
 #: Samples of a motion for its peaks (and every grid point).
@@ -62,8 +61,13 @@ def tool_path(analysis, check):
     from .toolpath import ToolPath
 
     curve = check.curve
-    return ToolPath(analysis.positions, curve.keys, curve.method, curve.times,
-                    **({"hold_tol": curve.hold_tol} if curve.method == "c2" else {}))
+    return ToolPath(
+        analysis.positions,
+        curve.keys,
+        curve.method,
+        curve.times,
+        **({"hold_tol": curve.hold_tol} if curve.method == "c2" else {}),
+    )
 
 
 def time_tools(analysis, v_max: float, a_max: float, progress=None) -> None:
@@ -75,8 +79,10 @@ def time_tools(analysis, v_max: float, a_max: float, progress=None) -> None:
     W, A = analysis.limits
     for m, check in analysis.usable.items():
         if progress is not None:
-            progress(f"timing {m}'s tool path within |v| <= {v_max:g} {analysis.length_unit}/s, "
-                     f"|a| <= {a_max:g} {analysis.length_unit}/s^2 too ...")
+            progress(
+                f"timing {m}'s tool path within |v| <= {v_max:g} {analysis.length_unit}/s, "
+                f"|a| <= {a_max:g} {analysis.length_unit}/s^2 too ..."
+            )
         try:
             path = tool_path(analysis, check)
             motion = time_optimal(path, W, A, v_max=v_max, a_max=a_max)
@@ -84,32 +90,38 @@ def time_tools(analysis, v_max: float, a_max: float, progress=None) -> None:
             check.tool_error = str(exc)
             check.warnings.append(f"its tool path could not be timed: {exc}")
             continue
-        t = np.union1d(np.linspace(0.0, motion.duration, PEAK_SAMPLES),
-                       np.clip(motion.grid_times, 0.0, motion.duration))
+        t = np.union1d(
+            np.linspace(0.0, motion.duration, PEAK_SAMPLES),
+            np.clip(motion.grid_times, 0.0, motion.duration),
+        )
         peaks = {k: float(v.max()) for k, v in motion.limit_ratios(t).items()}
         ts, ratios = motion.sampled_ratios(8)
-        check.tool = ToolCheck(path, motion, motion.duration, peaks,
-                               binding_shares(ts, ratios))
+        check.tool = ToolCheck(path, motion, motion.duration, peaks, binding_shares(ts, ratios))
         if motion.scale > 1.0 + STRETCH_WARN:
             check.warnings.append(
                 f"its tool motion is stretched by {100 * (motion.scale - 1):.3g}% to keep its "
                 "limits: the timing's grid could not be refined where it needed (intervals too "
                 "short to halve in the key times' floating point), so its duration may be that "
-                "much above the optimum.")
+                "much above the optimum."
+            )
         over = {k: v for k, v in peaks.items() if v > 1.001}
-        for name, ratio in over.items():       # time_optimal promises 0.1%: a safety net
-            check.warnings.append(f"the timed tool motion's {name} is {100 * (ratio - 1):.2f}% "
-                                  "over its limit when sampled densely, beyond the 0.1% "
-                                  "quatplan.time_optimal promises.")
+        for name, ratio in over.items():  # time_optimal promises 0.1%: a safety net
+            check.warnings.append(
+                f"the timed tool motion's {name} is {100 * (ratio - 1):.2f}% "
+                "over its limit when sampled densely, beyond the 0.1% "
+                "quatplan.time_optimal promises."
+            )
 
 
 def untimed_positions_line(analysis) -> str | None:
     """The one line that says positions were read and not timed, or None."""
     if analysis.positions is None or getattr(analysis, "linear_limits", None) is not None:
         return None
-    return (f"Positions read ({analysis.n_keys:,} keys, {analysis.length_unit}) and not timed: "
-            "pass --v-max and --a-max (with --omega-max and --alpha-max) to time the tool path, "
-            "positions and orientations together.")
+    return (
+        f"Positions read ({analysis.n_keys:,} keys, {analysis.length_unit}) and not timed: "
+        "pass --v-max and --a-max (with --omega-max and --alpha-max) to time the tool path, "
+        "positions and orientations together."
+    )
 
 
 def _rows(analysis):
@@ -125,23 +137,30 @@ def tool_text(analysis) -> list:
     V, Acc = analysis.linear_limits
     W, A = analysis.limits
     f, r, L = ANGLE_UNITS[analysis.angle_unit], analysis.angle_unit, analysis.length_unit
-    out = ["", f"The tool path, positions and orientations timed together within |w| <= "
-               f"{f * W:g} {r}/s, |a| <= {f * A:g} {r}/s^2, |v| <= {V:g} {L}/s and |a| <= "
-               f"{Acc:g} {L}/s^2:",
-           f"{'method':12s} {'duration':>9s} {'within':>8s} {'orient.':>8s} {'+pos.':>7s}  "
-           "binds (share of the time): w  alpha  v  a"]
+    out = [
+        "",
+        f"The tool path, positions and orientations timed together within |w| <= "
+        f"{f * W:g} {r}/s, |a| <= {f * A:g} {r}/s^2, |v| <= {V:g} {L}/s and |a| <= "
+        f"{Acc:g} {L}/s^2:",
+        f"{'method':12s} {'duration':>9s} {'within':>8s} {'orient.':>8s} {'+pos.':>7s}  "
+        "binds (share of the time): w  alpha  v  a",
+    ]
     for m, c, x in _rows(analysis):
         alone, more = _alone(c, x)
         s = x.shares
-        out.append(f"{m:12s} {x.duration:9.4f} {accuracy_text(x.accuracy):>8s} {alone:>8s} "
-                   f"{more:>7s}  " + "  ".join(f"{s[n]:4.0%}" for n in LIMIT_NAMES))
+        out.append(
+            f"{m:12s} {x.duration:9.4f} {accuracy_text(x.accuracy):>8s} {alone:>8s} "
+            f"{more:>7s}  " + "  ".join(f"{s[n]:4.0%}" for n in LIMIT_NAMES)
+        )
     for m, c in analysis.usable.items():
         if getattr(c, "tool_error", None):
             out.append(f"{m:12s} not timed: {c.tool_error}")
-    out.append("within: how far the duration may be above the converged optimum (a motion "
-               "stretched to keep its limits says so here); orient.: the orientation alone "
-               "(above; -: not timed, see its warning); +pos.: what the positions add; a limit "
-               "binds where the motion is within 0.1% of it")
+    out.append(
+        "within: how far the duration may be above the converged optimum (a motion "
+        "stretched to keep its limits says so here); orient.: the orientation alone "
+        "(above; -: not timed, see its warning); +pos.: what the positions add; a limit "
+        "binds where the motion is within 0.1% of it"
+    )
     return out
 
 
@@ -167,42 +186,78 @@ def tool_section(analysis, figures) -> str:
     paths = {}
     for m, c in analysis.usable.items():
         try:
-            paths[m] = c.tool.path if getattr(c, "tool", None) is not None else tool_path(
-                analysis, c)
+            paths[m] = (
+                c.tool.path if getattr(c, "tool", None) is not None else tool_path(analysis, c)
+            )
         except ValueError:
             continue
-    parts.append(f"<p>The TCP's path through the key positions ({L}), each method's position "
-                 "counterpart (quatplan.ToolPath: straight lines for SLERP, SQUAD's eq. 9 "
-                 "with straight lines, cubic splines for spline and log_bspline, c2's quintics "
-                 "at rest at both ends).</p>")
+    parts.append(
+        f"<p>The TCP's path through the key positions ({L}), each method's position "
+        "counterpart (quatplan.ToolPath: straight lines for SLERP, SQUAD's eq. 9 "
+        "with straight lines, cubic splines for spline and log_bspline, c2's quintics "
+        "at rest at both ends).</p>"
+    )
     if paths:
-        parts.append(figures.html(tcp_path_figure(
-            {m: tcp_samples(p) for m, p in paths.items()}, analysis.positions,
-            "the TCP's path", unit=analysis.length_unit)))
+        parts.append(
+            figures.html(
+                tcp_path_figure(
+                    {m: tcp_samples(p) for m, p in paths.items()},
+                    analysis.positions,
+                    "the TCP's path",
+                    unit=analysis.length_unit,
+                )
+            )
+        )
     line = untimed_positions_line(analysis)
     if line is not None:
         parts.append(f'<p class="qp-muted">{esc(line)}</p>')
         return "\n".join(parts)
     V, Acc = analysis.linear_limits
     rows = list(_rows(analysis))
-    parts.append(f"<p>Each method's tool path timed within all four limits (|v| &le; {V:g} "
-                 f"{L}/s, |a| &le; {Acc:g} {L}/s&sup2; beside the angular ones): the duration, "
-                 "the orientation's alone (the section above), what the positions add, and the "
-                 "share of the time each limit binds (within 0.1% of it).</p>")
-    head = ["method", "duration (s)", "within (of the optimum)", "orientation alone (s)",
-            "+ positions"] + [
-        f"binds: {n}" for n in LIMIT_NAMES]
+    parts.append(
+        f"<p>Each method's tool path timed within all four limits (|v| &le; {V:g} "
+        f"{L}/s, |a| &le; {Acc:g} {L}/s&sup2; beside the angular ones): the duration, "
+        "the orientation's alone (the section above), what the positions add, and the "
+        "share of the time each limit binds (within 0.1% of it).</p>"
+    )
+    head = [
+        "method",
+        "duration (s)",
+        "within (of the optimum)",
+        "orientation alone (s)",
+        "+ positions",
+    ] + [f"binds: {n}" for n in LIMIT_NAMES]
     body = []
     for m, c, x in rows:
         alone, more = _alone(c, x, 3)
-        body.append("<tr>" + "".join(f"<td>{v}</td>" for v in (
-            esc(m), f"<strong>{x.duration:.3f}</strong>", esc(accuracy_text(x.accuracy)),
-            alone, more,
-            *(f"{x.shares[n]:.0%}" for n in LIMIT_NAMES))) + "</tr>")
-    parts.append('<table class="qp-table"><thead><tr>' + "".join(
-        f"<th>{h}</th>" for h in head) + "</tr></thead><tbody>" + "".join(body)
-        + "</tbody></table>")
+        body.append(
+            "<tr>"
+            + "".join(
+                f"<td>{v}</td>"
+                for v in (
+                    esc(m),
+                    f"<strong>{x.duration:.3f}</strong>",
+                    esc(accuracy_text(x.accuracy)),
+                    alone,
+                    more,
+                    *(f"{x.shares[n]:.0%}" for n in LIMIT_NAMES),
+                )
+            )
+            + "</tr>"
+        )
+    parts.append(
+        '<table class="qp-table"><thead><tr>'
+        + "".join(f"<th>{h}</th>" for h in head)
+        + "</tr></thead><tbody>"
+        + "".join(body)
+        + "</tbody></table>"
+    )
     if rows:
-        parts.append(figures.html(limit_ratios_figure(
-            {m: x.motion for m, _, x in rows}, "each rate over its limit (1: it binds)")))
+        parts.append(
+            figures.html(
+                limit_ratios_figure(
+                    {m: x.motion for m, _, x in rows}, "each rate over its limit (1: it binds)"
+                )
+            )
+        )
     return "\n".join(parts)

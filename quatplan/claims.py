@@ -18,12 +18,15 @@ from typing import NamedTuple
 #: sentence that cites it, or "" where the page's opening paragraph already does).
 PAPERS = {
     "hopf": ("The paper's claims and what we find", "claims", ""),
-    "c2": ("The first author's C2 paper: its claims and what we find", "claims-c2",
-           "Pu, Shi, Lin, Hu, Li, &ldquo;C2-Continuous Orientation Planning for Robot "
-           "End-Effector with B-Spline Curve Based on Logarithmic Quaternion&rdquo;, "
-           "<i>Mathematical Problems in Engineering</i> 2020, article 2543824 (DOI "
-           "10.1155/2020/2543824): the seed paper's first author's own C2 method, quatplan's "
-           "<code>log_bspline</code>, checked against its own worked example (notebook 10)."),
+    "c2": (
+        "The first author's C2 paper: its claims and what we find",
+        "claims-c2",
+        "Pu, Shi, Lin, Hu, Li, &ldquo;C2-Continuous Orientation Planning for Robot "
+        "End-Effector with B-Spline Curve Based on Logarithmic Quaternion&rdquo;, "
+        "<i>Mathematical Problems in Engineering</i> 2020, article 2543824 (DOI "
+        "10.1155/2020/2543824): the seed paper's first author's own C2 method, quatplan's "
+        "<code>log_bspline</code>, checked against its own worked example (notebook 10).",
+    ),
 }
 
 #: The verdicts, in this order of strength.
@@ -190,8 +193,13 @@ CLAIMS: tuple[Claim, ...] = (
         "refuted in general",
         "06-hopf-blind-spots",
         "(b) A real kink the eye cannot see",
-        (("06-hopf-blind-spots", "(a) A motion along the fibre: the whole trajectory is one point"),
-         ("06-hopf-blind-spots", "(c) A smooth motion whose picture has a cusp: a false alarm")),
+        (
+            (
+                "06-hopf-blind-spots",
+                "(a) A motion along the fibre: the whole trajectory is one point",
+            ),
+            ("06-hopf-blind-spots", "(c) A smooth motion whose picture has a cusp: a false alarm"),
+        ),
     ),
     Claim(
         "Fig. 3, angular velocity",
@@ -214,8 +222,13 @@ CLAIMS: tuple[Claim, ...] = (
         "reproduced",
         "05-angular-velocity",
         "The one-sided values at K and the size of the jump",
-        (("03-paper-example", "Table 2: SQUAD (eq. 9) and its Hopf points"),
-         ("07-interpolators-compared", "A weld seam that turns a corner (7 poses), or your poses")),
+        (
+            ("03-paper-example", "Table 2: SQUAD (eq. 9) and its Hopf points"),
+            (
+                "07-interpolators-compared",
+                "A weld seam that turns a corner (7 poses), or your poses",
+            ),
+        ),
     ),
     Claim(
         "C2 continuity",
@@ -231,13 +244,13 @@ CLAIMS: tuple[Claim, ...] = (
     ),
     Claim(
         "The end condition",
-        "The control points are found \"with zero curvature at endpoints\"",
+        'The control points are found "with zero curvature at endpoints"',
         "The print repeats the end control points ($d_0 = d_1$, $d_5 = d_4$): $p'' = 2p'$ at the "
         "start and $p'' = -2p'$ at the end, so the curvature there is 0 but $p''$ is not "
         "($|p''|$ = 2.4371 and 3.5803), and the angular acceleration is 2.3786 and 3.3633 "
         "rad/u². The natural spline ($p''$ zero at the ends, `log_bspline`'s default) misses "
         "Tables 4-5 by up to 0.1058 (44 of 110 cells within rounding): the print is "
-        "`ends=\"repeated\"`.",
+        '`ends="repeated"`.',
         "reproduced",
         "10-c2-paper-example",
         "The end condition: zero curvature, not zero second derivative",
@@ -260,12 +273,12 @@ CLAIMS: tuple[Claim, ...] = (
     Claim(
         "Table 2: the control points",
         "$d_0 = d_1 = (0.132, -0.283, 0.307)$, $d_2$, $d_3$, and two points labelled "
-        "\"d5\", both $(0.061, 1.258, 1.466)$",
+        '"d5", both $(0.061, 1.258, 1.466)$',
         "16 of 18 cells reproduce with repeated end control points, none with natural ends. "
         "The z of $d_0$ and $d_1$ is printed 0.307 for 1.3068, a misprint: with 0.307 the "
         "spline starts at z = 0.214 instead of key 1's 1.0472, and the printed Table 4 is "
         "reproduced only with 1.307 (max |d| 0.0006, against 0.2078). The first of the two "
-        "\"d5\" is $d_4$.",
+        '"d5" is $d_4$.',
         "reproduced with errata",
         "10-c2-paper-example",
         "Table 2: the logarithm points of the keys and the control points",

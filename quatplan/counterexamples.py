@@ -52,8 +52,9 @@ def hidden_kink(q_knot, omega_in, extra_about_y: float) -> np.ndarray:
     w_in = as_float_array(omega_in, "omega_in", last=3)
     w_out = w_in + float(extra_about_y) * _EY
     # SLERP from Q1 to Q2 has body rate 2 ln(Q1^-1 Q2): choose Q1 = Q2 exp(-w_in / 2).
-    return np.stack([_multiply(qk, _exp_vec(-0.5 * w_in)), qk,
-                     _multiply(qk, _exp_vec(0.5 * w_out))])
+    return np.stack(
+        [_multiply(qk, _exp_vec(-0.5 * w_in)), qk, _multiply(qk, _exp_vec(0.5 * w_out))]
+    )
 
 
 def folding_motion(u, beta: float = 0.8, spin: float = 1.5):

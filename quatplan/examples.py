@@ -70,8 +70,11 @@ def is_weld_seam(poses, times=None) -> bool:
 
     try:
         arr = np.asarray(poses, dtype=object)
-        k = (np.asarray(poses, dtype=float) if arr.ndim == 2 and arr.shape[1] == 4
-             else keys_from_axis_angles(poses))
+        k = (
+            np.asarray(poses, dtype=float)
+            if arr.ndim == 2 and arr.shape[1] == 4
+            else keys_from_axis_angles(poses)
+        )
         ref = keys_from_axis_angles(WELD_SEAM_POSES)
         if k.shape != ref.shape:
             return False

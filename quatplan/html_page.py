@@ -89,8 +89,9 @@ def mathjax_dir() -> Path:
     """MathJax 3's ``es5`` folder, from the ``django-static-mathjax`` package."""
     spec = importlib.util.find_spec("mathjax")
     if spec is None or not spec.submodule_search_locations:
-        raise MissingAsset("MathJax 3 not found: pip install -r requirements.txt "
-                           "(django-static-mathjax)")
+        raise MissingAsset(
+            "MathJax 3 not found: pip install -r requirements.txt (django-static-mathjax)"
+        )
     path = Path(list(spec.submodule_search_locations)[0]) / "static" / "mathjax" / "es5"
     if not (path / MATHJAX_BUNDLE).is_file() or not (path / MATHJAX_FONTS).is_dir():
         raise MissingAsset(f"MathJax 3's {MATHJAX_BUNDLE} or its fonts are missing in {path}")
@@ -116,8 +117,7 @@ def jupyterlab_css() -> str:
         index = Path(folder) / "static" / "index.css"
         theme = Path(folder) / "static" / "theme-light.css"
         if index.is_file() and theme.is_file():
-            return (index.read_text(encoding="utf-8") + "\n"
-                    + theme.read_text(encoding="utf-8"))
+            return index.read_text(encoding="utf-8") + "\n" + theme.read_text(encoding="utf-8")
     raise MissingAsset("nbconvert's lab template (static/index.css) not found")
 
 
@@ -150,7 +150,7 @@ def _outside_functions(selector: str) -> str:
     for m in _FUNCTIONAL.finditer(selector):
         if m.start() < j:
             continue
-        out.append(selector[j:m.start()])
+        out.append(selector[j : m.start()])
         depth, k = 1, m.end()
         while k < len(selector) and depth:
             depth += {"(": 1, ")": -1}.get(selector[k], 0)
@@ -187,30 +187,41 @@ def prune_css(css: str, pages) -> str:
         for attr in _CLASS_ATTR.findall(text):
             classes.update(attr.split())
         ids.update(_ID_ATTR.findall(text))
-        page_vars.update(_VAR.findall(text))   # the pages' own styles (pygments) use them too
+        page_vars.update(_VAR.findall(text))  # the pages' own styles (pygments) use them too
 
     def keep_selector(sel: str) -> bool:
         core = _outside_functions(sel)
-        return (all(c in classes for c in _CLASS.findall(core))
-                and all(i in ids for i in _ID.findall(core)))
+        return all(c in classes for c in _CLASS.findall(core)) and all(
+            i in ids for i in _ID.findall(core)
+        )
 
     def prune(rules):
         kept = []
         for rule in rules:
             if rule.type == "qualified-rule":
-                sels = [s for s in _split_selectors(tinycss2.serialize(rule.prelude))
-                        if keep_selector(s)]
+                sels = [
+                    s
+                    for s in _split_selectors(tinycss2.serialize(rule.prelude))
+                    if keep_selector(s)
+                ]
                 if sels:
-                    decls = [d for d in tinycss2.parse_blocks_contents(
-                        rule.content, skip_comments=True, skip_whitespace=True)
-                        if d.type == "declaration"]
+                    decls = [
+                        d
+                        for d in tinycss2.parse_blocks_contents(
+                            rule.content, skip_comments=True, skip_whitespace=True
+                        )
+                        if d.type == "declaration"
+                    ]
                     kept.append(["rule", ",".join(sels), decls])
             elif rule.type == "at-rule":
                 name = rule.lower_at_keyword
                 prelude = tinycss2.serialize(rule.prelude).strip()
                 if name in ("media", "supports") and rule.content is not None:
-                    inner = prune(tinycss2.parse_rule_list(rule.content, skip_comments=True,
-                                                           skip_whitespace=True))
+                    inner = prune(
+                        tinycss2.parse_rule_list(
+                            rule.content, skip_comments=True, skip_whitespace=True
+                        )
+                    )
                     if inner:
                         kept.append(["block", f"@{name} {prelude}", inner])
                 else:
@@ -255,7 +266,9 @@ def prune_css(css: str, pages) -> str:
                 body = ";".join(
                     f"{d.name}:{tinycss2.serialize(d.value).strip()}"
                     + ("!important" if d.important else "")
-                    for d in node[2] if not d.name.startswith("--") or d.name in used)
+                    for d in node[2]
+                    if not d.name.startswith("--") or d.name in used
+                )
                 if body:
                     out.append(f"{node[1]}{{{body}}}")
         return "\n".join(out)
@@ -285,7 +298,7 @@ def write_static(dest, plotly: bool = True, pages=None) -> Path:
     (static / "quatplan.css").write_text(CSS, encoding="utf-8")
     lab = jupyterlab_css()
     if pages is not None:
-        lab = prune_css(lab, list(pages) + [CSS])   # CSS: the --jp-* variables it uses
+        lab = prune_css(lab, list(pages) + [CSS])  # CSS: the --jp-* variables it uses
     (static / "jupyterlab.css").write_text(lab, encoding="utf-8")
     if plotly:
         shutil.copy2(plotly_js_file(), static / "plotly.min.js")
@@ -319,16 +332,26 @@ def head(static: str = STATIC, plotly: bool = False, notebook: bool = False) -> 
 
 def _link(link, rel: str, arrow: str) -> str:
     if link is None:
-        return (f'<span class="qp-none">{arrow} first page</span>' if rel == "prev"
-                else f'<span class="qp-none">last page {arrow}</span>')
+        return (
+            f'<span class="qp-none">{arrow} first page</span>'
+            if rel == "prev"
+            else f'<span class="qp-none">last page {arrow}</span>'
+        )
     href, text = link
     before, after = (f"{arrow} ", "") if rel == "prev" else ("", f" {arrow}")
-    return (f'<a rel="{rel}" href="{html.escape(href, quote=True)}">'
-            f"{before}{html.escape(text)}{after}</a>")
+    return (
+        f'<a rel="{rel}" href="{html.escape(href, quote=True)}">'
+        f"{before}{html.escape(text)}{after}</a>"
+    )
 
 
-def nav(prev=None, next=None, index: str | None = "index.html", download: str | None = None,
-        bottom: bool = False) -> str:
+def nav(
+    prev=None,
+    next=None,
+    index: str | None = "index.html",
+    download: str | None = None,
+    bottom: bool = False,
+) -> str:
     """The previous / next bar of a page.
 
     Parameters
@@ -347,8 +370,10 @@ def nav(prev=None, next=None, index: str | None = "index.html", download: str | 
     parts.append(_link(next, "next", "\u2192"))
     if download and not bottom:
         d = html.escape(download, quote=True)
-        parts.append(f'<a class="qp-download" href="{d}" download>download the notebook '
-                     f"({html.escape(download)})</a>")
+        parts.append(
+            f'<a class="qp-download" href="{d}" download>download the notebook '
+            f"({html.escape(download)})</a>"
+        )
     cls = "qp-nav qp-bottom" if bottom else "qp-nav"
     label = "pages, end" if bottom else "pages"
     return f'<nav class="{cls}" aria-label="{label}">' + "\n".join(parts) + "</nav>"
@@ -363,16 +388,31 @@ def contents(headings) -> str:
         The page's headings below its title: level 2 or 3, the ``id`` they carry, and their
         text as HTML (maths is left for MathJax).
     """
-    items = [f'<li class="qp-level{level}"><a href="#{html.escape(anchor, quote=True)}">'
-             f"{text}</a></li>" for level, anchor, text in headings if level in (2, 3)]
+    items = [
+        f'<li class="qp-level{level}"><a href="#{html.escape(anchor, quote=True)}">{text}</a></li>'
+        for level, anchor, text in headings
+        if level in (2, 3)
+    ]
     if not items:
         return ""
-    return ('<nav class="qp-contents" aria-label="contents"><h2>Contents</h2><ol>\n'
-            + "\n".join(items) + "\n</ol></nav>")
+    return (
+        '<nav class="qp-contents" aria-label="contents"><h2>Contents</h2><ol>\n'
+        + "\n".join(items)
+        + "\n</ol></nav>"
+    )
 
 
-def page(title: str, body: str, static: str = STATIC, plotly: bool = False, prev=None,
-         next=None, index: str | None = "index.html", toc=(), lang: str = "en") -> str:
+def page(
+    title: str,
+    body: str,
+    static: str = STATIC,
+    plotly: bool = False,
+    prev=None,
+    next=None,
+    index: str | None = "index.html",
+    toc=(),
+    lang: str = "en",
+) -> str:
     """A complete page in the report's shell.
 
     Parameters

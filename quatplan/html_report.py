@@ -86,19 +86,21 @@ def notebook_paths(root: Path) -> list[Path]:
     """The report's notebooks in reading order: ``notebooks/NN-*.ipynb``."""
     paths = sorted((Path(root) / "notebooks").glob("[0-9][0-9]-*.ipynb"))
     if not paths:
-        raise ReportError(str(Path(root) / "notebooks"), None,
-                          "no notebooks named NN-*.ipynb found")
+        raise ReportError(
+            str(Path(root) / "notebooks"), None, "no notebooks named NN-*.ipynb found"
+        )
     return paths
 
 
 # ---- execution -------------------------------------------------------------------------------
+
 
 def _kernel_manager(sockets: Path, j: int):
     """A kernel manager on IPC sockets in ``sockets`` (TCP if that path is too long for one)."""
     from jupyter_client.manager import AsyncKernelManager
 
     prefix = Path(sockets) / f"k{j}"
-    if len(str(prefix)) <= 80:   # a Unix socket path has at most 107 bytes; ports add a suffix
+    if len(str(prefix)) <= 80:  # a Unix socket path has at most 107 bytes; ports add a suffix
         return AsyncKernelManager(kernel_name=KERNEL, transport="ipc", ip=str(prefix))
     return AsyncKernelManager(kernel_name=KERNEL)
 
@@ -129,22 +131,32 @@ async def _execute_async(path: Path, workdir: Path, km, log: Path) -> nbformat.N
     nb = nbformat.read(path, as_version=4)
     for cell in nb.cells:  # timestamps of earlier runs would make committed files churn
         cell.metadata.pop("execution", None)
-    client = NotebookClient(nb, km=km, timeout=CELL_TIMEOUT, kernel_name=KERNEL,
-                            record_timing=False, resources={"metadata": {"path": str(workdir)}})
+    client = NotebookClient(
+        nb,
+        km=km,
+        timeout=CELL_TIMEOUT,
+        kernel_name=KERNEL,
+        record_timing=False,
+        resources={"metadata": {"path": str(workdir)}},
+    )
     try:
         with open(log, "w", encoding="utf-8") as out:
             await client.async_execute(cleanup_kc=True, stdout=out, stderr=out)
     except CellExecutionError as exc:
         cell = _failed_cell(nb)
         error = _error_output(nb, cell)
-        message = (f"{error.get('ename', 'Error')}: {error.get('evalue', '')}" if error
-                   else _ANSI.sub("", str(exc)).strip().splitlines()[-1])
+        message = (
+            f"{error.get('ename', 'Error')}: {error.get('evalue', '')}"
+            if error
+            else _ANSI.sub("", str(exc)).strip().splitlines()[-1]
+        )
         raise ReportError(path.name, cell, message) from None
     except Exception as exc:  # a kernel that dies or times out
         said = Path(log).read_text(encoding="utf-8", errors="replace").strip()
         tail = f"; the kernel's last output: {said[-500:]}" if said else ""
-        raise ReportError(path.name, _failed_cell(nb),
-                          f"{type(exc).__name__}: {exc}{tail}") from None
+        raise ReportError(
+            path.name, _failed_cell(nb), f"{type(exc).__name__}: {exc}{tail}"
+        ) from None
     # How printed text is split into stream outputs depends on flush timing: merge consecutive
     # streams so that the committed notebook is the same on every run (nbval merges them too).
     CoalesceStreamsPreprocessor().preprocess(nb, {})
@@ -173,13 +185,19 @@ def execute_notebook(path: Path, workdir: Path) -> nbformat.NotebookNode:
         A cell failed (names the notebook and the cell), or the kernel died or timed out.
     """
     with tempfile.TemporaryDirectory(prefix="qp-kernel-") as sockets:
-        return _run(lambda: _execute_async(Path(path), Path(workdir),
-                                           _kernel_manager(Path(sockets), 0),
-                                           Path(sockets) / "k0.log"))
+        return _run(
+            lambda: _execute_async(
+                Path(path),
+                Path(workdir),
+                _kernel_manager(Path(sockets), 0),
+                Path(sockets) / "k0.log",
+            )
+        )
 
 
-def execute_notebooks(paths, workdir: Path, jobs: int = JOBS, progress=print, sockets=None,
-                      then=None):
+def execute_notebooks(
+    paths, workdir: Path, jobs: int = JOBS, progress=print, sockets=None, then=None
+):
     """Run notebooks, ``jobs`` at a time, each in its own kernel; return them in input order.
 
     Parameters
@@ -223,11 +241,14 @@ def execute_notebooks(paths, workdir: Path, jobs: int = JOBS, progress=print, so
         async def one(j, path):
             async with gate:
                 t0 = time.perf_counter()
-                nb = await _execute_async(path, workdir, _kernel_manager(sock, j),
-                                          sock / f"k{j}.log")
+                nb = await _execute_async(
+                    path, workdir, _kernel_manager(sock, j), sock / f"k{j}.log"
+                )
                 finished[0] += 1
-                progress(f"[{finished[0]}/{len(paths)}] {path.name} ran in "
-                         f"{time.perf_counter() - t0:.1f} s")
+                progress(
+                    f"[{finished[0]}/{len(paths)}] {path.name} ran in "
+                    f"{time.perf_counter() - t0:.1f} s"
+                )
             if then is None:
                 return nb
             return nb, await loop.run_in_executor(pool, then, j, nb)
@@ -236,8 +257,7 @@ def execute_notebooks(paths, workdir: Path, jobs: int = JOBS, progress=print, so
         # time), so that no long one is left running alone at the end.
         order = sorted(range(len(paths)), key=lambda j: -paths[j].stat().st_size)
         tasks = {j: asyncio.ensure_future(one(j, paths[j])) for j in order}
-        return await asyncio.gather(*(tasks[j] for j in range(len(paths))),
-                                    return_exceptions=True)
+        return await asyncio.gather(*(tasks[j] for j in range(len(paths))), return_exceptions=True)
 
     with ThreadPoolExecutor(max_workers=1, thread_name_prefix="quatplan-export") as pool:
         if sockets is None:
@@ -254,11 +274,16 @@ def execute_notebooks(paths, workdir: Path, jobs: int = JOBS, progress=print, so
 def _check_executed(path: Path, nb) -> None:
     for j, cell in enumerate(nb.cells):
         if cell.cell_type == "code" and cell.source.strip() and cell.get("execution_count") is None:
-            raise ReportError(path.name, j, "not executed: the committed notebook has no outputs "
-                                            "here (run python -m quatplan report)")
+            raise ReportError(
+                path.name,
+                j,
+                "not executed: the committed notebook has no outputs "
+                "here (run python -m quatplan report)",
+            )
 
 
 # ---- what the build does to outputs ----------------------------------------------------------
+
 
 def compact_images(nb) -> int:
     """Store PNG outputs as 256-colour palette PNGs where that is smaller
@@ -314,12 +339,15 @@ def plotly_to_html(nb) -> int:
             if PLOTLY_MIME in data:
                 n += 1
                 fig = copy.deepcopy(data[PLOTLY_MIME])
-                out["data"] = {"text/html": figure_html(fig, f"figure-{n}"),
-                               "text/plain": data.get("text/plain", "")}
+                out["data"] = {
+                    "text/html": figure_html(fig, f"figure-{n}"),
+                    "text/plain": data.get("text/plain", ""),
+                }
     return n
 
 
 # ---- pages -----------------------------------------------------------------------------------
+
 
 def _title(nb, fallback: str) -> str:
     for cell in nb.cells:
@@ -372,8 +400,15 @@ def markdown_heading_text(line: str) -> str:
     return _plain(markdown_html(line))
 
 
-def export_html(nb, title: str, prev=None, next=None, download: str | None = None,
-                files_dir: str | None = None, banner: str = ""):
+def export_html(
+    nb,
+    title: str,
+    prev=None,
+    next=None,
+    download: str | None = None,
+    files_dir: str | None = None,
+    banner: str = "",
+):
     """One HTML page for an executed notebook.
 
     Parameters
@@ -405,18 +440,24 @@ def export_html(nb, title: str, prev=None, next=None, download: str | None = Non
     nb = nbformat.from_dict(copy.deepcopy(nb))
     strip_remote_scripts(nb)
     figures = plotly_to_html(nb)
-    resources = {"metadata": {"name": title},
-                 "quatplan": {"head": html_page.head(plotly=figures > 0, notebook=True),
-                              "top": html_page.nav(prev, next, download=download) + banner,
-                              "after_first_cell": _CONTENTS,
-                              "bottom": html_page.nav(prev, next, bottom=True)}}
+    resources = {
+        "metadata": {"name": title},
+        "quatplan": {
+            "head": html_page.head(plotly=figures > 0, notebook=True),
+            "top": html_page.nav(prev, next, download=download) + banner,
+            "after_first_cell": _CONTENTS,
+            "bottom": html_page.nav(prev, next, bottom=True),
+        },
+    }
     config = Config()
     if files_dir is not None:
         config.ExtractOutputPreprocessor.enabled = True
-        resources.update(unique_key=Path(files_dir).name.removesuffix("_files"),
-                         output_files_dir=files_dir)
-    exporter = HTMLExporter(template_name=TEMPLATE_NAME, config=config,
-                            extra_template_basedirs=[str(TEMPLATE_DIR)])
+        resources.update(
+            unique_key=Path(files_dir).name.removesuffix("_files"), output_files_dir=files_dir
+        )
+    exporter = HTMLExporter(
+        template_name=TEMPLATE_NAME, config=config, extra_template_basedirs=[str(TEMPLATE_DIR)]
+    )
     body, res = exporter.from_notebook_node(nb, resources=resources)
     toc = [(level, anchor, inner) for level, anchor, inner, _ in page_headings(body)]
     body = body.replace(_CONTENTS, html_page.contents(toc), 1)
@@ -426,6 +467,7 @@ def export_html(nb, title: str, prev=None, next=None, download: str | None = Non
 
 
 # ---- a report on a reader's poses (report --poses) --------------------------------------------
+
 
 @dataclass(frozen=True, eq=False)
 class PosesRun:
@@ -460,10 +502,14 @@ class PosesRun:
     @classmethod
     def from_poses(cls, poses) -> PosesRun:
         """From :func:`quatplan.poses_io.read_poses`'s result."""
-        return cls(Path(str(poses.source)).name, np.asarray(poses.keys, float),
-                   None if poses.times is None else np.asarray(poses.times, float), poses.format,
-                   None if poses.positions is None else np.asarray(poses.positions, float),
-                   poses.length_unit)
+        return cls(
+            Path(str(poses.source)).name,
+            np.asarray(poses.keys, float),
+            None if poses.times is None else np.asarray(poses.times, float),
+            poses.format,
+            None if poses.positions is None else np.asarray(poses.positions, float),
+            poses.length_unit,
+        )
 
     def parameters(self, path) -> dict | None:
         """What is injected into the notebook at ``path``: ``KEYS`` (with ``POSES = None``) and,
@@ -494,25 +540,36 @@ class PosesRun:
         from .poses_io import POSE_FORMATS
 
         n = len(self.keys)
-        times = ("without key times" if self.times is None else
-                 f"with key times from {self.times[0]:.15g} to {self.times[-1]:.15g} s")
+        times = (
+            "without key times"
+            if self.times is None
+            else f"with key times from {self.times[0]:.15g} to {self.times[-1]:.15g} s"
+        )
         fmt = POSE_FORMATS.get(self.format, "")
-        return (f"<b>{html.escape(self.name)}</b>: {n} pose{'s' if n != 1 else ''}, read as "
-                f"<code>{html.escape(self.format)}</code> ({html.escape(fmt)}), {times}")
+        return (
+            f"<b>{html.escape(self.name)}</b>: {n} pose{'s' if n != 1 else ''}, read as "
+            f"<code>{html.escape(self.format)}</code> ({html.escape(fmt)}), {times}"
+        )
 
     def banner(self) -> str:
         """The line under each run page's navigation."""
-        return ('<p class="qp-muted" style="font-family: system-ui, sans-serif; margin: 0 0 '
-                f'0.8em">This notebook ran on the key poses of {self._facts()}, injected after '
-                'its own parameter cell. <a href="index.html#poses">About these poses</a>.</p>')
+        return (
+            '<p class="qp-muted" style="font-family: system-ui, sans-serif; margin: 0 0 '
+            f'0.8em">This notebook ran on the key poses of {self._facts()}, injected after '
+            'its own parameter cell. <a href="index.html#poses">About these poses</a>.</p>'
+        )
 
     def describe_html(self, entries) -> str:
         """The index's section on the poses; ``entries`` as :func:`index_html` takes them, each
         with ``ran`` (it ran on these poses) and ``takes_times`` (its parameters have TIMES)."""
+
         def notebooks(ran, verbs):
             """'Notebook 02 takes' or 'Notebooks 03, 04 and 05 take'."""
-            names = [e["notebook"].split("-", 1)[0] for e in entries
-                     if e.get("ran") == ran and not e.get("lacks_positions")]
+            names = [
+                e["notebook"].split("-", 1)[0]
+                for e in entries
+                if e.get("ran") == ran and not e.get("lacks_positions")
+            ]
             if len(names) == 1:
                 return f"Notebook {names[0]} {verbs[0]}"
             return f"Notebooks {', '.join(names[:-1])} and {names[-1]} {verbs[1]}"
@@ -524,32 +581,41 @@ class PosesRun:
         takes_times = [e["notebook"].split("-", 1)[0] for e in entries if e.get("takes_times")]
         known = ""
         if is_paper_example(self.keys, self.times):
-            known = (" They are the paper's example: notebook 03 compares them with the printed "
-                     "values.")
+            known = (
+                " They are the paper's example: notebook 03 compares them with the printed values."
+            )
         elif is_weld_seam(self.keys, self.times):
             known = " They are the weld seam of notebooks 07 to 09."
         committed = ""
         if any(not e.get("ran") and not e.get("lacks_positions") for e in entries):
-            committed = (f" {notebooks(False, ('takes', 'take'))} no poses: shown as committed, "
-                         "on the paper's example.")
+            committed = (
+                f" {notebooks(False, ('takes', 'take'))} no poses: shown as committed, "
+                "on the paper's example."
+            )
         if any(e.get("lacks_positions") for e in entries):
             names = [e["notebook"].split("-", 1)[0] for e in entries if e.get("lacks_positions")]
-            committed += (f" Notebook {', '.join(names)} times the tool path and needs positions "
-                          "(x, y, z columns), which the file has not: shown as committed, on "
-                          "the weld seam.")
+            committed += (
+                f" Notebook {', '.join(names)} times the tool path and needs positions "
+                "(x, y, z columns), which the file has not: shown as committed, on "
+                "the weld seam."
+            )
         no_times = ""
         if self.times is None and takes_times:
-            no_times = (f" The file has no times: notebook {', '.join(takes_times)}, which "
-                        "takes them, uses one second per segment.")
-        return (f"<p>These pages are the report run on the key poses of {self._facts()}."
-                f"{known}</p>\n"
-                f"<p>{notebooks(True, ('takes', 'take'))} key poses: each ran with "
-                f"<code>KEYS</code>{with_times} injected by papermill, in a cell tagged "
-                "<code>injected-parameters</code> after the notebook's own parameter cell. Where "
-                "a notebook compares the paper's example with a second motion, yours is the "
-                "second. The comparisons with the paper's printed values, and their checks, "
-                "apply only to the paper's poses; on other poses they are left out."
-                f"{no_times}{committed}</p>")
+            no_times = (
+                f" The file has no times: notebook {', '.join(takes_times)}, which "
+                "takes them, uses one second per segment."
+            )
+        return (
+            f"<p>These pages are the report run on the key poses of {self._facts()}."
+            f"{known}</p>\n"
+            f"<p>{notebooks(True, ('takes', 'take'))} key poses: each ran with "
+            f"<code>KEYS</code>{with_times} injected by papermill, in a cell tagged "
+            "<code>injected-parameters</code> after the notebook's own parameter cell. Where "
+            "a notebook compares the paper's example with a second motion, yours is the "
+            "second. The comparisons with the paper's printed values, and their checks, "
+            "apply only to the paper's poses; on other poses they are left out."
+            f"{no_times}{committed}</p>"
+        )
 
 
 def parameterise(path: Path, params: dict) -> int:
@@ -561,15 +627,16 @@ def parameterise(path: Path, params: dict) -> int:
     nb = nbformat.read(path, as_version=4)
     nb.metadata.setdefault("papermill", {})
     untagged = [c for c in nb.cells if "tags" not in c.metadata]
-    for cell in untagged:               # papermill looks for tags on every cell
+    for cell in untagged:  # papermill looks for tags on every cell
         cell.metadata["tags"] = []
     nb = parameterize_notebook(nb, params, kernel_name=KERNEL, language="python")
     for cell in untagged:
         if not cell.metadata.get("tags"):
             del cell.metadata["tags"]
     nbformat.write(nb, path)
-    return next(j for j, c in enumerate(nb.cells)
-                if "injected-parameters" in c.metadata.get("tags", []))
+    return next(
+        j for j, c in enumerate(nb.cells) if "injected-parameters" in c.metadata.get("tags", [])
+    )
 
 
 def _verdict_class(verdict: str) -> str:
@@ -579,9 +646,11 @@ def _verdict_class(verdict: str) -> str:
 def _claims_table(rows) -> str:
     """One paper's claims as a table, in a box of its own that scrolls if a narrow window
     cannot hold it."""
-    return ('<div class="qp-wide"><table class="qp-claims"><thead><tr><th>claim</th>'
-            "<th>the paper says</th><th>we find</th><th>verdict</th><th>evidence</th>"
-            "</tr></thead><tbody>\n" + "\n".join(rows) + "\n</tbody></table></div>")
+    return (
+        '<div class="qp-wide"><table class="qp-claims"><thead><tr><th>claim</th>'
+        "<th>the paper says</th><th>we find</th><th>verdict</th><th>evidence</th>"
+        "</tr></thead><tbody>\n" + "\n".join(rows) + "\n</tbody></table></div>"
+    )
 
 
 def index_html(entries, claims=CLAIMS, poses: PosesRun | None = None) -> str:
@@ -615,30 +684,39 @@ def index_html(entries, claims=CLAIMS, poses: PosesRun | None = None) -> str:
         want = markdown_heading_text(c.section)
         found = [h for h in entry["headings"] if h[3] == want]
         if not found:
-            raise ReportError("index", None, f"claim {c.claim!r}: {c.notebook} has no section "
-                                             f"headed {c.section!r}")
+            raise ReportError(
+                "index",
+                None,
+                f"claim {c.claim!r}: {c.notebook} has no section headed {c.section!r}",
+            )
         _, anchor, inner, _ = found[0]
         href = html.escape(f"{entry['page']}#{anchor}", quote=True)
         number = c.notebook.split("-", 1)[0]
-        evidence = (f"{number} · {inner}" if poses is not None
-                    else f'<a href="{href}">{number} · {inner}</a>')
+        evidence = (
+            f"{number} · {inner}"
+            if poses is not None
+            else f'<a href="{href}">{number} · {inner}</a>'
+        )
         rows[c.paper].append(
             f"<tr><td>{markdown_html(c.claim)}</td><td>{markdown_html(c.paper_says)}</td>"
             f"<td>{markdown_html(c.we_find)}</td>"
             f'<td><span class="{_verdict_class(c.verdict)}">{html.escape(c.verdict)}</span></td>'
-            f"<td>{evidence}</td></tr>")
-    parts = ["""<p>An executable, tested reproduction of PU Ya-song, ZHANG Wen-bin, LIN Xiao-jun,
+            f"<td>{evidence}</td></tr>"
+        )
+    parts = [
+        """<p>An executable, tested reproduction of PU Ya-song, ZHANG Wen-bin, LIN Xiao-jun,
 GUO De-wei, MIN Jie, &ldquo;Application of Hopf mapping in quaternion orientation planning of
 manipulator&rdquo;, <i>Journal of Mechanical &amp; Electrical Engineering</i> 37(11):1387-1392,
 2020 (DOI 10.3969/j.issn.1001-4551.2020.11.023). Every number of the paper is recomputed from
 the key poses as its text states them; printed values are rounded to 3 decimals, so a
-difference up to 0.0005 is rounding. Every page opens offline.</p>"""]
+difference up to 0.0005 is rounding. Every page opens offline.</p>"""
+    ]
     toc = []
     if poses is not None:
         toc.append((2, "poses", "Whose poses"))
         parts.append('<h2 id="poses">Whose poses</h2>')
         parts.append(poses.describe_html(entries))
-    lead = True          # the verdicts are explained above the first table
+    lead = True  # the verdicts are explained above the first table
     for key, paper_rows in rows.items():
         if not paper_rows:
             continue
@@ -652,16 +730,21 @@ difference up to 0.0005 is rounding. Every page opens offline.</p>"""]
             continue
         lead = False
         if poses is not None:
-            parts.append('<p><b>This table is about the paper&#39;s example</b> (its three key '
-                         "poses), not about the poses above: it is the same in every report. Its "
-                         "evidence is in the report on the paper&#39;s example "
-                         "(<code>python -m quatplan report</code>, build/report); the sections "
-                         "it names are on these pages too, but show the poses above.</p>")
-        parts.append('<p class="qp-muted">Verdicts: <b>reproduced</b> (within rounding); '
-                     "<b>reproduced with errata</b> (after correcting misprints that the paper's "
-                     "own numbers expose); <b>not reproduced</b>; <b>refuted in general</b> "
-                     "(true of the example, false as a method). The last column "
-                     + ("names" if poses is not None else "links to") + " the evidence.</p>")
+            parts.append(
+                "<p><b>This table is about the paper&#39;s example</b> (its three key "
+                "poses), not about the poses above: it is the same in every report. Its "
+                "evidence is in the report on the paper&#39;s example "
+                "(<code>python -m quatplan report</code>, build/report); the sections "
+                "it names are on these pages too, but show the poses above.</p>"
+            )
+        parts.append(
+            '<p class="qp-muted">Verdicts: <b>reproduced</b> (within rounding); '
+            "<b>reproduced with errata</b> (after correcting misprints that the paper's "
+            "own numbers expose); <b>not reproduced</b>; <b>refuted in general</b> "
+            "(true of the example, false as a method). The last column "
+            + ("names" if poses is not None else "links to")
+            + " the evidence.</p>"
+        )
         parts.append(_claims_table(paper_rows))
     toc.append((2, "notebooks", "The notebooks"))
     parts.append('<h2 id="notebooks">The notebooks</h2>\n<ol class="qp-notebooks">')
@@ -669,8 +752,9 @@ difference up to 0.0005 is rounding. Every page opens offline.</p>"""]
         parts.append(
             f'<li><a href="{html.escape(e["page"], quote=True)}">{html.escape(e["title"])}</a>'
             f' <span class="qp-muted">(<a href="{html.escape(e["download"], quote=True)}" '
-            f'download>{html.escape(e["download"])}</a>)</span>'
-            f"{markdown_html(e['summary'])}</li>")
+            f"download>{html.escape(e['download'])}</a>)</span>"
+            f"{markdown_html(e['summary'])}</li>"
+        )
     parts.append("</ol>")
     first = (entries[0]["page"], entries[0]["title"]) if entries else None
     title = "quatplan: a reproduction of Pu et al. (2020)"
@@ -684,11 +768,23 @@ def _export_page(j: int, path: Path, nb, titles, pages, banner: str = ""):
     compact_images(nb)
     prev = ("index.html", "index") if j == 0 else (pages[j - 1], titles[j - 1])
     nxt = (pages[j + 1], titles[j + 1]) if j + 1 < len(pages) else None
-    body, files = export_html(nb, titles[j], prev=prev, next=nxt, download=path.name,
-                              files_dir=f"{path.stem}_files", banner=banner)
-    entry = {"page": pages[j], "notebook": path.stem, "title": titles[j],
-             "summary": _summary_markdown(nb), "download": path.name,
-             "headings": page_headings(body)}
+    body, files = export_html(
+        nb,
+        titles[j],
+        prev=prev,
+        next=nxt,
+        download=path.name,
+        files_dir=f"{path.stem}_files",
+        banner=banner,
+    )
+    entry = {
+        "page": pages[j],
+        "notebook": path.stem,
+        "title": titles[j],
+        "summary": _summary_markdown(nb),
+        "download": path.name,
+        "headings": page_headings(body),
+    }
     return body, files, entry
 
 
@@ -750,8 +846,15 @@ def _write_back(root: Path, paths, notebooks, made: Path) -> None:
             f.write(png)
 
 
-def build_report(root: Path, out: Path, write_back: bool = True, progress=print,
-                 execute: bool = True, jobs: int = JOBS, poses: PosesRun | None = None) -> Path:
+def build_report(
+    root: Path,
+    out: Path,
+    write_back: bool = True,
+    progress=print,
+    execute: bool = True,
+    jobs: int = JOBS,
+    poses: PosesRun | None = None,
+) -> Path:
     """Execute every notebook and build the HTML report.
 
     Parameters
@@ -790,8 +893,10 @@ def build_report(root: Path, out: Path, write_back: bool = True, progress=print,
         ``poses`` with ``write_back`` or without ``execute``.
     """
     if poses is not None and (write_back or not execute):
-        raise ValueError("poses: a report on other poses executes the notebooks and never "
-                         "writes them back; pass write_back=False, execute=True")
+        raise ValueError(
+            "poses: a report on other poses executes the notebooks and never "
+            "writes them back; pass write_back=False, execute=True"
+        )
     root = Path(root).resolve()
     out = Path(out).resolve()
     paths = notebook_paths(root)
@@ -809,11 +914,14 @@ def build_report(root: Path, out: Path, write_back: bool = True, progress=print,
         banner = "" if poses is None else poses.banner()
 
         def export(j, nb):
-            body, files, entry = _export_page(j, paths[j], nb, titles, pages,
-                                              banner if params[j] is not None else "")
-            entry.update(ran=params[j] is not None,
-                         takes_times=params[j] is not None and "TIMES" in params[j],
-                         lacks_positions=lacks[j])
+            body, files, entry = _export_page(
+                j, paths[j], nb, titles, pages, banner if params[j] is not None else ""
+            )
+            entry.update(
+                ran=params[j] is not None,
+                takes_times=params[j] is not None and "TIMES" in params[j],
+                lacks_positions=lacks[j],
+            )
             return body, files, entry
 
         def as_committed(j):
@@ -824,16 +932,23 @@ def build_report(root: Path, out: Path, write_back: bool = True, progress=print,
         if poses is not None:
             run = [j for j in range(len(paths)) if params[j] is not None]
             if not run:
-                raise ReportError("report", None, "no notebook takes key poses (a parameter "
-                                                  "cell with KEYS)")
-            injected = {paths[j].name: parameterise(work / "notebooks" / paths[j].name,
-                                                    params[j]) for j in run}
+                raise ReportError(
+                    "report", None, "no notebook takes key poses (a parameter cell with KEYS)"
+                )
+            injected = {
+                paths[j].name: parameterise(work / "notebooks" / paths[j].name, params[j])
+                for j in run
+            }
             (Path(tmp) / "k").mkdir()
             try:
-                ran = execute_notebooks([work / "notebooks" / paths[j].name for j in run],
-                                        work / "notebooks", jobs=jobs, progress=progress,
-                                        sockets=Path(tmp) / "k",
-                                        then=lambda i, nb: export(run[i], nb))
+                ran = execute_notebooks(
+                    [work / "notebooks" / paths[j].name for j in run],
+                    work / "notebooks",
+                    jobs=jobs,
+                    progress=progress,
+                    sockets=Path(tmp) / "k",
+                    then=lambda i, nb: export(run[i], nb),
+                )
             except ReportError as exc:
                 if exc.notebook not in injected:
                     raise
@@ -845,9 +960,14 @@ def build_report(root: Path, out: Path, write_back: bool = True, progress=print,
         elif execute:
             # each page is exported as soon as its notebook has run, while others still run
             (Path(tmp) / "k").mkdir()
-            exported = execute_notebooks([work / "notebooks" / p.name for p in paths],
-                                         work / "notebooks", jobs=jobs, progress=progress,
-                                         sockets=Path(tmp) / "k", then=export)
+            exported = execute_notebooks(
+                [work / "notebooks" / p.name for p in paths],
+                work / "notebooks",
+                jobs=jobs,
+                progress=progress,
+                sockets=Path(tmp) / "k",
+                then=export,
+            )
         else:
             exported = [as_committed(j) for j in range(len(paths))]
         # Everything ran: write the report next to its final place, then swap it in; on any
@@ -866,8 +986,12 @@ def build_report(root: Path, out: Path, write_back: bool = True, progress=print,
     how = f"{jobs} at a time" if execute else "committed outputs, not executed"
     if poses is not None:
         n_run = sum(p is not None for p in params)
-        how = (f"{n_run} run on the {len(poses.keys)} poses of {poses.name}, {jobs} at a time; "
-               f"{len(paths) - n_run} as committed")
-    progress(f"report: {len(paths)} notebooks ({how}) in {time.perf_counter() - total:.1f} s,"
-             f" written to {out}")
+        how = (
+            f"{n_run} run on the {len(poses.keys)} poses of {poses.name}, {jobs} at a time; "
+            f"{len(paths) - n_run} as committed"
+        )
+    progress(
+        f"report: {len(paths)} notebooks ({how}) in {time.perf_counter() - total:.1f} s,"
+        f" written to {out}"
+    )
     return out / "index.html"

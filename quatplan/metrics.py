@@ -19,11 +19,11 @@ class PathMetrics:
     """What a robot's limits care about, for one planned motion (see :func:`path_metrics`)."""
 
     method: str
-    path_length: float        # rad: the integral of |omega|
-    peak_speed: float         # rad per unit of the parameter
+    path_length: float  # rad: the integral of |omega|
+    peak_speed: float  # rad per unit of the parameter
     peak_acceleration: float  # rad per unit of the parameter squared, inside segments
     max_velocity_jump: float  # rad per unit of the parameter, largest |omega| jump at a knot
-    peak_jerk: float = float("nan")   # rad per unit of the parameter cubed, inside segments
+    peak_jerk: float = float("nan")  # rad per unit of the parameter cubed, inside segments
     start_speed: float = float("nan")
     end_speed: float = float("nan")
     start_acceleration: float = float("nan")
@@ -34,9 +34,9 @@ class PathMetrics:
     def starts_and_ends_at_rest(self) -> bool:
         """Angular velocity and acceleration (numerically) zero at both ends."""
         tol = 1e-9 * max(self.peak_speed, 1e-300)
-        return (max(self.start_speed, self.end_speed) <= tol
-                and max(self.start_acceleration, self.end_acceleration)
-                <= 1e-9 * max(self.peak_acceleration, 1e-300))
+        return max(self.start_speed, self.end_speed) <= tol and max(
+            self.start_acceleration, self.end_acceleration
+        ) <= 1e-9 * max(self.peak_acceleration, 1e-300)
 
     def __repr__(self) -> str:
         p = self.param
@@ -44,12 +44,14 @@ class PathMetrics:
         def end(x):  # rounding-level values shown as 0: their digits are machine noise
             return "0" if x <= 1e-9 * max(self.peak_speed, 1e-300) else f"{x:.3g}"
 
-        return (f"PathMetrics({self.method}: path length {self.path_length:.4f} rad, "
-                f"peak |w| {self.peak_speed:.4f} rad/{p}, "
-                f"peak |a| {self.peak_acceleration:.4f} rad/{p}^2 inside segments, "
-                f"peak jerk {self.peak_jerk:.4g} rad/{p}^3, "
-                f"largest |w| jump {self.max_velocity_jump:.4f} rad/{p}, "
-                f"|w| at the ends {end(self.start_speed)} and {end(self.end_speed)})")
+        return (
+            f"PathMetrics({self.method}: path length {self.path_length:.4f} rad, "
+            f"peak |w| {self.peak_speed:.4f} rad/{p}, "
+            f"peak |a| {self.peak_acceleration:.4f} rad/{p}^2 inside segments, "
+            f"peak jerk {self.peak_jerk:.4g} rad/{p}^3, "
+            f"largest |w| jump {self.max_velocity_jump:.4f} rad/{p}, "
+            f"|w| at the ends {end(self.start_speed)} and {end(self.end_speed)})"
+        )
 
 
 #: Step in the local parameter of the differences of the angular acceleration (jerk).
@@ -77,8 +79,9 @@ def _jerk(curve, i: np.ndarray, h: np.ndarray) -> np.ndarray:
     return np.linalg.norm(d, axis=-1) * np.take(curve._inv_dt, i)
 
 
-def path_metrics(keys, method=None, per_segment: int = 401, *, times=None,
-                 **options) -> PathMetrics:
+def path_metrics(
+    keys, method=None, per_segment: int = 401, *, times=None, **options
+) -> PathMetrics:
     r"""Path length, peak angular speed, acceleration and jerk, and the rates at the ends.
 
     Each segment is sampled at ``per_segment`` points with its own one-sided end values; the
@@ -117,12 +120,19 @@ def path_metrics(keys, method=None, per_segment: int = 401, *, times=None,
     wl = curve.on_segments(np.arange(nseg - 1), np.ones(nseg - 1), 1)
     wr = curve.on_segments(np.arange(1, nseg), np.zeros(nseg - 1), 1)
     jumps = np.linalg.norm(wr - wl, axis=-1)
-    return PathMetrics(method=curve.method, path_length=length, peak_speed=float(speed.max()),
-                       peak_acceleration=float(acc.max()), peak_jerk=float(jerk.max()),
-                       max_velocity_jump=float(jumps.max(initial=0.0)),
-                       start_speed=float(speed[0]), end_speed=float(speed[-1]),
-                       start_acceleration=float(acc[0]), end_acceleration=float(acc[-1]),
-                       param=curve.param)
+    return PathMetrics(
+        method=curve.method,
+        path_length=length,
+        peak_speed=float(speed.max()),
+        peak_acceleration=float(acc.max()),
+        peak_jerk=float(jerk.max()),
+        max_velocity_jump=float(jumps.max(initial=0.0)),
+        start_speed=float(speed[0]),
+        end_speed=float(speed[-1]),
+        start_acceleration=float(acc[0]),
+        end_acceleration=float(acc[-1]),
+        param=curve.param,
+    )
 
 
 class MethodComparison(NamedTuple):
@@ -146,8 +156,7 @@ def _check_methods(methods, method_options):
 
 def _curves(keys, methods, times, method_options, options):
     methods, method_options = _check_methods(methods, method_options)
-    return {m: as_curve(keys, m, times, **options, **method_options.get(m, {}))
-            for m in methods}
+    return {m: as_curve(keys, m, times, **options, **method_options.get(m, {})) for m in methods}
 
 
 def build_curves(keys, methods, *, times=None, method_options=None, **options):
@@ -192,8 +201,9 @@ def build_curves(keys, methods, *, times=None, method_options=None, **options):
     return curves, refused
 
 
-def compare_methods(keys, methods, per_segment: int = 201, *, times=None,
-                    method_options=None, **options) -> dict:
+def compare_methods(
+    keys, methods, per_segment: int = 201, *, times=None, method_options=None, **options
+) -> dict:
     """Knot smoothness and path metrics of several methods on the same keys.
 
     Each method's curve is built once and asked everything.
@@ -215,12 +225,15 @@ def compare_methods(keys, methods, per_segment: int = 201, *, times=None,
         ``(smoothness, metrics)``; index 0 and 1 work as for a tuple.
     """
     curves = _curves(keys, methods, times, method_options, options)
-    return {m: MethodComparison(knot_smoothness(c), path_metrics(c, per_segment=per_segment))
-            for m, c in curves.items()}
+    return {
+        m: MethodComparison(knot_smoothness(c), path_metrics(c, per_segment=per_segment))
+        for m, c in curves.items()
+    }
 
 
-def sample_rates(keys, methods, per_segment: int = 201, *, times=None, method_options=None,
-                 **options) -> dict:
+def sample_rates(
+    keys, methods, per_segment: int = 201, *, times=None, method_options=None, **options
+) -> dict:
     """Angular velocity and acceleration of several methods, sampled segment by segment.
 
     Returns
@@ -230,8 +243,10 @@ def sample_rates(keys, methods, per_segment: int = 201, *, times=None, method_op
         :meth:`quatplan.Curve.segment_samples` returns them (one-sided values at knots).
     """
     curves = _curves(keys, methods, times, method_options, options)
-    return {q: {m: c.segment_samples(per_segment, order) for m, c in curves.items()}
-            for q, order in (("omega", 1), ("alpha", 2))}
+    return {
+        q: {m: c.segment_samples(per_segment, order) for m, c in curves.items()}
+        for q, order in (("omega", 1), ("alpha", 2))
+    }
 
 
 @dataclass(frozen=True)
@@ -239,20 +254,20 @@ class TimedPath:
     """One method's path timed by :func:`quatplan.time_optimal` (see :func:`compare_timings`)."""
 
     method: str
-    motion: object            # quatplan.Motion
-    duration: float           # s, rest to rest
-    path_length: float        # rad
-    lower_bound: float        # s: path_length / omega_max (no path can be faster)
-    uniform_duration: float   # s: the curve's own parametrisation, uniformly scaled to the limits
-    peak_speed: float         # rad/s, sampled from the motion
+    motion: object  # quatplan.Motion
+    duration: float  # s, rest to rest
+    path_length: float  # rad
+    lower_bound: float  # s: path_length / omega_max (no path can be faster)
+    uniform_duration: float  # s: the curve's own parametrisation, uniformly scaled to the limits
+    peak_speed: float  # rad/s, sampled from the motion
     peak_acceleration: float  # rad/s^2, sampled from the motion
-    stops: tuple              # interior knots where the motion comes to rest (corners)
-    path_at_rest: bool        # the path itself starts and ends at rest: then the uniform
+    stops: tuple  # interior knots where the motion comes to rest (corners)
+    path_at_rest: bool  # the path itself starts and ends at rest: then the uniform
     #                           scaling is a rest-to-rest timing too, and bounds the optimum
-    omega_max: float = float("nan")   # the norm limits used (NaN for per-axis limits)
+    omega_max: float = float("nan")  # the norm limits used (NaN for per-axis limits)
     alpha_max: float = float("nan")
-    accuracy: float = float("nan")    # how far the duration may be above the optimum, relative
-    cusps: tuple = ()                 # curve parameters of cusps inside segments (stops too)
+    accuracy: float = float("nan")  # how far the duration may be above the optimum, relative
+    cusps: tuple = ()  # curve parameters of cusps inside segments (stops too)
 
 
 def stop_knots(curve, motion) -> tuple:
@@ -260,13 +275,24 @@ def stop_knots(curve, motion) -> tuple:
     and the cusps inside segments where it does (curve parameters)."""
     knots = np.asarray(curve.knots, float)
     at = np.searchsorted(knots, motion.stops)
-    on = knots[np.minimum(at, len(knots) - 1)] == motion.stops     # a stop at a knot is on it
-    return (tuple(int(j) for j in at[on] if 0 < j < len(knots) - 1),
-            tuple(float(v) for v in motion.stops[~on]))
+    on = knots[np.minimum(at, len(knots) - 1)] == motion.stops  # a stop at a knot is on it
+    return (
+        tuple(int(j) for j in at[on] if 0 < j < len(knots) - 1),
+        tuple(float(v) for v in motion.stops[~on]),
+    )
 
 
-def time_path(curve, omega_max, alpha_max, *, per_axis=False, grid=None, samples: int = 4001,
-              uniform_samples=None, metrics=None) -> TimedPath:
+def time_path(
+    curve,
+    omega_max,
+    alpha_max,
+    *,
+    per_axis=False,
+    grid=None,
+    samples: int = 4001,
+    uniform_samples=None,
+    metrics=None,
+) -> TimedPath:
     """One curve's path timed by :func:`quatplan.time_optimal`, with what
     :func:`compare_timings` reports of it: the motion sampled at ``samples`` points (and at
     every grid point) for its peaks, the knots where it stops, the bounds (path length /
@@ -276,31 +302,51 @@ def time_path(curve, omega_max, alpha_max, *, per_axis=False, grid=None, samples
     from .timing import time_optimal, uniform_scaling_duration
 
     motion = time_optimal(curve, omega_max, alpha_max, per_axis=per_axis, grid=grid)
-    t = np.union1d(np.linspace(0.0, motion.duration, samples),
-                   np.clip(motion.grid_times, 0.0, motion.duration))
+    t = np.union1d(
+        np.linspace(0.0, motion.duration, samples), np.clip(motion.grid_times, 0.0, motion.duration)
+    )
     w = np.linalg.norm(motion(t, 1), axis=-1)
     a = np.linalg.norm(motion(t, 2), axis=-1)
     metrics = path_metrics(curve, per_segment=201) if metrics is None else metrics
     # the largest angular speed the limits allow: W, or |(W_x, W_y, W_z)| per axis
-    w_top = float(np.linalg.norm(np.broadcast_to(np.asarray(omega_max, float), 3))
-                  if per_axis else omega_max)
-    uniform = uniform_scaling_duration(curve, omega_max, alpha_max, per_axis=per_axis,
-                                       samples=uniform_samples)
+    w_top = float(
+        np.linalg.norm(np.broadcast_to(np.asarray(omega_max, float), 3)) if per_axis else omega_max
+    )
+    uniform = uniform_scaling_duration(
+        curve, omega_max, alpha_max, per_axis=per_axis, samples=uniform_samples
+    )
     stops, cusps = stop_knots(curve, motion)
-    return TimedPath(method=curve.method, motion=motion, duration=motion.duration,
-                     path_length=metrics.path_length,
-                     lower_bound=metrics.path_length / w_top,
-                     uniform_duration=float(uniform), peak_speed=float(w.max()),
-                     peak_acceleration=float(a.max()), stops=stops,
-                     path_at_rest=metrics.starts_and_ends_at_rest,
-                     omega_max=float("nan") if per_axis else float(omega_max),
-                     alpha_max=float("nan") if per_axis else float(alpha_max),
-                     accuracy=float(motion.accuracy), cusps=cusps)
+    return TimedPath(
+        method=curve.method,
+        motion=motion,
+        duration=motion.duration,
+        path_length=metrics.path_length,
+        lower_bound=metrics.path_length / w_top,
+        uniform_duration=float(uniform),
+        peak_speed=float(w.max()),
+        peak_acceleration=float(a.max()),
+        stops=stops,
+        path_at_rest=metrics.starts_and_ends_at_rest,
+        omega_max=float("nan") if per_axis else float(omega_max),
+        alpha_max=float("nan") if per_axis else float(alpha_max),
+        accuracy=float(motion.accuracy),
+        cusps=cusps,
+    )
 
 
-def compare_timings(keys, methods, omega_max, alpha_max, *, times=None, per_axis=False,
-                    grid=None, samples: int = 4001, method_options=None,
-                    **options) -> dict:
+def compare_timings(
+    keys,
+    methods,
+    omega_max,
+    alpha_max,
+    *,
+    times=None,
+    per_axis=False,
+    grid=None,
+    samples: int = 4001,
+    method_options=None,
+    **options,
+) -> dict:
     """The fastest rest-to-rest timing of each method's path under the same limits.
 
     Each method's curve is built once and handed to :func:`quatplan.time_optimal`; the motion
@@ -312,12 +358,22 @@ def compare_timings(keys, methods, omega_max, alpha_max, *, times=None, per_axis
     """
     n = check_positive(samples, "samples", integer=True, minimum=3)
     curves = _curves(keys, methods, times, method_options, options)
-    return {m: time_path(c, omega_max, alpha_max, per_axis=per_axis, grid=grid, samples=n)
-            for m, c in curves.items()}
+    return {
+        m: time_path(c, omega_max, alpha_max, per_axis=per_axis, grid=grid, samples=n)
+        for m, c in curves.items()
+    }
 
 
-def frame_dependence(keys, method=None, rotation=None, *, frame: str = "world",
-                     per_segment: int = 65, times=None, **options) -> float:
+def frame_dependence(
+    keys,
+    method=None,
+    rotation=None,
+    *,
+    frame: str = "world",
+    per_segment: int = 65,
+    times=None,
+    **options,
+) -> float:
     """How much a method's curve depends on the choice of frame: the largest rotation angle (rad)
     between the curve through the rotated keys and the rotated curve.
 

@@ -26,55 +26,115 @@ from ._validation import as_float_array, check_keys, check_parameter
 
 #: The three key poses as the paper states them: (axis in the fixed frame, angle in degrees).
 PAPER_POSES = (
-    ((1.0, 0.0, 0.0), 45.0),   # "rotate 45 deg about the fixed X axis"
-    ((0.0, 0.0, 1.0), 60.0),   # "rotate 60 deg about the fixed Z axis"
-    ((1.0, 2.0, 3.0), 15.0),   # "rotate 15 deg about n = (1, 2, 3)"
+    ((1.0, 0.0, 0.0), 45.0),  # "rotate 45 deg about the fixed X axis"
+    ((0.0, 0.0, 1.0), 60.0),  # "rotate 60 deg about the fixed Z axis"
+    ((1.0, 2.0, 3.0), 15.0),  # "rotate 15 deg about n = (1, 2, 3)"
 )
 
 #: The paper's local parameter values of Tables 1 and 2.
 PAPER_T = np.array([0.0, 0.1, 0.2, 0.5, 0.8, 1.0])
 
 #: Key quaternions Q1..Q3 as printed.
-PRINTED_KEYS = np.array([
-    [0.924, 0.383, 0.0, 0.0],
-    [0.866, 0.0, 0.0, 0.5],
-    [0.991, 0.035, 0.07, 0.105],
-])
+PRINTED_KEYS = np.array(
+    [
+        [0.924, 0.383, 0.0, 0.0],
+        [0.866, 0.0, 0.0, 0.5],
+        [0.991, 0.035, 0.07, 0.105],
+    ]
+)
 
 #: Auxiliary quaternions S1..S3 as printed.
-PRINTED_CONTROLS = np.array([
-    [0.924, 0.383, 0.0, 0.0],
-    [0.724, -0.108, -0.008, 0.681],
-    [0.991, 0.035, 0.07, 0.105],
-])
+PRINTED_CONTROLS = np.array(
+    [
+        [0.924, 0.383, 0.0, 0.0],
+        [0.724, -0.108, -0.008, 0.681],
+        [0.991, 0.035, 0.07, 0.105],
+    ]
+)
 
 #: Table 1 (SLERP) as printed: [segment, row, (q0, q1, q2, q3)] and [segment, row, (X, Y, Z)].
-PRINTED_TABLE1_Q = np.array([
-    [[0.924, 0.383, 0, 0], [0.936, 0.349, 0, 0.054], [0.943, 0.314, 0, 0.107],
-     [0.943, 0.202, 0, 0.264], [0.908, 0.082, 0, 0.410], [0.866, 0, 0, 0.5]],
-    [[0.866, 0, 0, 0.5], [0.886, 0.004, 0.007, 0.463], [0.905, 0.007, 0.014, 0.426],
-     [0.950, 0.018, 0.036, 0.309], [0.980, 0.028, 0.056, 0.188], [0.991, 0.035, 0.07, 0.105]],
-])
-PRINTED_TABLE1_HOPF = np.array([
-    [[0.707, 0, 0.707], [0.653, 0.1, 0.751], [0.592, 0.202, 0.780],
-     [0.381, 0.497, 0.780], [0.147, 0.745, 0.650], [0, 0.866, 0.5]],
-    [[0, 0.866, 0.5], [0.013, 0.821, 0.571], [0.025, 0.770, 0.637],
-     [0.056, 0.587, 0.808], [0.077, 0.365, 0.928], [0.084, 0.203, 0.976]],
-])
+PRINTED_TABLE1_Q = np.array(
+    [
+        [
+            [0.924, 0.383, 0, 0],
+            [0.936, 0.349, 0, 0.054],
+            [0.943, 0.314, 0, 0.107],
+            [0.943, 0.202, 0, 0.264],
+            [0.908, 0.082, 0, 0.410],
+            [0.866, 0, 0, 0.5],
+        ],
+        [
+            [0.866, 0, 0, 0.5],
+            [0.886, 0.004, 0.007, 0.463],
+            [0.905, 0.007, 0.014, 0.426],
+            [0.950, 0.018, 0.036, 0.309],
+            [0.980, 0.028, 0.056, 0.188],
+            [0.991, 0.035, 0.07, 0.105],
+        ],
+    ]
+)
+PRINTED_TABLE1_HOPF = np.array(
+    [
+        [
+            [0.707, 0, 0.707],
+            [0.653, 0.1, 0.751],
+            [0.592, 0.202, 0.780],
+            [0.381, 0.497, 0.780],
+            [0.147, 0.745, 0.650],
+            [0, 0.866, 0.5],
+        ],
+        [
+            [0, 0.866, 0.5],
+            [0.013, 0.821, 0.571],
+            [0.025, 0.770, 0.637],
+            [0.056, 0.587, 0.808],
+            [0.077, 0.365, 0.928],
+            [0.084, 0.203, 0.976],
+        ],
+    ]
+)
 
 #: Table 2 (SQUAD) as printed, same layout.
-PRINTED_TABLE2_Q = np.array([
-    [[0.924, 0.383, 0, 0], [0.934, 0.348, 0, 0.058], [0.943, 0.309, 0, 0.122],
-     [0.930, 0.177, -0.002, 0.321], [0.884, 0.055, 0, 0.464], [0.866, 0, 0, 0.5]],
-    [[0.866, 0, 0, 0.5], [0.868, -0.014, 0.006, 0.496], [0.878, -0.021, 0.012, 0.478],
-     [0.931, -0.011, 0.034, 0.363], [0.978, 0.021, 0.056, 0.202], [0.991, 0.035, 0.07, 0.105]],
-])
-PRINTED_TABLE2_HOPF = np.array([
-    [[0.707, 0, 0.707], [0.651, 0.109, 0.752], [0.582, 0.231, 0.780],
-     [0.328, 0.598, 0.731], [0.096, 0.821, 0.563], [0, 0.866, 0.5]],
-    [[0, 0.866, 0.5], [-0.019, 0.861, 0.508], [-0.026, 0.840, 0.542],
-     [0.005, 0.677, 0.736], [0.064, 0.393, 0.918], [0.084, 0.203, 0.976]],
-])
+PRINTED_TABLE2_Q = np.array(
+    [
+        [
+            [0.924, 0.383, 0, 0],
+            [0.934, 0.348, 0, 0.058],
+            [0.943, 0.309, 0, 0.122],
+            [0.930, 0.177, -0.002, 0.321],
+            [0.884, 0.055, 0, 0.464],
+            [0.866, 0, 0, 0.5],
+        ],
+        [
+            [0.866, 0, 0, 0.5],
+            [0.868, -0.014, 0.006, 0.496],
+            [0.878, -0.021, 0.012, 0.478],
+            [0.931, -0.011, 0.034, 0.363],
+            [0.978, 0.021, 0.056, 0.202],
+            [0.991, 0.035, 0.07, 0.105],
+        ],
+    ]
+)
+PRINTED_TABLE2_HOPF = np.array(
+    [
+        [
+            [0.707, 0, 0.707],
+            [0.651, 0.109, 0.752],
+            [0.582, 0.231, 0.780],
+            [0.328, 0.598, 0.731],
+            [0.096, 0.821, 0.563],
+            [0, 0.866, 0.5],
+        ],
+        [
+            [0, 0.866, 0.5],
+            [-0.019, 0.861, 0.508],
+            [-0.026, 0.840, 0.542],
+            [0.005, 0.677, 0.736],
+            [0.064, 0.393, 0.918],
+            [0.084, 0.203, 0.976],
+        ],
+    ]
+)
 
 #: Half a unit in the last printed decimal: the most a correctly rounded value can differ by.
 PRINT_HALF_ULP = 0.0005
@@ -222,9 +282,12 @@ def example_results():
     return {
         "keys": keys,
         "controls": squad_controls(keys),
-        "table1_q": t1q, "table1_hopf": t1p,
-        "table2_q": t2q, "table2_hopf": t2p,
-        "table2_printed_s_q": t2sq, "table2_printed_s_hopf": t2sp,
+        "table1_q": t1q,
+        "table1_hopf": t1p,
+        "table2_q": t2q,
+        "table2_hopf": t2p,
+        "table2_printed_s_q": t2sq,
+        "table2_printed_s_hopf": t2sp,
     }
 
 
@@ -271,10 +334,15 @@ def s2_variants(keys=None, printed=PRINTED_CONTROLS[1]):
         "world-frame logs, exp on the left (same as eq. 9)": world(a, b, c),
         "world-frame logs, exp on the right": world(a, b, c, "right"),
         "body-frame logs, exp on the left": _multiply(
-            _exp_vec(-(_log_vec(_multiply(_conjugate(b), a))
-                       + _log_vec(_multiply(_conjugate(b), c))) / 4.0), b),
+            _exp_vec(
+                -(_log_vec(_multiply(_conjugate(b), a)) + _log_vec(_multiply(_conjugate(b), c)))
+                / 4.0
+            ),
+            b,
+        ),
         "Q_i^-1 missing (Q_i Q_i+-1)": _multiply(
-            b, _exp_vec(-(_log_vec(_multiply(b, a)) + _log_vec(_multiply(b, c))) / 4.0)),
+            b, _exp_vec(-(_log_vec(_multiply(b, a)) + _log_vec(_multiply(b, c))) / 4.0)
+        ),
         "+ sign in the exponent": body(a, b, c, sign=1.0),
         "/2 instead of /4": body(a, b, c, div=2.0),
         "log taken as the vector part": body(a, b, c, log=lambda q: q[..., 1:]),
@@ -284,8 +352,12 @@ def s2_variants(keys=None, printed=PRINTED_CONTROLS[1]):
         "Q3 at -15 deg": body(a, b, from_axis_angle([1, 2, 3], -15, degrees=True)),
         "Q3 about (3, 2, 1)": body(a, b, from_axis_angle([3, 2, 1], 15, degrees=True)),
         "Q3 about the unnormalised (1, 2, 3) in eq. (6)": body(
-            a, b, normalize(np.r_[np.cos(np.radians(7.5)), np.sin(np.radians(7.5)) * np.array(
-                [1.0, 2.0, 3.0])])),
+            a,
+            b,
+            normalize(
+                np.r_[np.cos(np.radians(7.5)), np.sin(np.radians(7.5)) * np.array([1.0, 2.0, 3.0])]
+            ),
+        ),
     }
     printed = np.asarray(printed, dtype=float)
     rows = [(name, s, float(np.abs(s - printed).max())) for name, s in variants.items()]
@@ -298,14 +370,14 @@ def s2_variants(keys=None, printed=PRINTED_CONTROLS[1]):
 class S2Fit:
     """The unit S2 that best explains the printed Table 2 (see :func:`fit_s2_to_table2`)."""
 
-    s2: np.ndarray                # the fitted auxiliary quaternion (w, x, y, z)
-    residual_max: float           # largest |ours - printed| over the fitted cells
+    s2: np.ndarray  # the fitted auxiliary quaternion (w, x, y, z)
+    residual_max: float  # largest |ours - printed| over the fitted cells
     residual_rms: float
-    cells: int                    # how many printed numbers were fitted
-    cells_within_rounding: int    # of them, how many are within PRINT_HALF_ULP at the fit
-    distance_to_printed: float    # largest component difference from the printed S2
-    distance_to_eq9: float        # largest component difference from eq. (9)'s S2
-    excluded: tuple               # (segment, row) of printed rows left out of the fit
+    cells: int  # how many printed numbers were fitted
+    cells_within_rounding: int  # of them, how many are within PRINT_HALF_ULP at the fit
+    distance_to_printed: float  # largest component difference from the printed S2
+    distance_to_eq9: float  # largest component difference from eq. (9)'s S2
+    excluded: tuple  # (segment, row) of printed rows left out of the fit
 
 
 def _table2_interior(s2, keys, rows):
@@ -352,8 +424,13 @@ def fit_s2_to_table2(exclude=()) -> S2Fit:
     s2 = s2_of(sol.x)
     res = np.abs(residual(sol.x))
     eq9 = squad_controls(keys)[1]
-    return S2Fit(s2=s2, residual_max=float(res.max()),
-                 residual_rms=float(np.sqrt(np.mean(res**2))), cells=int(res.size),
-                 cells_within_rounding=int((res <= PRINT_HALF_ULP + 1e-12).sum()),
-                 distance_to_printed=float(np.abs(s2 - PRINTED_CONTROLS[1]).max()),
-                 distance_to_eq9=float(np.abs(s2 - eq9).max()), excluded=tuple(exclude))
+    return S2Fit(
+        s2=s2,
+        residual_max=float(res.max()),
+        residual_rms=float(np.sqrt(np.mean(res**2))),
+        cells=int(res.size),
+        cells_within_rounding=int((res <= PRINT_HALF_ULP + 1e-12).sum()),
+        distance_to_printed=float(np.abs(s2 - PRINTED_CONTROLS[1]).max()),
+        distance_to_eq9=float(np.abs(s2 - eq9).max()),
+        excluded=tuple(exclude),
+    )

@@ -117,8 +117,9 @@ class InterpolatePyCurve:
     def quaternions(self, t):
         """Quaternions ``(N, 4)`` ``w, x, y, z`` at the times ``t`` (1-D)."""
         t = self._samples(t)
-        return np.fromiter(map(_WXYZ, map(self._evaluate, t.tolist())),
-                           dtype=np.dtype((float, 4)), count=t.size)
+        return np.fromiter(
+            map(_WXYZ, map(self._evaluate, t.tolist())), dtype=np.dtype((float, 4)), count=t.size
+        )
 
     def angular_velocity(self, t, frame="world"):
         """Angular velocity ``(N, 3)`` in rad per unit of ``t``, ``frame`` "world" or "body".
@@ -130,8 +131,9 @@ class InterpolatePyCurve:
         """
         t = self._samples(t)
         if self._velocity is not None:
-            w = np.fromiter(map(self._velocity, t.tolist()), dtype=np.dtype((float, 3)),
-                            count=t.size)
+            w = np.fromiter(
+                map(self._velocity, t.tolist()), dtype=np.dtype((float, 3)), count=t.size
+            )
         else:
             py = self._python_log_quaternion()
             w = np.array([py.get_physical_kinematics(x)[0] for x in t.tolist()]).reshape(-1, 3)
@@ -146,8 +148,9 @@ class InterpolatePyCurve:
             from interpolatepy.quaternion.core import Quaternion
             from interpolatepy.quaternion.logarithmic import LogQuaternionInterpolation
 
-            self._py = LogQuaternionInterpolation(self.times, [Quaternion(*map(float, q))
-                                                               for q in self.keys])
+            self._py = LogQuaternionInterpolation(
+                self.times, [Quaternion(*map(float, q)) for q in self.keys]
+            )
         return self._py
 
 
@@ -162,6 +165,7 @@ def interpolatepy_log_quaternion(keys, times=None) -> InterpolatePyCurve:
 
 
 # ---- scipy and numpy-quaternion ---------------------------------------------------------------
+
 
 def scipy_rotation_spline(keys, times=None, max_iter=100):
     """scipy's ``RotationSpline`` through ``keys``, its solver allowed ``max_iter`` iterations.
@@ -199,11 +203,15 @@ def peer_metrics(curve, per_segment: int = 201) -> dict:
     """
     t = curve.times
     h = np.linspace(0.0, 1.0, int(per_segment))
-    samples = np.unique(np.concatenate([a + h * (b - a)
-                                        for a, b in zip(t[:-1], t[1:], strict=True)]))
+    samples = np.unique(
+        np.concatenate([a + h * (b - a) for a, b in zip(t[:-1], t[1:], strict=True)])
+    )
     speed = np.linalg.norm(curve.angular_velocity(samples), axis=1)
     length = float(np.sum(0.5 * (speed[1:] + speed[:-1]) * np.diff(samples)))
     at_keys = np.linalg.norm(curve.angular_velocity(t), axis=1)
-    return {"path_length": length, "peak_speed": float(speed.max()),
-            "end_speeds": (float(at_keys[0]), float(at_keys[-1])),
-            "key_speeds": at_keys[1:-1]}
+    return {
+        "path_length": length,
+        "peak_speed": float(speed.max()),
+        "end_speeds": (float(at_keys[0]), float(at_keys[-1])),
+        "key_speeds": at_keys[1:-1],
+    }

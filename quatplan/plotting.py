@@ -64,9 +64,9 @@ def on_grid(values) -> np.ndarray:
     top = float(np.abs(a[finite]).max())
     if top == 0.0:
         return a
-    _, exponent = np.frexp(1.37 * top)       # 1.37 * top < 2**exponent, exactly
+    _, exponent = np.frexp(1.37 * top)  # 1.37 * top < 2**exponent, exactly
     step = np.ldexp(1.0, int(exponent) - GRID_BITS)
-    a[finite] = np.round(a[finite] / step) * step + 0.0      # + 0.0: no -0 (its bytes differ)
+    a[finite] = np.round(a[finite] / step) * step + 0.0  # + 0.0: no -0 (its bytes differ)
     return a
 
 
@@ -176,9 +176,14 @@ def view_towards(point):
     return float(elev), float(azim)
 
 
-def sphere_figure(curves: dict, points: dict | None = None, title: str = "",
-                  camera_eye: dict | None = None, sphere_opacity: float = 0.15,
-                  mesh: int = 25):
+def sphere_figure(
+    curves: dict,
+    points: dict | None = None,
+    title: str = "",
+    camera_eye: dict | None = None,
+    sphere_opacity: float = 0.15,
+    mesh: int = 25,
+):
     """Interactive plotly figure: curves and labelled points on a translucent unit sphere.
 
     Parameters
@@ -207,34 +212,75 @@ def sphere_figure(curves: dict, points: dict | None = None, title: str = "",
 
     x, y, z = (on_grid(a).astype(np.float32) for a in sphere_mesh(mesh))
     fig = go.Figure()
-    fig.add_trace(go.Surface(x=x, y=y, z=z, opacity=sphere_opacity, showscale=False,
-                             colorscale=[[0, "#bbbbbb"], [1, "#bbbbbb"]], hoverinfo="skip",
-                             name="unit sphere"))
+    fig.add_trace(
+        go.Surface(
+            x=x,
+            y=y,
+            z=z,
+            opacity=sphere_opacity,
+            showscale=False,
+            colorscale=[[0, "#bbbbbb"], [1, "#bbbbbb"]],
+            hoverinfo="skip",
+            name="unit sphere",
+        )
+    )
     for j, (name, p) in enumerate(curves.items()):
         p = on_grid(_points(p, f"curves[{name!r}]")).astype(np.float32)
         colour = COLOURS[j % len(COLOURS)]
-        if p.size and np.ptp(p, axis=0).max() < POINT_EXTENT:     # it stays at one point
-            fig.add_trace(go.Scatter3d(x=p[:1, 0], y=p[:1, 1], z=p[:1, 2], mode="markers",
-                                       name=f"{name} (stays at one point)",
-                                       marker={"size": 7, "color": colour}))
+        if p.size and np.ptp(p, axis=0).max() < POINT_EXTENT:  # it stays at one point
+            fig.add_trace(
+                go.Scatter3d(
+                    x=p[:1, 0],
+                    y=p[:1, 1],
+                    z=p[:1, 2],
+                    mode="markers",
+                    name=f"{name} (stays at one point)",
+                    marker={"size": 7, "color": colour},
+                )
+            )
             continue
-        fig.add_trace(go.Scatter3d(x=p[:, 0], y=p[:, 1], z=p[:, 2], mode="lines", name=name,
-                                   line={"width": 6, "color": colour}))
+        fig.add_trace(
+            go.Scatter3d(
+                x=p[:, 0],
+                y=p[:, 1],
+                z=p[:, 2],
+                mode="lines",
+                name=name,
+                line={"width": 6, "color": colour},
+            )
+        )
     if points:
         labels = list(points)
         pts = _points(np.array([points[k] for k in labels], dtype=float), "points")
         pts = on_grid(pts).astype(np.float32)
-        fig.add_trace(go.Scatter3d(x=pts[:, 0], y=pts[:, 1], z=pts[:, 2], mode="markers+text",
-                                   text=labels, textposition="top center", name="key points",
-                                   marker={"size": 5, "color": "#000000"}))
-    scene = {"aspectmode": "cube",
-             "xaxis": {"range": [-1.1, 1.1], "title": {"text": "X"}},
-             "yaxis": {"range": [-1.1, 1.1], "title": {"text": "Y"}},
-             "zaxis": {"range": [-1.1, 1.1], "title": {"text": "Z"}}}
+        fig.add_trace(
+            go.Scatter3d(
+                x=pts[:, 0],
+                y=pts[:, 1],
+                z=pts[:, 2],
+                mode="markers+text",
+                text=labels,
+                textposition="top center",
+                name="key points",
+                marker={"size": 5, "color": "#000000"},
+            )
+        )
+    scene = {
+        "aspectmode": "cube",
+        "xaxis": {"range": [-1.1, 1.1], "title": {"text": "X"}},
+        "yaxis": {"range": [-1.1, 1.1], "title": {"text": "Y"}},
+        "zaxis": {"range": [-1.1, 1.1], "title": {"text": "Z"}},
+    }
     if camera_eye is not None:
         scene["camera"] = {"eye": camera_eye}
-    fig.update_layout(title={"text": title}, scene=scene, width=700, height=600,
-                      margin={"l": 0, "r": 0, "t": 40, "b": 0}, legend={"x": 0.02, "y": 0.95})
+    fig.update_layout(
+        title={"text": title},
+        scene=scene,
+        width=700,
+        height=600,
+        margin={"l": 0, "r": 0, "t": 40, "b": 0},
+        legend={"x": 0.02, "y": 0.95},
+    )
     return fig
 
 
@@ -253,8 +299,16 @@ def _in_box(p, center, half_width):
 
 
 @_exactly
-def sphere_axes(curves: dict, points: dict | None = None, title: str = "", elev: float = 25,
-                azim: float = 30, center=None, half_width: float = 1.0, ax=None):
+def sphere_axes(
+    curves: dict,
+    points: dict | None = None,
+    title: str = "",
+    elev: float = 25,
+    azim: float = 30,
+    center=None,
+    half_width: float = 1.0,
+    ax=None,
+):
     """Static matplotlib version of :func:`sphere_figure` (wireframe sphere, curves, points).
 
     Parameters
@@ -285,8 +339,9 @@ def sphere_axes(curves: dict, points: dict | None = None, title: str = "", elev:
     mesh = sphere_mesh(25 if half_width >= 0.5 else 61)
     lines = [np.stack([m[r] for m in mesh], axis=-1) for r in range(0, mesh[0].shape[0], 2)]
     lines += [np.stack([m[:, k] for m in mesh], axis=-1) for k in range(0, mesh[0].shape[1], 2)]
-    wire = _in_box(np.concatenate([np.vstack([w, np.full((1, 3), np.nan)]) for w in lines]),
-                   c, half_width)
+    wire = _in_box(
+        np.concatenate([np.vstack([w, np.full((1, 3), np.nan)]) for w in lines]), c, half_width
+    )
     ax.plot(wire[:, 0], wire[:, 1], wire[:, 2], color="#cccccc", lw=0.4)
     for j, (name, p) in enumerate(curves.items()):
         p = on_grid(_points(p, f"curves[{name!r}]"))
@@ -294,8 +349,14 @@ def sphere_axes(curves: dict, points: dict | None = None, title: str = "", elev:
         if p.size and np.ptp(p, axis=0).max() < POINT_EXTENT * half_width:
             # a curve that stays at one point (a motion along a Hopf fibre): a line of zero
             # length would not show
-            ax.scatter(*p[0], color=colour, s=60, marker="o", depthshade=False,
-                       label=f"{name} (stays at one point)")
+            ax.scatter(
+                *p[0],
+                color=colour,
+                s=60,
+                marker="o",
+                depthshade=False,
+                label=f"{name} (stays at one point)",
+            )
         else:
             p = _in_box(p, c, half_width)
             ax.plot(p[:, 0], p[:, 1], p[:, 2], color=colour, lw=2, label=name)
@@ -320,17 +381,28 @@ def sphere_axes(curves: dict, points: dict | None = None, title: str = "", elev:
 
     for label, pt in marked.items():
         x2, y2, _ = proj3d.proj_transform(*pt, ax.get_proj())
-        ax.annotate(label, xy=(x2, y2), xytext=(5, 4), textcoords="offset points", fontsize=10,
-                    bbox={"boxstyle": "round,pad=0.1", "fc": "white", "ec": "none",
-                          "alpha": 0.7})
+        ax.annotate(
+            label,
+            xy=(x2, y2),
+            xytext=(5, 4),
+            textcoords="offset points",
+            fontsize=10,
+            bbox={"boxstyle": "round,pad=0.1", "fc": "white", "ec": "none", "alpha": 0.7},
+        )
     ax.set_title(title)
     ax.legend(loc="upper left", fontsize=8)
     return fig
 
 
 @_exactly
-def angular_velocity_axes(u, omega=None, title: str = "", knots=None, ax=None,
-                          ylabel: str = r"$\omega$ (rad per unit of $u$)"):
+def angular_velocity_axes(
+    u,
+    omega=None,
+    title: str = "",
+    knots=None,
+    ax=None,
+    ylabel: str = r"$\omega$ (rad per unit of $u$)",
+):
     """Static plot of angular-velocity components and magnitude against the curve parameter.
 
     Parameters
@@ -367,10 +439,21 @@ def angular_velocity_axes(u, omega=None, title: str = "", knots=None, ax=None,
     for s, (uj, wj) in enumerate(checked):
         uj = on_grid(uj)
         for j, comp in enumerate("xyz"):
-            ax.plot(uj, on_grid(wj[:, j]), color=COLOURS[j], lw=1.6,
-                    label=rf"$\omega_{comp}$" if s == 0 else None)
-        ax.plot(uj, on_grid(np.linalg.norm(wj, axis=1)), color="k", lw=2, ls="--",
-                label=r"$|\omega|$" if s == 0 else None)
+            ax.plot(
+                uj,
+                on_grid(wj[:, j]),
+                color=COLOURS[j],
+                lw=1.6,
+                label=rf"$\omega_{comp}$" if s == 0 else None,
+            )
+        ax.plot(
+            uj,
+            on_grid(np.linalg.norm(wj, axis=1)),
+            color="k",
+            lw=2,
+            ls="--",
+            label=r"$|\omega|$" if s == 0 else None,
+        )
     for k in knots or ():
         ax.axvline(k, color="#888888", ls=":", lw=1)
     ax.set_xlabel(r"$u$ (one unit per segment)")
@@ -385,9 +468,15 @@ def angular_velocity_axes(u, omega=None, title: str = "", knots=None, ax=None,
 
 
 @_exactly
-def magnitude_axes(series: dict, title: str = "", knots=None, ax=None,
-                   ylabel: str = r"$|\omega|$ (rad per unit of $u$)", xlabel: str = r"$u$",
-                   legend: bool = True):
+def magnitude_axes(
+    series: dict,
+    title: str = "",
+    knots=None,
+    ax=None,
+    ylabel: str = r"$|\omega|$ (rad per unit of $u$)",
+    xlabel: str = r"$u$",
+    legend: bool = True,
+):
     """Magnitudes of several methods' vector curves on one axes.
 
     Parameters
@@ -421,19 +510,25 @@ def magnitude_axes(series: dict, title: str = "", knots=None, ax=None,
             pieces.append((on_grid(u), on_grid(np.linalg.norm(v, axis=1))))
         drawn[name] = pieces
     found = coinciding(drawn)
-    ax.coinciding = found      # read by speed_acceleration_figure for its shared legend
+    ax.coinciding = found  # read by speed_acceleration_figure for its shared legend
     stacked = {}
     for name, (base, _) in found.items():
         stacked.setdefault(base, []).append(name)
     for j, (name, pieces) in enumerate(drawn.items()):
         style = {}
-        if name in found:       # drawn dashed over the curve it lies on, so that both show
+        if name in found:  # drawn dashed over the curve it lies on, so that both show
             group = stacked[found[name][0]]
             dash = COINCIDING_DASH
             style = {"linestyle": (dash * (group.index(name) + 1), (dash, dash * len(group)))}
         for s, (u, m) in enumerate(pieces):
-            ax.plot(u, m, color=COLOURS[j % len(COLOURS)], lw=1.8,
-                    label=_with_note(name, found.get(name)) if s == 0 else None, **style)
+            ax.plot(
+                u,
+                m,
+                color=COLOURS[j % len(COLOURS)],
+                lw=1.8,
+                label=_with_note(name, found.get(name)) if s == 0 else None,
+                **style,
+            )
     for k in knots or ():
         ax.axvline(k, color="#888888", ls=":", lw=1)
     ax.set_xlabel(xlabel)
@@ -484,8 +579,10 @@ def coinciding(drawn: dict) -> dict:
             if base in found:
                 continue
             a, b = drawn[base], drawn[name]
-            if len(a) != len(b) or not all(xa.shape == xb.shape and np.array_equal(xa, xb)
-                                           for (xa, _), (xb, _) in zip(a, b, strict=True)):
+            if len(a) != len(b) or not all(
+                xa.shape == xb.shape and np.array_equal(xa, xb)
+                for (xa, _), (xb, _) in zip(a, b, strict=True)
+            ):
                 continue
             gaps = np.concatenate([np.abs(ya - yb) for (_, ya), (_, yb) in zip(a, b, strict=True)])
             gaps = gaps[np.isfinite(gaps)]
@@ -540,11 +637,25 @@ def speed_acceleration_figure(rates: dict, title: str, knots=(), unit: str = "u"
         raise ValueError(f"Expected unit to be 'u' or 't', got {unit!r}")
     rate_unit, xlabel = per[unit]
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 3.8))
-    magnitude_axes(rates["omega"], f"{title}: angular speed", list(knots), ax=ax1,
-                   ylabel=rf"$|\omega|$ ({rate_unit})", xlabel=xlabel, legend=False)
+    magnitude_axes(
+        rates["omega"],
+        f"{title}: angular speed",
+        list(knots),
+        ax=ax1,
+        ylabel=rf"$|\omega|$ ({rate_unit})",
+        xlabel=xlabel,
+        legend=False,
+    )
     acc_unit = "rad per unit of $u$ squared" if unit == "u" else "rad/s$^2$"
-    magnitude_axes(rates["alpha"], f"{title}: angular acceleration", list(knots), ax=ax2,
-                   ylabel=rf"$|\alpha|$ ({acc_unit})", xlabel=xlabel, legend=False)
+    magnitude_axes(
+        rates["alpha"],
+        f"{title}: angular acceleration",
+        list(knots),
+        ax=ax2,
+        ylabel=rf"$|\alpha|$ ({acc_unit})",
+        xlabel=xlabel,
+        legend=False,
+    )
     # one legend for both panels, saying where a curve lies on another (drawn dashed over it)
     from matplotlib.lines import Line2D
 
@@ -554,8 +665,9 @@ def speed_acceleration_figure(rates: dict, title: str, knots=(), unit: str = "u"
         if speed == acc:
             label = _with_note(name, speed)
         else:
-            label = name + "".join(_with_note("", f, w)[1:] for f, w in
-                                   ((speed, "|\u03c9|"), (acc, "|\u03b1|")) if f)
+            label = name + "".join(
+                _with_note("", f, w)[1:] for f, w in ((speed, "|\u03c9|"), (acc, "|\u03b1|")) if f
+            )
         handles.append(Line2D([], [], color=COLOURS[j % len(COLOURS)], lw=1.8))
         labels.append(label)
     _legend_outside(ax2, handles, labels)
@@ -590,17 +702,20 @@ def hopf_and_axes_figure(hopf_points, axes_traces, title: str = "", marks: dict 
     ax2 = fig.add_subplot(1, 2, 2, projection="3d")
     marks = marks or {}
     elev, azim = view_towards(viewpoint(hp))
-    sphere_axes({"Hopf image": hp}, {k: hp[i] for k, i in marks.items()},
-                title="Hopf image (eq. 10)", elev=elev, azim=azim, ax=ax1)
+    sphere_axes(
+        {"Hopf image": hp},
+        {k: hp[i] for k, i in marks.items()},
+        title="Hopf image (eq. 10)",
+        elev=elev,
+        azim=azim,
+        ax=ax1,
+    )
     traces = {f"body {a}": tr[:, j, :] for j, a in enumerate("xyz")}
-    axis_marks = {f"{k} ({a})": tr[i, j] for k, i in marks.items()
-                  for j, a in ((0, "x"), (2, "z"))}
+    axis_marks = {f"{k} ({a})": tr[i, j] for k, i in marks.items() for j, a in ((0, "x"), (2, "z"))}
     sphere_axes(traces, axis_marks, title="body axes x, y, z", elev=25, azim=30, ax=ax2)
     fig.suptitle(title)
     fig.tight_layout()
     return fig
-
-
 
 
 def plotly_json(fig) -> dict:
@@ -663,8 +778,9 @@ def figure_bundle(fig, static=None, dpi: int = 90, png: bytes | None = None) -> 
         import matplotlib as mpl
 
         with mpl.rc_context(DRAWING):
-            static.savefig(buf, format="png", dpi=dpi, bbox_inches="tight",
-                           metadata={"Software": None})
+            static.savefig(
+                buf, format="png", dpi=dpi, bbox_inches="tight", metadata={"Software": None}
+            )
         png = compact_png(buf.getvalue())
     if png is not None:
         bundle["image/png"] = base64.b64encode(png).decode("ascii")
@@ -674,8 +790,9 @@ def figure_bundle(fig, static=None, dpi: int = 90, png: bytes | None = None) -> 
     return bundle
 
 
-def show_figure(fig, static=None, dpi: int = 90, save_as: str | None = None,
-                folder="figures") -> Path | None:
+def show_figure(
+    fig, static=None, dpi: int = 90, save_as: str | None = None, folder="figures"
+) -> Path | None:
     """Display an interactive figure with its static rendering as one output (see
     :func:`figure_bundle`).
 
@@ -721,9 +838,15 @@ def figure_html(fig_json: dict, div_id: str) -> str:
     """
     import plotly.io as pio
 
-    return pio.to_html(dict(fig_json), include_plotlyjs=False, include_mathjax=False,
-                       full_html=False, div_id=div_id, validate=False,
-                       config={"displaylogo": False})
+    return pio.to_html(
+        dict(fig_json),
+        include_plotlyjs=False,
+        include_mathjax=False,
+        full_html=False,
+        div_id=div_id,
+        validate=False,
+        config={"displaylogo": False},
+    )
 
 
 def use_report_renderer() -> str:
@@ -739,8 +862,9 @@ def use_report_renderer() -> str:
     return pio.renderers.default
 
 
-def save_figure(fig, name: str, folder="figures", dpi: int = FIGURE_DPI,
-                show: bool = False) -> Path:
+def save_figure(
+    fig, name: str, folder="figures", dpi: int = FIGURE_DPI, show: bool = False
+) -> Path:
     """Write a matplotlib figure as ``folder/name.png`` and return the path.
 
     ``name`` must look like ``fig2a-slerp-sphere`` (``fig``, a number, an optional letter, then
@@ -779,7 +903,7 @@ def _write_png(fig, name: str, folder, dpi: int) -> tuple[Path, bytes]:
     with mpl.rc_context(DRAWING):
         fig.savefig(buf, dpi=dpi, format="png", metadata={"Software": None})
     png = buf.getvalue()
-    with atomic_file(path, "wb") as f:      # other processes may write the same figure
+    with atomic_file(path, "wb") as f:  # other processes may write the same figure
         f.write(png)
     return path, png
 
@@ -796,7 +920,7 @@ def _resampled(png: bytes, scale: float) -> bytes:
         raise ValueError(f"Expected a scale in (0, 1] (a smaller picture), got {scale!r}")
     im = Image.open(io.BytesIO(png)).convert("RGBA")
     white = Image.new("RGBA", im.size, (255, 255, 255, 255))
-    im = Image.alpha_composite(white, im).convert("RGB")   # a transparent figure on white
+    im = Image.alpha_composite(white, im).convert("RGB")  # a transparent figure on white
     size = tuple(max(1, round(n * scale)) for n in im.size)
     out = io.BytesIO()
     im.resize(size, Image.Resampling.BOX).save(out, format="png")
@@ -812,8 +936,9 @@ def _report_palette() -> np.ndarray:
     colours' mean (where curves cross). On the report's figures the nearest colour of this
     palette is within 0.1-0.6 levels of the drawn one on average (measured on figures/).
     """
+
     def rgb(h):
-        return np.array([int(h[i:i + 2], 16) for i in (1, 3, 5)], float)
+        return np.array([int(h[i : i + 2], 16) for i in (1, 3, 5)], float)
 
     cols = [rgb(c) for c in COLOURS if c != "#000000"]
     white, light = np.full(3, 255.0), np.full(3, 204.0)
@@ -821,9 +946,9 @@ def _report_palette() -> np.ndarray:
     for c in cols:
         pal += [white + f * (c - white) for f in np.linspace(0.0, 1.0, 23)[1:]]
         pal += [light + f * (c - light) for f in np.linspace(0.0, 1.0, 10)[1:-1]]
-    pal += [(a + b) / 2 for j, a in enumerate(cols) for b in cols[j + 1:]]
+    pal += [(a + b) / 2 for j, a in enumerate(cols) for b in cols[j + 1 :]]
     pal = np.unique(np.round(np.array(pal)).clip(0, 255).astype(np.uint8), axis=0)
-    out = np.full((256, 3), 255, np.uint8)       # unused entries: white
+    out = np.full((256, 3), 255, np.uint8)  # unused entries: white
     out[: len(pal)] = pal
     return out
 
@@ -871,7 +996,7 @@ def compact_png(png: bytes) -> bytes:
             return png
         img = img.convert("RGB")
     indices = palette_indices(np.asarray(img))
-    used, indices = np.unique(indices, return_inverse=True)   # the colours used, in order
+    used, indices = np.unique(indices, return_inverse=True)  # the colours used, in order
     indices = indices.reshape(img.size[1], img.size[0]).astype(np.uint8)
     out = Image.frombytes("P", img.size, indices.tobytes())
     out.putpalette(_PALETTE[used].ravel().tolist(), rawmode="RGB")
@@ -893,12 +1018,27 @@ def _timed_rows(timings: dict, samples: int):
     for name, x in timings.items():
         per = max(1, int(samples) // max(1, len(x.motion.grid) - 1))
         t, w, a = x.motion.sampled(per)
-        same = next((m for m, y in seen if abs(y.duration - x.duration) <= 1e-9 * x.duration
-                     and abs(y.path_length - x.path_length) <= 1e-9 * x.path_length), None)
+        same = next(
+            (
+                m
+                for m, y in seen
+                if abs(y.duration - x.duration) <= 1e-9 * x.duration
+                and abs(y.path_length - x.path_length) <= 1e-9 * x.path_length
+            ),
+            None,
+        )
         seen.append((name, x))
         label = f"{name}: {x.duration:.3f} s" + (f" (the same path as {same})" if same else "")
-        rows.append((name, x, on_grid(t), on_grid(np.linalg.norm(w, axis=1)),
-                     on_grid(np.linalg.norm(a, axis=1)), label))
+        rows.append(
+            (
+                name,
+                x,
+                on_grid(t),
+                on_grid(np.linalg.norm(w, axis=1)),
+                on_grid(np.linalg.norm(a, axis=1)),
+                label,
+            )
+        )
     return rows
 
 
@@ -927,8 +1067,9 @@ def motion_figure(timings: dict, title: str, samples: int = 1201):
 
     rows = _timed_rows(timings, samples)
     n = len(rows)
-    fig, axes = plt.subplots(n, 2, figsize=(11, 0.9 + 1.25 * n), sharex=True, sharey="col",
-                             squeeze=False)
+    fig, axes = plt.subplots(
+        n, 2, figsize=(11, 0.9 + 1.25 * n), sharex=True, sharey="col", squeeze=False
+    )
     for j, (_, x, t, w, a, label) in enumerate(rows):
         colour = COLOURS[j % len(COLOURS)]
         axes[j, 0].plot(t, w, color=colour, lw=1.5)
@@ -945,10 +1086,11 @@ def motion_figure(timings: dict, title: str, samples: int = 1201):
         ax.set_xlabel("t (s)")
     from matplotlib.transforms import Bbox
 
-    for col in axes.T:                  # the shared limits, from every row's data
+    for col in axes.T:  # the shared limits, from every row's data
         settle_limits(col[0], data=Bbox.union([ax.dataLim for ax in col]))
-    fig.suptitle(f"{title}: angular speed and acceleration, one method a row "
-                 "(limits dashed)", fontsize=10)
+    fig.suptitle(
+        f"{title}: angular speed and acceleration, one method a row (limits dashed)", fontsize=10
+    )
     fig.tight_layout()
     return fig
 
@@ -964,8 +1106,10 @@ def _joined_pieces(pieces, name):
         if v.ndim == 2:
             v = np.linalg.norm(v, axis=-1)
         if x.ndim != 1 or v.shape != x.shape:
-            raise ValueError(f"Expected {name}[{j}] as x (N,) and values (N,) or (N, k), got "
-                             f"{x.shape} and {v.shape}")
+            raise ValueError(
+                f"Expected {name}[{j}] as x (N,) and values (N,) or (N, k), got "
+                f"{x.shape} and {v.shape}"
+            )
         if xs:
             xs.append(np.array([np.nan]))
             ys.append(np.array([np.nan]))
@@ -973,12 +1117,21 @@ def _joined_pieces(pieces, name):
         ys.append(v)
     if not xs:
         return np.zeros(0, np.float32), np.zeros(0, np.float32)
-    return (on_grid(np.concatenate(xs)).astype(np.float32),
-            on_grid(np.concatenate(ys)).astype(np.float32))
+    return (
+        on_grid(np.concatenate(xs)).astype(np.float32),
+        on_grid(np.concatenate(ys)).astype(np.float32),
+    )
 
 
-def timed_rates_figure(timings: dict, *, title: str = "", samples: int = 1201,
-                       width: int = 980, row_height: int = 150, angle_unit: str = "rad"):
+def timed_rates_figure(
+    timings: dict,
+    *,
+    title: str = "",
+    samples: int = 1201,
+    width: int = 980,
+    row_height: int = 150,
+    angle_unit: str = "rad",
+):
     """Interactive small multiples of timed motions: one row per method, its angular speed
     (left) and acceleration (right) against time, the limits dashed, the rows sharing their
     time axis (the interactive counterpart of :func:`motion_figure`: on one panel the motions,
@@ -1011,38 +1164,75 @@ def timed_rates_figure(timings: dict, *, title: str = "", samples: int = 1201,
     titles = []
     for *_, label in rows:
         titles += [f"{label}, |\u03c9| ({angle_unit}/s)", f"|\u03b1| ({angle_unit}/s\u00b2)"]
-    fig = make_subplots(rows=n, cols=2, shared_xaxes="all", vertical_spacing=0.5 / (n + 1),
-                        horizontal_spacing=0.08, subplot_titles=titles)
+    fig = make_subplots(
+        rows=n,
+        cols=2,
+        shared_xaxes="all",
+        vertical_spacing=0.5 / (n + 1),
+        horizontal_spacing=0.08,
+        subplot_titles=titles,
+    )
     for j, (name, x, t, w, a, _) in enumerate(rows):
         colour = COLOURS[j % len(COLOURS)]
         for col, y, limit in ((1, f * w, f * x.omega_max), (2, f * a, f * x.alpha_max)):
-            fig.add_trace(go.Scatter(x=t.astype(np.float32), y=y.astype(np.float32), mode="lines",
-                                     name=name, legendgroup=name, showlegend=False,
-                                     line={"width": 1.6, "color": colour},
-                                     hovertemplate=f"{name}: %{{y:.4g}} at t = %{{x:.4g}} s"
-                                                   "<extra></extra>"), row=j + 1, col=col)
+            fig.add_trace(
+                go.Scatter(
+                    x=t.astype(np.float32),
+                    y=y.astype(np.float32),
+                    mode="lines",
+                    name=name,
+                    legendgroup=name,
+                    showlegend=False,
+                    line={"width": 1.6, "color": colour},
+                    hovertemplate=f"{name}: %{{y:.4g}} at t = %{{x:.4g}} s<extra></extra>",
+                ),
+                row=j + 1,
+                col=col,
+            )
             if np.isfinite(limit):
-                fig.add_hline(y=float(limit), line={"dash": "dash", "color": "#888888",
-                                                    "width": 1}, row=j + 1, col=col)
+                fig.add_hline(
+                    y=float(limit),
+                    line={"dash": "dash", "color": "#888888", "width": 1},
+                    row=j + 1,
+                    col=col,
+                )
     # every row of a column on one value axis, from 0 to above its limit and its peaks
     for col in (1, 2):
-        ys = [np.nanmax(d.y) for d in fig.data[col - 1::2] if len(d.y)]
-        limits = [f * v for x in timings.values()
-                  for v in ([x.omega_max] if col == 1 else [x.alpha_max]) if np.isfinite(v)]
+        ys = [np.nanmax(d.y) for d in fig.data[col - 1 :: 2] if len(d.y)]
+        limits = [
+            f * v
+            for x in timings.values()
+            for v in ([x.omega_max] if col == 1 else [x.alpha_max])
+            if np.isfinite(v)
+        ]
         top = 1.08 * max(ys + limits + [1e-300])
         fig.update_yaxes(range=[0.0, float(f"{top:.3g}")], col=col)
     fig.update_xaxes(title_text="t (s)", row=n)
     for ann in fig.layout.annotations:
         ann.font = {"size": 11}
-    fig.update_layout(title=title, width=width, height=80 + row_height * n,
-                      margin={"l": 50, "r": 20, "t": 70, "b": 40}, template="plotly_white")
+    fig.update_layout(
+        title=title,
+        width=width,
+        height=80 + row_height * n,
+        margin={"l": 50, "r": 20, "t": 70, "b": 40},
+        template="plotly_white",
+    )
     return fig
 
 
-def rates_figure(speed: dict, acceleration: dict, *, knots=(), title: str = "",
-                 xlabel: str = "u", speed_unit: str = "rad per unit of u",
-                 acceleration_unit: str = "rad per unit of u squared", limits=None,
-                 width: int = 980, height: int = 360):
+def rates_figure(
+    speed: dict,
+    acceleration: dict,
+    *,
+    knots=(),
+    title: str = "",
+    xlabel: str = "u",
+    speed_unit: str = "rad per unit of u",
+    acceleration_unit: str = "rad per unit of u squared",
+    limits=None,
+    width: int = 980,
+    height: int = 360,
+):
     """Interactive 2-D figure, two panels side by side: angular speed and angular acceleration
     of one or several motions against the curve parameter or time (plotly ``scatter``, drawn as
     SVG: no WebGL context).
@@ -1070,26 +1260,39 @@ def rates_figure(speed: dict, acceleration: dict, *, knots=(), title: str = "",
     import plotly.graph_objects as go
     from plotly.subplots import make_subplots
 
-    fig = make_subplots(rows=1, cols=2, horizontal_spacing=0.09,
-                        subplot_titles=("angular speed |\u03c9|", "angular acceleration |\u03b1|"))
+    fig = make_subplots(
+        rows=1,
+        cols=2,
+        horizontal_spacing=0.09,
+        subplot_titles=("angular speed |\u03c9|", "angular acceleration |\u03b1|"),
+    )
     tops = [0.0, 0.0]
     for col, series, label in ((1, speed, "speed"), (2, acceleration, "acceleration")):
         for j, (name, pieces) in enumerate(series.items()):
             x, y = _joined_pieces(pieces, f"{label}[{name!r}]")
             if y.size and np.isfinite(y).any():
                 tops[col - 1] = max(tops[col - 1], float(np.nanmax(y)))
-            fig.add_trace(go.Scatter(x=x, y=y, mode="lines", name=name, legendgroup=name,
-                                     showlegend=col == 1,
-                                     line={"width": 1.8, "color": COLOURS[j % len(COLOURS)]},
-                                     hovertemplate=f"{name}: %{{y:.4g}} at {xlabel} = "
-                                                   "%{x:.4g}<extra></extra>"),
-                          row=1, col=col)
+            fig.add_trace(
+                go.Scatter(
+                    x=x,
+                    y=y,
+                    mode="lines",
+                    name=name,
+                    legendgroup=name,
+                    showlegend=col == 1,
+                    line={"width": 1.8, "color": COLOURS[j % len(COLOURS)]},
+                    hovertemplate=f"{name}: %{{y:.4g}} at {xlabel} = %{{x:.4g}}<extra></extra>",
+                ),
+                row=1,
+                col=col,
+            )
     if limits is not None:
         for col, limit in ((1, limits[0]), (2, limits[1])):
             limit = float(limit)
             tops[col - 1] = max(tops[col - 1], limit)
-            fig.add_hline(y=limit, line={"dash": "dash", "color": "#888888", "width": 1},
-                          row=1, col=col)
+            fig.add_hline(
+                y=limit, line={"dash": "dash", "color": "#888888", "width": 1}, row=1, col=col
+            )
     knots = as_float_array(list(knots), "knots") if len(knots) else np.zeros(0)
     if knots.size:
         for col in (1, 2):
@@ -1097,17 +1300,30 @@ def rates_figure(speed: dict, acceleration: dict, *, knots=(), title: str = "",
             xs = np.repeat(on_grid(knots), 3).astype(np.float32)
             xs[2::3] = np.nan
             ys = np.tile(np.array([0.0, top, np.nan], np.float32), knots.size)
-            fig.add_trace(go.Scatter(x=xs, y=ys, mode="lines", name="knots", legendgroup="knots",
-                                     showlegend=col == 1, hoverinfo="skip",
-                                     line={"width": 1, "dash": "dot", "color": "#888888"}),
-                          row=1, col=col)
+            fig.add_trace(
+                go.Scatter(
+                    x=xs,
+                    y=ys,
+                    mode="lines",
+                    name="knots",
+                    legendgroup="knots",
+                    showlegend=col == 1,
+                    hoverinfo="skip",
+                    line={"width": 1, "dash": "dot", "color": "#888888"},
+                ),
+                row=1,
+                col=col,
+            )
     fig.update_xaxes(title_text=xlabel)
     fig.update_yaxes(title_text=f"|\u03c9| ({speed_unit})", rangemode="tozero", row=1, col=1)
-    fig.update_yaxes(title_text=f"|\u03b1| ({acceleration_unit})", rangemode="tozero", row=1,
-                     col=2)
-    fig.update_layout(title={"text": title}, width=width, height=height,
-                      margin={"l": 60, "r": 20, "t": 60, "b": 50},
-                      legend={"orientation": "h", "y": -0.2})
+    fig.update_yaxes(title_text=f"|\u03b1| ({acceleration_unit})", rangemode="tozero", row=1, col=2)
+    fig.update_layout(
+        title={"text": title},
+        width=width,
+        height=height,
+        margin={"l": 60, "r": 20, "t": 60, "b": 50},
+        legend={"orientation": "h", "y": -0.2},
+    )
     return fig
 
 

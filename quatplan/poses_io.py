@@ -109,8 +109,10 @@ TIME_COLUMN = "time"
 #: Headers read as the time column, with the unit they name (seconds without one; ROS's
 #: ``%time``, from ``rostopic echo -p``, is in nanoseconds): ``t``, ``time``, ``timestamp``,
 #: ``stamp``, each optionally with ``[s]``, ``(ms)``, ``_us``, ...
-_TIME_HEADER = re.compile(r"(%time|time|t|timestamp|stamp)"
-                          r"(?:\s*[\[(]\s*(s|sec|ms|us|\u00b5s|ns)\s*[\])]|_(s|sec|ms|us|ns))?")
+_TIME_HEADER = re.compile(
+    r"(%time|time|t|timestamp|stamp)"
+    r"(?:\s*[\[(]\s*(s|sec|ms|us|\u00b5s|ns)\s*[\])]|_(s|sec|ms|us|ns))?"
+)
 #: Seconds per unit of a time header.
 _TIME_UNITS = {"s": 1.0, "sec": 1.0, "ms": 1e3, "us": 1e6, "\u00b5s": 1e6, "ns": 1e9}
 POSITION_COLUMNS = ("x", "y", "z")
@@ -119,11 +121,11 @@ POSITION_COLUMNS = ("x", "y", "z")
 @dataclass(frozen=True)
 class _Format:
     name: str
-    columns: tuple          # the documented column order (what keys_from_format takes)
-    alternatives: tuple     # other spellings of the same columns, in the same order
-    position: bool          # x, y, z position columns may sit beside (not for w,x,y,z)
+    columns: tuple  # the documented column order (what keys_from_format takes)
+    alternatives: tuple  # other spellings of the same columns, in the same order
+    position: bool  # x, y, z position columns may sit beside (not for w,x,y,z)
     description: str
-    length_unit: str        # the unit of its x, y, z unless read_poses(length_unit=) says
+    length_unit: str  # the unit of its x, y, z unless read_poses(length_unit=) says
 
     def variants(self):
         """(columns, position allowed) for each spelling of the columns."""
@@ -133,27 +135,73 @@ class _Format:
 
 
 _FORMATS = {
-    f.name: f for f in (
-        _Format("quaternion", ("w", "x", "y", "z"), (("qw", "qx", "qy", "qz"),), False,
-                "w,x,y,z (or qw,qx,qy,qz), any column order: unit quaternion, scalar w "
-                "(ROS's x,y,z,w order reads too)", "m"),
-        _Format("abb", ("q1", "q2", "q3", "q4"), (), True,
-                "q1,q2,q3,q4 = w,x,y,z: ABB RAPID orient, unit quaternion", "mm"),
-        _Format("axis-angle", ("axis_x", "axis_y", "axis_z", "angle_deg"), (), True,
-                "axis_x,axis_y,axis_z,angle_deg: rotation axis (not zero) and angle in degrees",
-                "m"),
-        _Format("rotvec", ("rx", "ry", "rz"), (), True,
-                "rx,ry,rz in radians: rotation vector, unit axis times angle (Universal Robots)",
-                "m"),
-        _Format("kuka", ("a", "b", "c"), (), True,
-                "a,b,c in degrees: R = Rz(A) Ry(B) Rx(C), intrinsic Z-Y'-X''", "mm"),
-        _Format("fanuc", ("w", "p", "r"), (), True,
-                "w,p,r in degrees: R = Rz(R) Ry(P) Rx(W), extrinsic x-y-z", "mm"),
-        _Format("staubli", ("rx", "ry", "rz"), (), True,
-                "rx,ry,rz in degrees: R = Rx(rx) Ry(ry) Rz(rz), intrinsic X-Y'-Z''", "mm"),
-        _Format("rpy", ("roll", "pitch", "yaw"), (), True,
-                "roll,pitch,yaw in radians: R = Rz(yaw) Ry(pitch) Rx(roll), extrinsic x-y-z "
-                "(ROS)", "m"),
+    f.name: f
+    for f in (
+        _Format(
+            "quaternion",
+            ("w", "x", "y", "z"),
+            (("qw", "qx", "qy", "qz"),),
+            False,
+            "w,x,y,z (or qw,qx,qy,qz), any column order: unit quaternion, scalar w "
+            "(ROS's x,y,z,w order reads too)",
+            "m",
+        ),
+        _Format(
+            "abb",
+            ("q1", "q2", "q3", "q4"),
+            (),
+            True,
+            "q1,q2,q3,q4 = w,x,y,z: ABB RAPID orient, unit quaternion",
+            "mm",
+        ),
+        _Format(
+            "axis-angle",
+            ("axis_x", "axis_y", "axis_z", "angle_deg"),
+            (),
+            True,
+            "axis_x,axis_y,axis_z,angle_deg: rotation axis (not zero) and angle in degrees",
+            "m",
+        ),
+        _Format(
+            "rotvec",
+            ("rx", "ry", "rz"),
+            (),
+            True,
+            "rx,ry,rz in radians: rotation vector, unit axis times angle (Universal Robots)",
+            "m",
+        ),
+        _Format(
+            "kuka",
+            ("a", "b", "c"),
+            (),
+            True,
+            "a,b,c in degrees: R = Rz(A) Ry(B) Rx(C), intrinsic Z-Y'-X''",
+            "mm",
+        ),
+        _Format(
+            "fanuc",
+            ("w", "p", "r"),
+            (),
+            True,
+            "w,p,r in degrees: R = Rz(R) Ry(P) Rx(W), extrinsic x-y-z",
+            "mm",
+        ),
+        _Format(
+            "staubli",
+            ("rx", "ry", "rz"),
+            (),
+            True,
+            "rx,ry,rz in degrees: R = Rx(rx) Ry(ry) Rz(rz), intrinsic X-Y'-Z''",
+            "mm",
+        ),
+        _Format(
+            "rpy",
+            ("roll", "pitch", "yaw"),
+            (),
+            True,
+            "roll,pitch,yaw in radians: R = Rz(yaw) Ry(pitch) Rx(roll), extrinsic x-y-z (ROS)",
+            "m",
+        ),
     )
 }
 
@@ -168,8 +216,12 @@ DEFAULT_LENGTH_UNITS = MappingProxyType({name: f.length_unit for name, f in _FOR
 # scipy's from_euler: upper case = intrinsic (rotating axes), lower case = extrinsic (fixed).
 # "ZYX" with (A, B, C) is Rz(A) Ry(B) Rx(C); "xyz" with (W, P, R) is Rz(R) Ry(P) Rx(W);
 # "XYZ" with (rx, ry, rz) is Rx(rx) Ry(ry) Rz(rz).
-_EULER = {"kuka": ("ZYX", True), "fanuc": ("xyz", True), "staubli": ("XYZ", True),
-          "rpy": ("xyz", False)}
+_EULER = {
+    "kuka": ("ZYX", True),
+    "fanuc": ("xyz", True),
+    "staubli": ("XYZ", True),
+    "rpy": ("xyz", False),
+}
 
 # A plain decimal number, ASCII only (float() would also take '1_0', ' 1', full-width digits).
 _NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
@@ -271,6 +323,7 @@ class _RowError(Exception):
 # Conversions (vectorised; rows are (n, k) arrays in a format's documented column order).
 # --------------------------------------------------------------------------------------------
 
+
 def _scaled_norm(v):
     """(m, s) with ``||v|| = m * s`` and ``v / m`` of norm ``s``: no overflow, no underflow."""
     m = np.max(np.abs(v), axis=-1)
@@ -282,19 +335,26 @@ def _scaled_norm(v):
 def _quaternions(q, normalize):
     m, s, safe = _scaled_norm(q)
     with np.errstate(over="ignore"):
-        n = m * s                                   # inf only beyond 1.8e308: still not 1
+        n = m * s  # inf only beyond 1.8e308: still not 1
     zero = n < ZERO_NORM_TOL
     if zero.any():
         i = int(np.argmax(zero))
-        raise _RowError(i, "zero quaternion (0, 0, 0, 0): it has no rotation (an orientation "
-                           "never set, such as ROS's default message?)" if m[i] == 0 else
-                        f"zero quaternion: its norm {n[i]:.3g} is below {ZERO_NORM_TOL:g}")
+        raise _RowError(
+            i,
+            "zero quaternion (0, 0, 0, 0): it has no rotation (an orientation "
+            "never set, such as ROS's default message?)"
+            if m[i] == 0
+            else f"zero quaternion: its norm {n[i]:.3g} is below {ZERO_NORM_TOL:g}",
+        )
     off = np.abs(n - 1.0) > UNIT_NORM_TOL
     if off.any() and not normalize:
         i = int(np.argmax(off))
         shown = f"{n[i]:.7g}" if math.isfinite(n[i]) else "over 1.8e308"
-        raise _RowError(i, f"quaternion norm {shown}, not 1 (tolerance {UNIT_NORM_TOL:g}); "
-                           "pass --normalize (normalize=True) to accept values rounded in print")
+        raise _RowError(
+            i,
+            f"quaternion norm {shown}, not 1 (tolerance {UNIT_NORM_TOL:g}); "
+            "pass --normalize (normalize=True) to accept values rounded in print",
+        )
     return q / safe[:, None] / s[:, None]
 
 
@@ -316,8 +376,10 @@ def _rotvecs_reduced(v):
         angle = m * s
     bad = ~np.isfinite(angle)
     if bad.any():
-        raise _RowError(int(np.argmax(bad)), "the rotation vector is too long: its length "
-                                             "overflows (over 1.8e308)")
+        raise _RowError(
+            int(np.argmax(bad)),
+            "the rotation vector is too long: its length overflows (over 1.8e308)",
+        )
     unit = v / safe[:, None] / np.where(s > 0, s, 1.0)[:, None]
     return unit * np.fmod(angle, 4 * np.pi)[:, None]
 
@@ -353,7 +415,7 @@ def _convert_checked(name, values, normalize):
         for i in range(len(values)):  # slow path, only after a failure: find the row
             try:
                 with np.errstate(all="ignore"):
-                    _convert(name, values[i:i + 1], normalize)
+                    _convert(name, values[i : i + 1], normalize)
             except _RowError as row:
                 raise _RowError(i, row.reason) from None
             except Exception as one:  # noqa: BLE001
@@ -362,15 +424,16 @@ def _convert_checked(name, values, normalize):
     n = np.linalg.norm(keys, axis=-1)
     bad = ~(np.isfinite(keys).all(axis=-1) & (np.abs(n - 1.0) <= 1e-9))
     if bad.any():
-        raise _RowError(int(np.argmax(bad)), f"the {name} values do not give a rotation "
-                                             "(the conversion is not a unit quaternion)")
+        raise _RowError(
+            int(np.argmax(bad)),
+            f"the {name} values do not give a rotation (the conversion is not a unit quaternion)",
+        )
     return keys
 
 
 def _check_format_name(format, argument="format"):
     if not isinstance(format, str) or format not in _FORMATS:
-        raise ValueError(f"Expected {argument} to be one of {', '.join(_FORMATS)}, "
-                         f"got {format!r}")
+        raise ValueError(f"Expected {argument} to be one of {', '.join(_FORMATS)}, got {format!r}")
     return _FORMATS[format]
 
 
@@ -419,10 +482,16 @@ def keys_from_format(values, format, normalize: bool = False) -> np.ndarray:
     try:
         keys = _convert_checked(spec.name, flat, bool(normalize))
     except _RowError as exc:
-        where = "" if arr.ndim == 1 else \
-            "[" + ", ".join(str(int(i)) for i in np.unravel_index(exc.index, arr.shape[:-1])) + "]"
-        raise ValueError(f"values{where} ({spec.name}: {','.join(spec.columns)}): "
-                         f"{exc.reason}") from None
+        where = (
+            ""
+            if arr.ndim == 1
+            else "["
+            + ", ".join(str(int(i)) for i in np.unravel_index(exc.index, arr.shape[:-1]))
+            + "]"
+        )
+        raise ValueError(
+            f"values{where} ({spec.name}: {','.join(spec.columns)}): {exc.reason}"
+        ) from None
     return keys.reshape(arr.shape[:-1] + (4,))
 
 
@@ -503,8 +572,11 @@ def format_from_keys(q, format) -> np.ndarray:
             out = rot.as_rotvec()
             if spec.name == "axis-angle":
                 angle = np.linalg.norm(out, axis=-1)
-                axis = np.where(angle[:, None] > 0, out / np.where(angle > 0, angle, 1.0)[:, None],
-                                np.array([1.0, 0.0, 0.0]))
+                axis = np.where(
+                    angle[:, None] > 0,
+                    out / np.where(angle > 0, angle, 1.0)[:, None],
+                    np.array([1.0, 0.0, 0.0]),
+                )
                 # degrees(pi) is 180.00000000000003: kept within [0, 180]
                 out = np.column_stack([axis, np.minimum(np.degrees(angle), 180.0)])
         else:
@@ -574,8 +646,10 @@ def from_scipy(rotation) -> np.ndarray:
     from scipy.spatial.transform import Rotation
 
     if not isinstance(rotation, Rotation):
-        raise ValueError("Expected rotation to be a scipy.spatial.transform.Rotation, got "
-                         f"{type(rotation).__name__}")
+        raise ValueError(
+            "Expected rotation to be a scipy.spatial.transform.Rotation, got "
+            f"{type(rotation).__name__}"
+        )
     return np.array(rotation.as_quat(scalar_first=True), dtype=np.float64)
 
 
@@ -583,13 +657,18 @@ def from_scipy(rotation) -> np.ndarray:
 # Reading a file: bytes -> text -> header -> cells -> keys.
 # --------------------------------------------------------------------------------------------
 
+
 def _read_bytes(path, source):
     try:
         with open(path, "rb", buffering=0) as f:
             size = os.fstat(f.fileno()).st_size
             if size > MAX_FILE_BYTES:
-                raise PosesError(source, None, f"the file has {size:,} bytes, more than the "
-                                               f"limit of {MAX_FILE_BYTES:,}; not read")
+                raise PosesError(
+                    source,
+                    None,
+                    f"the file has {size:,} bytes, more than the "
+                    f"limit of {MAX_FILE_BYTES:,}; not read",
+                )
             # A regular file is read in one call of exactly its size (no over-allocation),
             # then in chunks if it grew or reports no size (pipes, devices): never the whole
             # limit at once, and never more than MAX_FILE_BYTES + 1 bytes.
@@ -598,8 +677,9 @@ def _read_bytes(path, source):
                 chunks.append(f.read(size))
                 total = len(chunks[0])
             while total <= MAX_FILE_BYTES:
-                chunk = f.read(1 if size > 0 and total == size else
-                               min(1 << 20, MAX_FILE_BYTES + 1 - total))
+                chunk = f.read(
+                    1 if size > 0 and total == size else min(1 << 20, MAX_FILE_BYTES + 1 - total)
+                )
                 if not chunk:
                     break
                 chunks.append(chunk)
@@ -607,11 +687,12 @@ def _read_bytes(path, source):
             data = chunks[0] if len(chunks) == 1 else b"".join(chunks)
     except OSError as exc:
         raise PosesError(source, None, f"cannot read: {exc.strerror or exc}") from None
-    except ValueError as exc:                       # e.g. a NUL character in the path
+    except ValueError as exc:  # e.g. a NUL character in the path
         raise PosesError(source, None, f"cannot read: {exc}") from None
     if len(data) > MAX_FILE_BYTES:
-        raise PosesError(source, None, f"the file has more than {MAX_FILE_BYTES:,} bytes, "
-                                       "the limit; not read")
+        raise PosesError(
+            source, None, f"the file has more than {MAX_FILE_BYTES:,} bytes, the limit; not read"
+        )
     return data
 
 
@@ -643,32 +724,49 @@ def _line_of(text, pos):
 #: Bytes of latin-1 and cp1252 alike that robot exports have in headers and comments: the
 #: degree sign, micro, squared, cubed, plus-minus, middle dot, and the German and French
 #: letters of both encodings' common part (the same bytes in cp1250 too).
-_WESTERN = frozenset("\u00b0\u00b5\u00b2\u00b3\u00b1\u00b7\u00e4\u00f6\u00fc\u00c4\u00d6\u00dc"
-                     "\u00df\u00e9\u00e8\u00e0\u00e7".encode("latin-1"))
+_WESTERN = frozenset(
+    "\u00b0\u00b5\u00b2\u00b3\u00b1\u00b7\u00e4\u00f6\u00fc\u00c4\u00d6\u00dc"
+    "\u00df\u00e9\u00e8\u00e0\u00e7".encode("latin-1")
+)
 
 
 def _decode(data, source):
     """(text, encoding name): UTF-8 (BOM optional), UTF-16/32 with a BOM, else detected."""
-    boms = ((codecs.BOM_UTF8, "utf-8-sig", "UTF-8"),
-            (codecs.BOM_UTF32_LE, "utf-32", "UTF-32"), (codecs.BOM_UTF32_BE, "utf-32", "UTF-32"),
-            (codecs.BOM_UTF16_LE, "utf-16", "UTF-16"), (codecs.BOM_UTF16_BE, "utf-16", "UTF-16"))
+    boms = (
+        (codecs.BOM_UTF8, "utf-8-sig", "UTF-8"),
+        (codecs.BOM_UTF32_LE, "utf-32", "UTF-32"),
+        (codecs.BOM_UTF32_BE, "utf-32", "UTF-32"),
+        (codecs.BOM_UTF16_LE, "utf-16", "UTF-16"),
+        (codecs.BOM_UTF16_BE, "utf-16", "UTF-16"),
+    )
     text = encoding = None
     for bom, codec, label in boms:
         if data.startswith(bom):
-            body = data[len(bom):]
+            body = data[len(bom) :]
             try:
-                text, encoding = body.decode(codec.replace("-sig", "") + (
-                    "" if label == "UTF-8" else ("-le" if bom.startswith(b"\xff") else "-be"))
-                ), codec
+                text, encoding = (
+                    body.decode(
+                        codec.replace("-sig", "")
+                        + (
+                            ""
+                            if label == "UTF-8"
+                            else ("-le" if bom.startswith(b"\xff") else "-be")
+                        )
+                    ),
+                    codec,
+                )
             except UnicodeDecodeError as exc:
-                good = body[:exc.start].decode(exc.encoding)
-                raise PosesError(source, _line_of(good, len(good)),
-                                 f"starts with a {label} byte-order mark but is not valid "
-                                 f"{label} (byte {exc.start + len(bom)}: {exc.reason}); save "
-                                 "it as UTF-8") from None
+                good = body[: exc.start].decode(exc.encoding)
+                raise PosesError(
+                    source,
+                    _line_of(good, len(good)),
+                    f"starts with a {label} byte-order mark but is not valid "
+                    f"{label} (byte {exc.start + len(bom)}: {exc.reason}); save "
+                    "it as UTF-8",
+                ) from None
             break
     if text is None and b"\x00" not in data:
-        with contextlib.suppress(UnicodeDecodeError):   # not UTF-8: detect the encoding below
+        with contextlib.suppress(UnicodeDecodeError):  # not UTF-8: detect the encoding below
             text, encoding = data.decode("utf-8"), "utf-8"
     if text is None and b"\x00" not in data and set(data) - set(range(128)) <= _WESTERN:
         # a few degree signs or umlauts in a header or comment are too little text for
@@ -685,14 +783,21 @@ def _decode(data, source):
         except Exception:  # noqa: BLE001 - detection failing is "cannot tell"
             best = None
         if text is None:
-            raise PosesError(source, None, "cannot tell the text encoding: it is not UTF-8 and "
-                                           "no other encoding fits (is it a text file?); save "
-                                           "it as UTF-8")
+            raise PosesError(
+                source,
+                None,
+                "cannot tell the text encoding: it is not UTF-8 and "
+                "no other encoding fits (is it a text file?); save "
+                "it as UTF-8",
+            )
     bad = _CONTROL.search(text)
     if bad:
-        raise PosesError(source, _line_of(text, bad.start()),
-                         f"control character U+{ord(bad.group()):04X} (read as {encoding}); "
-                         "this is not a text file of poses")
+        raise PosesError(
+            source,
+            _line_of(text, bad.start()),
+            f"control character U+{ord(bad.group()):04X} (read as {encoding}); "
+            "this is not a text file of poses",
+        )
     return text, encoding
 
 
@@ -702,16 +807,21 @@ def _cells(line_text, source, lineno):
     if '"' not in line_text:
         return line_text.split(",")
     if line_text.count('"') % 2:
-        raise PosesError(source, lineno, "a double quote is not closed on this line; quoted "
-                                         "cells must close on their line")
+        raise PosesError(
+            source,
+            lineno,
+            "a double quote is not closed on this line; quoted cells must close on their line",
+        )
     rows = list(csv.reader([line_text], strict=False, skipinitialspace=True))
     return rows[0] if rows else [""]
 
 
 def _describe_formats():
     listed = "\n".join(f"  {name}: {text}" for name, text in POSE_FORMATS.items())
-    return ("The formats (columns in any order; an optional time column; x,y,z position "
-            "columns allowed beside all but w,x,y,z):\n" + listed)
+    return (
+        "The formats (columns in any order; an optional time column; x,y,z position "
+        "columns allowed beside all but w,x,y,z):\n" + listed
+    )
 
 
 def _choose_format(names, format, source, lineno, encoding):
@@ -729,9 +839,12 @@ def _choose_format(names, format, source, lineno, encoding):
             if best is None or len(missing) < len(best[1]):
                 best = (cols, missing)
         cols, missing = best
-        raise PosesError(source, lineno,
-                         f"format {format} needs the column(s) {','.join(cols)}; missing "
-                         f"{', '.join(missing)} (the header has {shown})")
+        raise PosesError(
+            source,
+            lineno,
+            f"format {format} needs the column(s) {','.join(cols)}; missing "
+            f"{', '.join(missing)} (the header has {shown})",
+        )
     fits = []
     for spec in _FORMATS.values():
         for cols, pos in spec.variants():
@@ -743,10 +856,13 @@ def _choose_format(names, format, source, lineno, encoding):
         return spec, cols, [c for c in POSITION_COLUMNS if pos and c in have]
     if len(fits) > 1:
         listed = " and ".join(f"{s.name} ({s.description})" for s, _, _ in fits)
-        raise PosesError(source, lineno,
-                         f"the header {shown} fits {len(fits)} formats: {listed}; pass "
-                         + " or ".join(f"--format {s.name}" for s, _, _ in fits)
-                         + " (format= in Python)")
+        raise PosesError(
+            source,
+            lineno,
+            f"the header {shown} fits {len(fits)} formats: {listed}; pass "
+            + " or ".join(f"--format {s.name}" for s, _, _ in fits)
+            + " (format= in Python)",
+        )
     # None fits: the closest candidates, with what is missing or extra.
     scored = []
     for spec in _FORMATS.values():
@@ -757,16 +873,18 @@ def _choose_format(names, format, source, lineno, encoding):
             allowed = set(cols) | {TIME_COLUMN} | (set(POSITION_COLUMNS) if pos else set())
             missing = [c for c in cols if c not in have]
             extra = [c for c in names if c not in allowed]
-            scored.append((len(missing) + len(extra), -len(common), spec.name, cols, missing,
-                           extra))
+            scored.append(
+                (len(missing) + len(extra), -len(common), spec.name, cols, missing, extra)
+            )
     scored.sort(key=lambda s: (s[0], s[1]))
     hint = ""
     if len(names) == 1 and any(sep in names[0] for sep in ";\t "):
-        hint = (" The header is a single cell: cells must be separated by commas, not "
-                "semicolons, tabs or spaces.")
+        hint = (
+            " The header is a single cell: cells must be separated by commas, not "
+            "semicolons, tabs or spaces."
+        )
     hint += _near_miss_hint(names)
-    if not encoding.startswith("utf") and \
-            any(not n.isascii() for n in names):
+    if not encoding.startswith("utf") and any(not n.isascii() for n in names):
         hint += f" (The file was decoded as {encoding}.)"
     if scored:
         best_score = scored[0][0]
@@ -780,15 +898,20 @@ def _choose_format(names, format, source, lineno, encoding):
             if missing:
                 why.append(f"missing column(s) {', '.join(missing)}")
             if extra:
-                why.append(f"column(s) {', '.join(extra)} not in it (pass --format {name} to "
-                           "ignore them)" if not missing else
-                           f"column(s) {', '.join(extra)} not in it")
+                why.append(
+                    f"column(s) {', '.join(extra)} not in it (pass --format {name} to ignore them)"
+                    if not missing
+                    else f"column(s) {', '.join(extra)} not in it"
+                )
             parts.append(f"{name} ({'; '.join(why)})")
         closest = " Closest: " + ", ".join(parts) + "."
     else:
         closest = ""
-    raise PosesError(source, lineno, f"the header {shown} fits no pose format.{closest}{hint} "
-                                     f"{_describe_formats()}")
+    raise PosesError(
+        source,
+        lineno,
+        f"the header {shown} fits no pose format.{closest}{hint} {_describe_formats()}",
+    )
 
 
 #: Unit suffixes a header may carry that the formats do not: ``A [deg]``, ``rx (rad)``, ``b_deg``.
@@ -799,11 +922,18 @@ def _near_miss_hint(names):
     """A hint when the header would fit a format without its unit suffixes, or without the
     dotted prefixes of a ROS topic export (``field.pose.orientation.x``)."""
     for what, stripped in (
-            ("without the unit suffixes", [_UNIT_SUFFIX.sub("", n) for n in names]),
-            ("without the dotted prefixes (a ROS topic export?)",
-             # ROS stamps count nanoseconds
-             [{"stamp": "time_ns"}.get(n.rsplit(".", 1)[-1], n.rsplit(".", 1)[-1])
-              if "." in n else n for n in names])):
+        ("without the unit suffixes", [_UNIT_SUFFIX.sub("", n) for n in names]),
+        (
+            "without the dotted prefixes (a ROS topic export?)",
+            # ROS stamps count nanoseconds
+            [
+                {"stamp": "time_ns"}.get(n.rsplit(".", 1)[-1], n.rsplit(".", 1)[-1])
+                if "." in n
+                else n
+                for n in names
+            ],
+        ),
+    ):
         if stripped == names:
             continue
         fits = []
@@ -814,9 +944,11 @@ def _near_miss_hint(names):
                 if set(cols) <= have <= allowed and spec.name not in fits:
                     fits.append(spec.name)
         if fits:
-            return (f" {what[0].upper()}{what[1:]} it reads as {' or '.join(fits)}: rename "
-                    f"the columns {','.join(stripped)} (the units are the format's: see "
-                    "below).")
+            return (
+                f" {what[0].upper()}{what[1:]} it reads as {' or '.join(fits)}: rename "
+                f"the columns {','.join(stripped)} (the units are the format's: see "
+                "below)."
+            )
     return ""
 
 
@@ -832,8 +964,11 @@ def _number_problem(cell, encoding):
     why = f"{cell!r} is not a number"
     if "," in cell:
         point = cell.replace(",", ".")
-        why += (f" (write decimals with a point: {point}, not {cell})" if _NUMBER.fullmatch(point)
-                else " (write decimals with a point, not a comma)")
+        why += (
+            f" (write decimals with a point: {point}, not {cell})"
+            if _NUMBER.fullmatch(point)
+            else " (write decimals with a point, not a comma)"
+        )
     odd = next((ch for ch in cell if not ch.isascii()), None)
     if odd is not None:
         why += f" (it has the character {odd!r}, U+{ord(odd):04X}"
@@ -841,8 +976,13 @@ def _number_problem(cell, encoding):
     return why
 
 
-def read_poses(path, format: str | None = None, normalize: bool = False,
-               max_poses: int = MAX_POSES, length_unit: str | None = None) -> Poses:
+def read_poses(
+    path,
+    format: str | None = None,
+    normalize: bool = False,
+    max_poses: int = MAX_POSES,
+    length_unit: str | None = None,
+) -> Poses:
     """Read key poses from a CSV file in any of the :data:`POSE_FORMATS`.
 
     Parameters
@@ -897,23 +1037,33 @@ def read_poses(path, format: str | None = None, normalize: bool = False,
         _check_format_name(format)
     if not isinstance(normalize, (bool, np.bool_)):
         raise ValueError(f"Expected normalize to be True or False, got {normalize!r}")
-    if length_unit is not None and (not isinstance(length_unit, str)
-                                    or length_unit not in LENGTH_UNITS):
-        raise ValueError(f"Expected length_unit to be one of {', '.join(LENGTH_UNITS)} or "
-                         f"None, got {length_unit!r}")
+    if length_unit is not None and (
+        not isinstance(length_unit, str) or length_unit not in LENGTH_UNITS
+    ):
+        raise ValueError(
+            f"Expected length_unit to be one of {', '.join(LENGTH_UNITS)} or "
+            f"None, got {length_unit!r}"
+        )
     try:
         source = os.fspath(path)
     except TypeError:
         raise ValueError(f"Expected path to be a str or path-like, got {path!r}") from None
     if isinstance(source, bytes):
         source = os.fsdecode(source)
-    if isinstance(max_poses, bool) or not isinstance(max_poses, (int, np.integer)) \
-            or max_poses < 2:
+    if isinstance(max_poses, bool) or not isinstance(max_poses, (int, np.integer)) or max_poses < 2:
         raise ValueError(f"Expected max_poses to be a whole number >= 2, got {max_poses!r}")
     data = _read_bytes(path, source)
     text, encoding = _decode(data, source)
-    return _parse(text, source, format, bool(normalize), encoding, original=path,
-                  max_poses=int(max_poses), length_unit=length_unit)
+    return _parse(
+        text,
+        source,
+        format,
+        bool(normalize),
+        encoding,
+        original=path,
+        max_poses=int(max_poses),
+        length_unit=length_unit,
+    )
 
 
 def _time_header(name):
@@ -933,32 +1083,51 @@ def _read_header(cells, format, source, lineno, encoding):
     for j, name in enumerate(names):
         if not name:
             trailing = " (a trailing comma?)" if j == len(names) - 1 else ""
-            raise PosesError(source, lineno, f"column {j + 1} of the header has no name"
-                                             f"{trailing}: the header is {','.join(names)}")
+            raise PosesError(
+                source,
+                lineno,
+                f"column {j + 1} of the header has no name"
+                f"{trailing}: the header is {','.join(names)}",
+            )
         if len(name) > MAX_CELL_CHARS:
-            raise PosesError(source, lineno, f"column {j + 1} of the header has a name of "
-                                             f"{len(name)} characters, more than the limit of "
-                                             f"{MAX_CELL_CHARS}")
+            raise PosesError(
+                source,
+                lineno,
+                f"column {j + 1} of the header has a name of "
+                f"{len(name)} characters, more than the limit of "
+                f"{MAX_CELL_CHARS}",
+            )
     if all(_NUMBER.fullmatch(n) for n in names):
-        raise PosesError(source, lineno, "the first row holds numbers, not column names: the "
-                                         "file needs a header row naming the columns, such as "
-                                         "w,x,y,z or a,b,c")
+        raise PosesError(
+            source,
+            lineno,
+            "the first row holds numbers, not column names: the "
+            "file needs a header row naming the columns, such as "
+            "w,x,y,z or a,b,c",
+        )
     time = None
     for j, name in enumerate(names):
         found = _time_header(name)
         if found is None:
             continue
         if time is not None:
-            raise PosesError(source, lineno, f"two time columns: {typed[time[0]]} (column "
-                                             f"{time[0] + 1}) and {typed[j]} (column {j + 1})")
+            raise PosesError(
+                source,
+                lineno,
+                f"two time columns: {typed[time[0]]} (column "
+                f"{time[0] + 1}) and {typed[j]} (column {j + 1})",
+            )
         time = (j, *found)
     if time is not None:
         names[time[0]] = TIME_COLUMN
     seen = {}
     for j, name in enumerate(names):
         if name in seen:
-            raise PosesError(source, lineno, f"column {name} appears twice in the header "
-                                             f"(columns {seen[name] + 1} and {j + 1})")
+            raise PosesError(
+                source,
+                lineno,
+                f"column {name} appears twice in the header (columns {seen[name] + 1} and {j + 1})",
+            )
         seen[name] = j
     spec, cols, position = _choose_format(names, format, source, lineno, encoding)
     read = list(cols) + ([TIME_COLUMN] if TIME_COLUMN in seen else []) + list(position)
@@ -974,39 +1143,51 @@ def _cell_count_problem(cells, width, header_line):
         if all(not c.strip() for c in extra):
             hint = "; remove the trailing comma(s)"
         else:
-            hint = ("; a decimal comma splits a number in two cells (45,5 reads as 45 and 5): "
-                    "write decimals with a point, 45.5")
+            hint = (
+                "; a decimal comma splits a number in two cells (45,5 reads as 45 and 5): "
+                "write decimals with a point, 45.5"
+            )
         return f"{n} cells, but the header (line {header_line}) has {width}{hint}"
     return f"{n} cell{'s' if n != 1 else ''}, but the header (line {header_line}) has {width}"
 
 
 #: The first words of a KUKA KRL file's lines (a ``.dat`` or ``.src`` from the controller).
 #: A word is followed by a space, so that a CSV header (``pos,w,x,y,z``) never matches.
-_KRL = re.compile(r"^(&ACCESS|&REL|&PARAM|&COMMENT|(DEFDAT|DEF|DECL|E6POS|E6AXIS|FRAME|POS)\s)",
-                  re.IGNORECASE)
+_KRL = re.compile(
+    r"^(&ACCESS|&REL|&PARAM|&COMMENT|(DEFDAT|DEF|DECL|E6POS|E6AXIS|FRAME|POS)\s)", re.IGNORECASE
+)
 
 
 def _before_header(stripped, source, lineno) -> bool:
     """Whether a line before the header is to be skipped: Excel's ``sep=,`` (its separator
     line). Another separator, or a KUKA controller file's line, is refused with what it is."""
-    bare = stripped.strip('"')                      # also written quoted: "sep=,"
+    bare = stripped.strip('"')  # also written quoted: "sep=,"
     if bare.lower().startswith("sep="):
         sep = bare[4:].strip()
         if sep == ",":
             return True
-        raise PosesError(source, lineno, f"the file declares Excel's separator {sep!r} "
-                                         f"({stripped}): cells must be separated by commas; "
-                                         "save it as CSV with commas")
+        raise PosesError(
+            source,
+            lineno,
+            f"the file declares Excel's separator {sep!r} "
+            f"({stripped}): cells must be separated by commas; "
+            "save it as CSV with commas",
+        )
     if _KRL.match(stripped):
-        raise PosesError(source, lineno, f"{stripped[:40]!r} is a line of a KUKA controller "
-                                         "file (KRL .dat/.src: DEFDAT, DECL E6POS ...), not a "
-                                         "CSV of poses; export the poses as CSV with the header "
-                                         "X,Y,Z,A,B,C (format kuka), one pose per row")
+        raise PosesError(
+            source,
+            lineno,
+            f"{stripped[:40]!r} is a line of a KUKA controller "
+            "file (KRL .dat/.src: DEFDAT, DECL E6POS ...), not a "
+            "CSV of poses; export the poses as CSV with the header "
+            "X,Y,Z,A,B,C (format kuka), one pose per row",
+        )
     return False
 
 
-def _parse(text, source, format, normalize, encoding, original=None, max_poses=MAX_POSES,
-           length_unit=None):
+def _parse(
+    text, source, format, normalize, encoding, original=None, max_poses=MAX_POSES, length_unit=None
+):
     """Poses from decoded text; ``source`` names the file in messages."""
     spec = wanted = None
     width = header_line = 0
@@ -1014,8 +1195,12 @@ def _parse(text, source, format, normalize, encoding, original=None, max_poses=M
     lines = array("q")
     for lineno, line_text, length in _lines(text):
         if line_text is None:
-            raise PosesError(source, lineno, f"the line has {length:,} characters, more than "
-                                             f"the limit of {MAX_LINE_CHARS:,}; not read")
+            raise PosesError(
+                source,
+                lineno,
+                f"the line has {length:,} characters, more than "
+                f"the limit of {MAX_LINE_CHARS:,}; not read",
+            )
         stripped = line_text.strip()
         if not stripped or stripped.startswith("#"):
             continue
@@ -1023,8 +1208,9 @@ def _parse(text, source, format, normalize, encoding, original=None, max_poses=M
             continue
         cells = _cells(line_text, source, lineno)
         if spec is None:
-            spec, wanted, width, timing, ignored = _read_header(cells, format, source, lineno,
-                                                                encoding)
+            spec, wanted, width, timing, ignored = _read_header(
+                cells, format, source, lineno, encoding
+            )
             header_line = lineno
             continue
         if len(cells) != width:
@@ -1034,9 +1220,13 @@ def _parse(text, source, format, normalize, encoding, original=None, max_poses=M
         for name, j in wanted:
             cell = cells[j].strip()
             if len(cell) > MAX_CELL_CHARS:
-                raise PosesError(source, lineno, f"column {name}: the cell has {len(cell)} "
-                                                 f"characters, more than the limit of "
-                                                 f"{MAX_CELL_CHARS}; not read")
+                raise PosesError(
+                    source,
+                    lineno,
+                    f"column {name}: the cell has {len(cell)} "
+                    f"characters, more than the limit of "
+                    f"{MAX_CELL_CHARS}; not read",
+                )
             if not cell:
                 raise PosesError(source, lineno, f"column {name} is empty")
             if _NUMBER.fullmatch(cell):
@@ -1048,12 +1238,15 @@ def _parse(text, source, format, normalize, encoding, original=None, max_poses=M
         lines.append(lineno)
     if spec is None:
         what = "is empty" if not text.strip() else "has only comments and blank lines"
-        raise PosesError(source, None, f"the file {what}: no header row; expected a header row "
-                                       "naming the columns, then key poses")
+        raise PosesError(
+            source,
+            None,
+            f"the file {what}: no header row; expected a header row "
+            "naming the columns, then key poses",
+        )
     n = len(lines)
     if n == 0:
-        raise PosesError(source, header_line, "only a header, no key poses; at least 2 are "
-                                              "needed")
+        raise PosesError(source, header_line, "only a header, no key poses; at least 2 are needed")
     if n < 2:
         raise PosesError(source, lines[0], f"at least 2 key poses are needed, got {n}")
     names = [c for c, _ in wanted]
@@ -1074,15 +1267,21 @@ def _parse(text, source, format, normalize, encoding, original=None, max_poses=M
         bad = np.flatnonzero(steps <= 0)
         if bad.size:
             j = int(bad[0]) + 1
-            raise PosesError(source, int(line_arr[j]),
-                             f"time {times[j]:g} is not greater than {times[j - 1]:g} on line "
-                             f"{line_arr[j - 1]}; times must be strictly increasing")
+            raise PosesError(
+                source,
+                int(line_arr[j]),
+                f"time {times[j]:g} is not greater than {times[j - 1]:g} on line "
+                f"{line_arr[j - 1]}; times must be strictly increasing",
+            )
         with np.errstate(over="ignore"):
             span = times[-1] - times[0]
         if not math.isfinite(span):
-            raise PosesError(source, int(line_arr[-1]),
-                             f"the times span from {times[0]:g} (line {line_arr[0]}) to "
-                             f"{times[-1]:g}: the span overflows (over 1.8e308)")
+            raise PosesError(
+                source,
+                int(line_arr[-1]),
+                f"the times span from {times[0]:g} (line {line_arr[0]}) to "
+                f"{times[-1]:g}: the span overflows (over 1.8e308)",
+            )
         times.setflags(write=False)
     # a position is x, y and z; fewer were checked as numbers above and are named, not used
     at = [k + j for j, c in enumerate(names[k:]) if c in POSITION_COLUMNS]
@@ -1095,11 +1294,17 @@ def _parse(text, source, format, normalize, encoding, original=None, max_poses=M
         partial = tuple(names[j] for j in at)
     keys.setflags(write=False)
     line_arr.setflags(write=False)
-    return Poses(keys=keys, times=times, format=spec.name, lines=line_arr,
-                 source=source if original is None else original, encoding=encoding,
-                 time_column=None if timing is None else timing[0],
-                 time_unit="s" if timing is None else timing[1], ignored=ignored,
-                 positions=positions,
-                 length_unit=None if positions is None else (length_unit or spec.length_unit),
-                 partial_position=partial or ())
-
+    return Poses(
+        keys=keys,
+        times=times,
+        format=spec.name,
+        lines=line_arr,
+        source=source if original is None else original,
+        encoding=encoding,
+        time_column=None if timing is None else timing[0],
+        time_unit="s" if timing is None else timing[1],
+        ignored=ignored,
+        positions=positions,
+        length_unit=None if positions is None else (length_unit or spec.length_unit),
+        partial_position=partial or (),
+    )

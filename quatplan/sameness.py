@@ -53,20 +53,25 @@ PLOTLY_MIME = "application/vnd.plotly.v1+json"
 class PictureDifference:
     """How two pictures of the same size differ (see :func:`picture_difference`)."""
 
-    changed: int          #: pixels that differ at all
-    faint: int            #: of which no channel is off by more than FAINT
-    strong: int           #: the others
-    largest_speck: int    #: side of the largest patch of strong pixels (0: none)
+    changed: int  #: pixels that differ at all
+    faint: int  #: of which no channel is off by more than FAINT
+    strong: int  #: the others
+    largest_speck: int  #: side of the largest patch of strong pixels (0: none)
 
     @property
     def same(self) -> bool:
-        return (self.faint <= FAINT_PIXELS and self.strong <= STRONG_PIXELS
-                and self.largest_speck <= SPECK)
+        return (
+            self.faint <= FAINT_PIXELS
+            and self.strong <= STRONG_PIXELS
+            and self.largest_speck <= SPECK
+        )
 
     def __str__(self) -> str:
-        return (f"{self.changed} pixels differ: {self.faint} faint (at most {FAINT_PIXELS}), "
-                f"{self.strong} strong (at most {STRONG_PIXELS}), largest patch "
-                f"{self.largest_speck} px (at most {SPECK})")
+        return (
+            f"{self.changed} pixels differ: {self.faint} faint (at most {FAINT_PIXELS}), "
+            f"{self.strong} strong (at most {STRONG_PIXELS}), largest patch "
+            f"{self.largest_speck} px (at most {SPECK})"
+        )
 
 
 def _rgb(png: bytes) -> np.ndarray:
@@ -94,11 +99,12 @@ def picture_difference(a: bytes, b: bytes) -> PictureDifference | None:
     largest = 0
     if strong.any():
         labels, _ = ndimage.label(strong, structure=np.ones((3, 3), bool))
-        largest = max(max(s[0].stop - s[0].start, s[1].stop - s[1].start)
-                      for s in ndimage.find_objects(labels))
+        largest = max(
+            max(s[0].stop - s[0].start, s[1].stop - s[1].start)
+            for s in ndimage.find_objects(labels)
+        )
     n_strong = int(strong.sum())
-    return PictureDifference(int(changed.sum()), int(changed.sum()) - n_strong, n_strong,
-                             largest)
+    return PictureDifference(int(changed.sum()), int(changed.sum()) - n_strong, n_strong, largest)
 
 
 def same_png(a: bytes, b: bytes) -> bool:
@@ -145,9 +151,13 @@ def _same_json(a, b) -> bool:
         return a.keys() == b.keys() and all(_same_json(a[k], b[k]) for k in a)
     if isinstance(a, list) and isinstance(b, list):
         return len(a) == len(b) and all(_same_json(x, y) for x, y in zip(a, b, strict=True))
-    if (isinstance(a, float) or isinstance(b, float)) and not isinstance(a, bool) \
-            and not isinstance(b, bool) and isinstance(a, int | float) \
-            and isinstance(b, int | float):
+    if (
+        (isinstance(a, float) or isinstance(b, float))
+        and not isinstance(a, bool)
+        and not isinstance(b, bool)
+        and isinstance(a, int | float)
+        and isinstance(b, int | float)
+    ):
         step = _grid_step((np.array([float(a)]), np.array([float(b)])))
         return abs(float(a) - float(b)) <= PLOTLY_STEPS * step
     return a == b
@@ -193,14 +203,18 @@ def keep_committed(new_nb, old_nb) -> int:
     for new_cell, old_cell in zip(new_nb.cells, old_nb.cells, strict=True):
         if new_cell.get("source") != old_cell.get("source"):
             continue
-        for new_out, old_out in zip(new_cell.get("outputs", []), old_cell.get("outputs", []),
-                                    strict=False):
+        for new_out, old_out in zip(
+            new_cell.get("outputs", []), old_cell.get("outputs", []), strict=False
+        ):
             new_data, old_data = new_out.get("data"), old_out.get("data")
             if not new_data or not old_data or new_data.keys() != old_data.keys():
                 continue
             for mime in TOLERANT:
-                if mime in new_data and new_data[mime] != old_data[mime] \
-                        and same_data(new_data, old_data, mime):
+                if (
+                    mime in new_data
+                    and new_data[mime] != old_data[mime]
+                    and same_data(new_data, old_data, mime)
+                ):
                     new_data[mime] = copy.deepcopy(old_data[mime])
                     kept += 1
     return kept

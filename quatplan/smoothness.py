@@ -82,12 +82,12 @@ class KnotSmoothness:
 class HoldExcursion:
     """How far a curve leaves a held pose (two consecutive equal keys) inside that segment."""
 
-    segment: int          # the held segment: keys[segment] and keys[segment + 1] within a hold
+    segment: int  # the held segment: keys[segment] and keys[segment + 1] within a hold
     u_start: float
     u_end: float
-    max_angle: float      # rad: the largest rotation away from the held pose inside the segment
-    at: float             # the parameter where it is largest
-    step: float = 0.0     # rad: how far apart the two keys are (0: an exact repeat)
+    max_angle: float  # rad: the largest rotation away from the held pose inside the segment
+    at: float  # the parameter where it is largest
+    step: float = 0.0  # rad: how far apart the two keys are (0: an exact repeat)
 
     @property
     def max_angle_deg(self) -> float:
@@ -129,10 +129,8 @@ class SmoothnessReport:
         if self.c2:
             return "C2"
         if self.c1:
-            return "C1, not C2 at knot(s) " + ", ".join(str(k.knot) for k in self.knots
-                                                         if not k.c2)
-        return "kinks (not C1) at knot(s) " + ", ".join(str(k.knot) for k in self.knots
-                                                        if not k.c1)
+            return "C1, not C2 at knot(s) " + ", ".join(str(k.knot) for k in self.knots if not k.c2)
+        return "kinks (not C1) at knot(s) " + ", ".join(str(k.knot) for k in self.knots if not k.c1)
 
     @property
     def max_hold_excursion(self) -> float:
@@ -142,9 +140,17 @@ class SmoothnessReport:
     def rows(self):
         """One dict per knot, for tables."""
         return [
-            {"knot": k.knot, "u": k.u, "|w jump|": k.omega_jump, "w jump rel": k.omega_jump_rel,
-             "|a jump|": k.alpha_jump, "a jump rel": k.alpha_jump_rel,
-             "Hopf angle (deg)": k.hopf_tangent_angle_deg, "C1": k.c1, "C2": k.c2}
+            {
+                "knot": k.knot,
+                "u": k.u,
+                "|w jump|": k.omega_jump,
+                "w jump rel": k.omega_jump_rel,
+                "|a jump|": k.alpha_jump,
+                "a jump rel": k.alpha_jump_rel,
+                "Hopf angle (deg)": k.hopf_tangent_angle_deg,
+                "C1": k.c1,
+                "C2": k.c2,
+            }
             for k in self.knots
         ]
 
@@ -161,26 +167,35 @@ class SmoothnessReport:
         scale = angle_unit_scale(angle_unit)
         p = self.param
         unit = p if per is None else per
-        head = (f"{'knot':>4s} {p:>7s} {'|w jump|':>10s} {'rel':>9s} {'|a jump|':>10s} "
-                f"{'rel':>9s} {'Hopf angle':>10s}  C1   C2")
-        lines = [f"Knot smoothness of {self.method} (rtol {self.rtol:g}; w in "
-                 f"{angle_unit}/{unit}, a in {angle_unit}/{unit}^2, Hopf tangent angle in deg):"
-                 f" {self.verdict}", head]
-        for k in (self.knots if knots is None else [self.knots[j] for j in knots]):
-            ang = ("undefined" if np.isnan(k.hopf_tangent_angle)
-                   else f"{k.hopf_tangent_angle_deg:.3f}")
+        head = (
+            f"{'knot':>4s} {p:>7s} {'|w jump|':>10s} {'rel':>9s} {'|a jump|':>10s} "
+            f"{'rel':>9s} {'Hopf angle':>10s}  C1   C2"
+        )
+        lines = [
+            f"Knot smoothness of {self.method} (rtol {self.rtol:g}; w in "
+            f"{angle_unit}/{unit}, a in {angle_unit}/{unit}^2, Hopf tangent angle in deg):"
+            f" {self.verdict}",
+            head,
+        ]
+        for k in self.knots if knots is None else [self.knots[j] for j in knots]:
+            ang = (
+                "undefined" if np.isnan(k.hopf_tangent_angle) else f"{k.hopf_tangent_angle_deg:.3f}"
+            )
             lines.append(
                 f"{k.knot:4d} {k.u:7.3g} {_shown(scale * k.omega_jump, k.omega_jump_rel, 10, 3)} "
                 f"{_shown(k.omega_jump_rel, k.omega_jump_rel, 9, 2, True)} "
                 f"{_shown(scale * k.alpha_jump, k.alpha_jump_rel, 10, 3)} "
                 f"{_shown(k.alpha_jump_rel, k.alpha_jump_rel, 9, 2, True)} {ang:>10s}  "
-                f"{'yes' if k.c1 else 'no ':3s}  {'yes' if k.c2 else 'no'}")
+                f"{'yes' if k.c1 else 'no ':3s}  {'yes' if k.c2 else 'no'}"
+            )
         if not self.knots:
             lines.append("(no interior knots)")
         for h in self.holds:
-            lines.append(f"hold on segment {h.segment} ({p} {h.u_start:g} to {h.u_end:g}): "
-                         f"leaves the held pose by up to {h.max_angle_deg:.4g} deg "
-                         f"(at {p} = {h.at:.4g})")
+            lines.append(
+                f"hold on segment {h.segment} ({p} {h.u_start:g} to {h.u_end:g}): "
+                f"leaves the held pose by up to {h.max_angle_deg:.4g} deg "
+                f"(at {p} = {h.at:.4g})"
+            )
         return lines
 
 
@@ -189,8 +204,9 @@ class SmoothnessReport:
 SHOWN_RTOL = 1e-9
 
 
-def _shown(value: float, relative: float, width: int, digits: int,
-           is_relative: bool = False) -> str:
+def _shown(
+    value: float, relative: float, width: int, digits: int, is_relative: bool = False
+) -> str:
     """A jump of the knot table: its digits, or where its relative size is below
     :data:`SHOWN_RTOL` "<1e-9" (the relative column, ``is_relative``) or "rounding" (the
     absolute one, whether the jump came out as 0 or as a few last bits: which one is the
@@ -215,8 +231,11 @@ def _curve_and_steps(keys, method, times, hold_tol, options):
     """The curve, its hold tolerance (the given one, the curve's own, else HOLD_TOL) and the
     rotation angle of every step between consecutive keys."""
     curve = as_curve(keys, method, times, **options)
-    tol = getattr(curve, "hold_tol", HOLD_TOL) if hold_tol is None else check_positive(
-        hold_tol, "hold_tol", minimum=0.0)
+    tol = (
+        getattr(curve, "hold_tol", HOLD_TOL)
+        if hold_tol is None
+        else check_positive(hold_tol, "hold_tol", minimum=0.0)
+    )
     k = curve.keys
     return curve, tol, _rotation_angle(k[:-1], k[1:])
 
@@ -232,20 +251,28 @@ def _excursions(curve, segments, steps, samples: int) -> list:
     where = np.zeros(len(segments), int)
     per_block = max(1, 2_000_000 // samples)
     for lo in range(0, len(segments), per_block):
-        seg = segments[lo:lo + per_block]
+        seg = segments[lo : lo + per_block]
         i = np.repeat(seg, samples)
         q = curve.on_segments(i, np.tile(h, seg.size), 0)
         away = np.minimum(_rotation_angle(q, k[i]), _rotation_angle(q, k[i + 1]))
         away = away.reshape(seg.size, samples)
-        worst[lo:lo + seg.size], where[lo:lo + seg.size] = away.max(axis=1), away.argmax(axis=1)
-    return [HoldExcursion(segment=int(j), u_start=float(knots[j]), u_end=float(knots[j + 1]),
-                          max_angle=float(a), at=float(knots[j] + h[w] * (knots[j + 1] - knots[j])),
-                          step=float(steps[j]))
-            for j, a, w in zip(segments, worst, where, strict=True)]
+        worst[lo : lo + seg.size], where[lo : lo + seg.size] = away.max(axis=1), away.argmax(axis=1)
+    return [
+        HoldExcursion(
+            segment=int(j),
+            u_start=float(knots[j]),
+            u_end=float(knots[j + 1]),
+            max_angle=float(a),
+            at=float(knots[j] + h[w] * (knots[j + 1] - knots[j])),
+            step=float(steps[j]),
+        )
+        for j, a, w in zip(segments, worst, where, strict=True)
+    ]
 
 
-def hold_excursions(keys, method=None, *, times=None, samples: int = HOLD_SAMPLES,
-                    hold_tol=None, **options) -> list:
+def hold_excursions(
+    keys, method=None, *, times=None, samples: int = HOLD_SAMPLES, hold_tol=None, **options
+) -> list:
     """Where two consecutive keys are the same pose (within ``hold_tol`` rad: by default the
     curve's own, ``"c2"``'s ``hold_tol``, else :data:`quatplan.HOLD_TOL`, 0.001 deg), how far
     the curve leaves those poses inside the segment between them (the angle to the nearer of
@@ -266,8 +293,9 @@ def hold_excursions(keys, method=None, *, times=None, samples: int = HOLD_SAMPLE
 SWING_SAMPLES = 17
 
 
-def segment_swings(keys, method=None, *, times=None, samples: int = SWING_SAMPLES,
-                   hold_tol=None, **options) -> list:
+def segment_swings(
+    keys, method=None, *, times=None, samples: int = SWING_SAMPLES, hold_tol=None, **options
+) -> list:
     """The segments (not holds) along which the curve goes farther from both of its keys than
     they are from each other, a detour SLERP never makes (``"c2"`` swings 22.4 deg away
     between two poses 1 deg apart, on KUKA rows 90,0,0 / 91,0,0 between 0,0,0 and 0,0,45).
@@ -290,10 +318,13 @@ def segment_peaks(curve, per_segment: int = 9):
     included, one-sided): two arrays of shape (n - 1,)."""
     nseg = curve.n_keys - 1
     h = np.linspace(0.0, 1.0, per_segment)
-    w, a = curve.rates_on_segments(np.repeat(np.arange(nseg), per_segment), np.tile(h, nseg),
-                                   "body")
-    return (np.linalg.norm(w, axis=-1).reshape(nseg, per_segment).max(axis=1),
-            np.linalg.norm(a, axis=-1).reshape(nseg, per_segment).max(axis=1))
+    w, a = curve.rates_on_segments(
+        np.repeat(np.arange(nseg), per_segment), np.tile(h, nseg), "body"
+    )
+    return (
+        np.linalg.norm(w, axis=-1).reshape(nseg, per_segment).max(axis=1),
+        np.linalg.norm(a, axis=-1).reshape(nseg, per_segment).max(axis=1),
+    )
 
 
 def curve_scales(curve, per_segment: int = 9, peaks=None):
@@ -310,8 +341,9 @@ def _knot_rates(curve):
     before, the start of the one after)."""
     m = curve.n_keys - 2
     seg = np.arange(m)
-    w, a = curve.rates_on_segments(np.concatenate((seg, seg + 1)),
-                                   np.concatenate((np.ones(m), np.zeros(m))), "world")
+    w, a = curve.rates_on_segments(
+        np.concatenate((seg, seg + 1)), np.concatenate((np.ones(m), np.zeros(m))), "world"
+    )
     return w[:m], w[m:], a[:m], a[m:]
 
 
@@ -324,8 +356,10 @@ def knots_clearly_c2(curve, rtol: float = SMOOTH_RTOL):
     wl, wr, al, ar = _knot_rates(curve)
     dt_local = np.minimum(curve.dt[:-1], curve.dt[1:])
     ok = []
-    for left, right, floor in ((wl, wr, ROUNDING_OMEGA / dt_local),
-                               (al, ar, ROUNDING_ALPHA / dt_local**2)):
+    for left, right, floor in (
+        (wl, wr, ROUNDING_OMEGA / dt_local),
+        (al, ar, ROUNDING_ALPHA / dt_local**2),
+    ):
         jump = np.linalg.norm(right - left, axis=-1)
         local = np.maximum(np.linalg.norm(left, axis=-1), np.linalg.norm(right, axis=-1))
         ok.append(((local > 0) & (jump <= 0.5 * rtol * local)) | (jump <= floor))
@@ -356,8 +390,9 @@ def knot_jumps(curve, rtol: float = SMOOTH_RTOL, peaks=None):
     return wl, wr, al, ar, wj, aj, wjr, ajr, c1, c2
 
 
-def knot_smoothness(keys, method=None, rtol: float = SMOOTH_RTOL, *, times=None,
-                    hold_tol=None, **options) -> SmoothnessReport:
+def knot_smoothness(
+    keys, method=None, rtol: float = SMOOTH_RTOL, *, times=None, hold_tol=None, **options
+) -> SmoothnessReport:
     r"""Measure the smoothness of a planned curve at each interior knot, and its holds.
 
     Parameters
@@ -391,8 +426,11 @@ def knot_smoothness(keys, method=None, rtol: float = SMOOTH_RTOL, *, times=None,
     >>> rep.c1, round(rep[0].omega_jump, 3), rep.verdict
     (False, 2.038, 'kinks (not C1) at knot(s) 1')
     """
-    if isinstance(rtol, bool) or not isinstance(rtol, (int, float)) or not (
-            np.isfinite(rtol) and rtol >= 0):
+    if (
+        isinstance(rtol, bool)
+        or not isinstance(rtol, (int, float))
+        or not (np.isfinite(rtol) and rtol >= 0)
+    ):
         raise ValueError(f"Expected rtol to be a finite number >= 0, got {rtol!r}")
     curve = as_curve(keys, method, times, **options)
     n = curve.n_keys
@@ -400,8 +438,15 @@ def knot_smoothness(keys, method=None, rtol: float = SMOOTH_RTOL, *, times=None,
     peaks = segment_peaks(curve)
     scale_w, scale_a = curve_scales(curve, peaks=peaks)
     if n < 3:
-        return SmoothnessReport(method=curve.method, knots=[], rtol=rtol, param=curve.param,
-                                holds=holds, scale_omega=scale_w, scale_alpha=scale_a)
+        return SmoothnessReport(
+            method=curve.method,
+            knots=[],
+            rtol=rtol,
+            param=curve.param,
+            holds=holds,
+            scale_omega=scale_w,
+            scale_alpha=scale_a,
+        )
     wl, wr, al, ar, wj, aj, wjr, ajr, c1, c2 = knot_jumps(curve, rtol, peaks)
     left = np.arange(n - 2)
     ql = curve.on_segments(left, np.ones(n - 2), 0)
@@ -410,17 +455,33 @@ def knot_smoothness(keys, method=None, rtol: float = SMOOTH_RTOL, *, times=None,
     ey = np.array([0.0, 1.0, 0.0])
     hl = _relabel(_cross(wl, _rotate(ql, ey)))
     hr = _relabel(_cross(wr, _rotate(qr, ey)))
-    ang = vector_angle(hl, hr, np.maximum(np.linalg.norm(wl, axis=-1),
-                                          np.linalg.norm(wr, axis=-1)))
+    ang = vector_angle(hl, hr, np.maximum(np.linalg.norm(wl, axis=-1), np.linalg.norm(wr, axis=-1)))
     u = curve.knots[1:-1]
     knots = [
-        KnotSmoothness(knot=int(m + 1), u=float(u[m]), omega_left=wl[m], omega_right=wr[m],
-                       omega_jump=float(wj[m]), omega_jump_rel=float(wjr[m]),
-                       alpha_left=al[m], alpha_right=ar[m], alpha_jump=float(aj[m]),
-                       alpha_jump_rel=float(ajr[m]), hopf_tangent_angle=float(ang[m]),
-                       c1=bool(c1[m]), c2=bool(c2[m]), rtol=float(rtol))
+        KnotSmoothness(
+            knot=int(m + 1),
+            u=float(u[m]),
+            omega_left=wl[m],
+            omega_right=wr[m],
+            omega_jump=float(wj[m]),
+            omega_jump_rel=float(wjr[m]),
+            alpha_left=al[m],
+            alpha_right=ar[m],
+            alpha_jump=float(aj[m]),
+            alpha_jump_rel=float(ajr[m]),
+            hopf_tangent_angle=float(ang[m]),
+            c1=bool(c1[m]),
+            c2=bool(c2[m]),
+            rtol=float(rtol),
+        )
         for m in range(n - 2)
     ]
-    return SmoothnessReport(method=curve.method, knots=knots, rtol=float(rtol),
-                            param=curve.param, holds=holds, scale_omega=scale_w,
-                            scale_alpha=scale_a)
+    return SmoothnessReport(
+        method=curve.method,
+        knots=knots,
+        rtol=float(rtol),
+        param=curve.param,
+        holds=holds,
+        scale_omega=scale_w,
+        scale_alpha=scale_a,
+    )

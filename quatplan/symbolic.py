@@ -184,8 +184,13 @@ def operation_counts(exprs, shared: bool = True) -> dict:
     counts = {"mul": 0, "add": 0}
     for e in parts:
         v = sp.count_ops(e, visual=True)
-        v = v.subs({sp.Symbol("NEG"): 0, sp.Symbol("SUB"): sp.Symbol("ADD"),
-                    sp.Symbol("POW"): sp.Symbol("MUL")})
+        v = v.subs(
+            {
+                sp.Symbol("NEG"): 0,
+                sp.Symbol("SUB"): sp.Symbol("ADD"),
+                sp.Symbol("POW"): sp.Symbol("MUL"),
+            }
+        )
         d = {str(s): int(c) for s, c in (v.as_coefficients_dict().items() if v != 0 else [])}
         counts["mul"] += d.get("MUL", 0)
         counts["add"] += d.get("ADD", 0)

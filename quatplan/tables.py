@@ -58,15 +58,18 @@ class PrintedComparison:
 
     def _blocks(self):
         """One text block per group of columns: narrower than all in one line."""
-        widths = [max([len(n)] + [len(lab[k]) for lab, _ in self.rows])
-                  for k, n in enumerate(self.label_names)]
+        widths = [
+            max([len(n)] + [len(lab[k]) for lab, _ in self.rows])
+            for k, n in enumerate(self.label_names)
+        ]
         blocks = []
         for g, (name, components) in enumerate(self.columns):
             comps = components.split()
             ours_w = len(comps) * 8 - 1
             paper_w = len(comps) * 7 - 1
-            head = "  " + "  ".join(f"{n:{w}s}" for n, w in zip(self.label_names, widths,
-                                                                   strict=True))
+            head = "  " + "  ".join(
+                f"{n:{w}s}" for n, w in zip(self.label_names, widths, strict=True)
+            )
             head += f"  {'quatplan (' + ', '.join(comps) + ')':{ours_w}s}"
             if self.printed:
                 head += f"  {'paper (printed)':{paper_w}s}  max|d|"
@@ -74,8 +77,7 @@ class PrintedComparison:
             flagged = False
             for labels, groups in self.rows:
                 ours, printed = groups[g]
-                row = "  " + "  ".join(f"{lab:{w}s}" for lab, w in zip(labels, widths,
-                                                                       strict=True))
+                row = "  " + "  ".join(f"{lab:{w}s}" for lab, w in zip(labels, widths, strict=True))
                 row += f"  {_nums(ours, 4)}"
                 if printed is not None:
                     d = float(np.abs(np.asarray(ours, float) - printed).max())
@@ -85,8 +87,10 @@ class PrintedComparison:
                         flagged = True
                 lines.append(row)
             if self.printed:
-                lines.append(f"  within the print's rounding: max|d| <= {PRINT_HALF_ULP}"
-                             + ("; * beyond it" if flagged else ""))
+                lines.append(
+                    f"  within the print's rounding: max|d| <= {PRINT_HALF_ULP}"
+                    + ("; * beyond it" if flagged else "")
+                )
             blocks.append("\n".join(lines))
         return blocks
 
@@ -120,20 +124,25 @@ class PrintedComparison:
                 d = np.abs(ours - printed)
                 for a, b, dk in zip(ours, printed, d, strict=True):
                     mark = "<b>{}</b>" if _beyond(float(dk)) else "{}"
-                    cells += ("<td>" + mark.format(f"{a:.4f}") + "<br><small>"
-                              + f"{b:.3f}</small></td>")
+                    cells += (
+                        "<td>" + mark.format(f"{a:.4f}") + "<br><small>" + f"{b:.3f}</small></td>"
+                    )
                 worst = float(d.max())
                 flag = "<b>{} *</b>" if _beyond(worst) else "{}"
                 cells += "<td>" + flag.format(diff_text(worst)) + "</td>"
             body.append(f"<tr>{cells}</tr>")
         note = ""
         if self.printed:
-            note = ("<p><small>Each cell: quatplan, and below it the paper's printed value. "
-                    f"<b>Bold, *</b>: beyond the print's rounding (|d| &gt; {PRINT_HALF_ULP})."
-                    "</small></p>")
-        return (f"<p><b>{esc(self.title)}</b></p>"
-                f'<table class="quatplan-printed"><thead><tr>{head1}</tr><tr>{head2}</tr>'
-                f"</thead><tbody>{''.join(body)}</tbody></table>{note}")
+            note = (
+                "<p><small>Each cell: quatplan, and below it the paper's printed value. "
+                f"<b>Bold, *</b>: beyond the print's rounding (|d| &gt; {PRINT_HALF_ULP})."
+                "</small></p>"
+            )
+        return (
+            f"<p><b>{esc(self.title)}</b></p>"
+            f'<table class="quatplan-printed"><thead><tr>{head1}</tr><tr>{head2}</tr>'
+            f"</thead><tbody>{''.join(body)}</tbody></table>{note}"
+        )
 
 
 def format_vectors(title: str, names, ours, printed=None) -> PrintedComparison:
@@ -142,14 +151,18 @@ def format_vectors(title: str, names, ours, printed=None) -> PrintedComparison:
     ours = np.asarray(ours, dtype=float)
     printed = None if printed is None else np.asarray(printed, dtype=float)
     comps = "w x y z" if ours.shape[-1] == 4 else "X Y Z"
-    rows = [([str(n)], [(ours[j], None if printed is None else printed[j])])
-            for j, n in enumerate(names)]
-    return PrintedComparison(title, [("quaternion" if ours.shape[-1] == 4 else "point", comps)],
-                             [""], rows)
+    rows = [
+        ([str(n)], [(ours[j], None if printed is None else printed[j])])
+        for j, n in enumerate(names)
+    ]
+    return PrintedComparison(
+        title, [("quaternion" if ours.shape[-1] == 4 else "point", comps)], [""], rows
+    )
 
 
-def format_segment_table(title: str, q, p, t_values, printed_q=None,
-                         printed_p=None) -> PrintedComparison:
+def format_segment_table(
+    title: str, q, p, t_values, printed_q=None, printed_p=None
+) -> PrintedComparison:
     """The paper's Tables 1-2: per segment and local t, the quaternion and its Hopf image, with
     the printed values and their differences when given. ``str()`` of the result is the text:
     a block of quaternions, then a block of Hopf images."""
@@ -158,11 +171,18 @@ def format_segment_table(title: str, q, p, t_values, printed_q=None,
     rows = []
     for seg in range(q.shape[0]):
         for j, t in enumerate(t_values):
-            rows.append(([str(seg + 1), f"{t:.2f}"],
-                         [(q[seg, j], None if printed_q is None else printed_q[seg, j]),
-                          (p[seg, j], None if printed_p is None else printed_p[seg, j])]))
-    return PrintedComparison(title, [("quaternions", "w x y z"), ("Hopf images", "X Y Z")],
-                             ["seg", "t"], rows)
+            rows.append(
+                (
+                    [str(seg + 1), f"{t:.2f}"],
+                    [
+                        (q[seg, j], None if printed_q is None else printed_q[seg, j]),
+                        (p[seg, j], None if printed_p is None else printed_p[seg, j]),
+                    ],
+                )
+            )
+    return PrintedComparison(
+        title, [("quaternions", "w x y z"), ("Hopf images", "X Y Z")], ["seg", "t"], rows
+    )
 
 
 def format_rows(title: str, label_names, labels, groups, ours, printed=None) -> PrintedComparison:
@@ -174,18 +194,26 @@ def format_rows(title: str, label_names, labels, groups, ours, printed=None) -> 
     printed = None if printed is None else np.asarray(printed, dtype=float)
     widths = [len(components.split()) for _, components in groups]
     if ours.ndim != 2 or ours.shape[1] != sum(widths):
-        raise ValueError(f"Expected ours with {sum(widths)} columns (the groups'), got shape "
-                         f"{ours.shape}")
+        raise ValueError(
+            f"Expected ours with {sum(widths)} columns (the groups'), got shape {ours.shape}"
+        )
     if printed is not None and printed.shape != ours.shape:
-        raise ValueError(f"Expected printed with the shape of ours {ours.shape}, got "
-                         f"{printed.shape}")
+        raise ValueError(
+            f"Expected printed with the shape of ours {ours.shape}, got {printed.shape}"
+        )
     if len(labels) != len(ours):
         raise ValueError(f"Expected {len(ours)} rows of labels, got {len(labels)}")
     edges = np.cumsum([0] + widths)
-    rows = [([str(x) for x in labels[r]],
-             [(ours[r, a:b], None if printed is None else printed[r, a:b])
-              for a, b in zip(edges[:-1], edges[1:], strict=True)])
-            for r in range(len(ours))]
+    rows = [
+        (
+            [str(x) for x in labels[r]],
+            [
+                (ours[r, a:b], None if printed is None else printed[r, a:b])
+                for a, b in zip(edges[:-1], edges[1:], strict=True)
+            ],
+        )
+        for r in range(len(ours))
+    ]
     return PrintedComparison(title, list(groups), list(label_names), rows)
 
 
@@ -194,8 +222,7 @@ def _g(x: float, digits: int = 4) -> str:
     return f"{0.0 if abs(x) < 10.0 ** -(digits + 2) else x:.{digits}f}"
 
 
-def format_method_comparison(results: dict, per: str | None = None,
-                             angle_unit: str = "rad") -> str:
+def format_method_comparison(results: dict, per: str | None = None, angle_unit: str = "rad") -> str:
     """A table, one row per method: C1 and C2 at the knots, angular speed and acceleration at
     the two ends, path length, peak speed, acceleration and jerk, the largest velocity jump and
     relative acceleration jump at a knot, and how far the curve leaves a held pose.
@@ -217,26 +244,33 @@ def format_method_comparison(results: dict, per: str | None = None,
     if not results:
         return "(no methods)"
     p = next(iter(results.values()))[1].param if per is None else per
-    head = (f"{'method':12s} {'C1':>3s} {'C2':>3s} {'|w| ends':>15s} {'|a| ends':>15s} "
-            f"{'path':>7s} {'peak |w|':>8s} {'peak |a|':>8s} {'peak jerk':>9s} "
-            f"{'|w| jump':>8s} {'|a| jump':>8s} {'hold':>6s}")
-    units = (f"{'':12s} {'':>3s} {'':>3s} {r + '/' + p:>15s} {r + '/' + p + '^2':>15s} "
-             f"{'rad':>7s} {r + '/' + p:>8s} {r + '/' + p + '^2':>8s} {r + '/' + p + '^3':>9s} "
-             f"{r + '/' + p:>8s} {'rel.':>8s} {'deg':>6s}")
+    head = (
+        f"{'method':12s} {'C1':>3s} {'C2':>3s} {'|w| ends':>15s} {'|a| ends':>15s} "
+        f"{'path':>7s} {'peak |w|':>8s} {'peak |a|':>8s} {'peak jerk':>9s} "
+        f"{'|w| jump':>8s} {'|a| jump':>8s} {'hold':>6s}"
+    )
+    units = (
+        f"{'':12s} {'':>3s} {'':>3s} {r + '/' + p:>15s} {r + '/' + p + '^2':>15s} "
+        f"{'rad':>7s} {r + '/' + p:>8s} {r + '/' + p + '^2':>8s} {r + '/' + p + '^3':>9s} "
+        f"{r + '/' + p:>8s} {'rel.':>8s} {'deg':>6s}"
+    )
     lines = [head, units]
     for m, (rep, met) in results.items():
         worst_a = max((k.alpha_jump_rel for k in rep if not k.c2), default=0.0)
-        hold = (f"{rep.max_hold_excursion * 180 / np.pi:6.2f}" if rep.holds else f"{'-':>6s}")
+        hold = f"{rep.max_hold_excursion * 180 / np.pi:6.2f}" if rep.holds else f"{'-':>6s}"
         lines.append(
             f"{m:12s} {'yes' if rep.c1 else 'no':>3s} {'yes' if rep.c2 else 'no':>3s} "
             f"{_g(f * met.start_speed, 3) + ' ' + _g(f * met.end_speed, 3):>15s} "
             f"{_g(f * met.start_acceleration, 3) + ' ' + _g(f * met.end_acceleration, 3):>15s} "
             f"{met.path_length:7.4f} {f * met.peak_speed:8.4f} "
             + (f"{f * met.peak_acceleration:8.4f} " if rep.c1 else f"{'impulse':>8s} ")
-            + f"{f * met.peak_jerk:9.3f} {f * met.max_velocity_jump:8.4f} {worst_a:8.3f} {hold}")
+            + f"{f * met.peak_jerk:9.3f} {f * met.max_velocity_jump:8.4f} {worst_a:8.3f} {hold}"
+        )
     if any(not rep.c1 for rep, _ in results.values()):
-        lines.append("impulse: the angular velocity jumps at a knot (|w| jump), so its "
-                     "acceleration there is an\nimpulse, however small it is inside segments")
+        lines.append(
+            "impulse: the angular velocity jumps at a knot (|w| jump), so its "
+            "acceleration there is an\nimpulse, however small it is inside segments"
+        )
     return "\n".join(lines)
 
 
@@ -245,7 +279,7 @@ def _cell(x: float, width: int, decimals: int) -> str:
     significant digits where fixed-point would not fit or would show a value that is not zero
     as 0 (durations of a microsecond, peaks of a million)."""
     text = f"{x:{width}.{decimals}f}"
-    if len(text) > width or (x != 0 and abs(x) < 0.5 * 10.0 ** -decimals):
+    if len(text) > width or (x != 0 and abs(x) < 0.5 * 10.0**-decimals):
         text = f"{x:{width}.3g}"
     return text
 
@@ -261,11 +295,13 @@ def accuracy_text(accuracy: float) -> str:
 
 #: What the uniform-scaling column of a timing table is, and is not (the text table and the
 #: check page say it in these words).
-UNIFORM_NOTE = ("the path starts and ends at rest, so its uniform scaling is itself a "
-                "rest-to-rest timing and bounds the optimum from above; without *, it is the "
-                "curve's own timing played faster or slower: it need not start or end at rest, "
-                "and it counts no impulse where the angular velocity jumps (SLERP's kinks), so "
-                "it can be shorter than the optimum and is no rest-to-rest timing")
+UNIFORM_NOTE = (
+    "the path starts and ends at rest, so its uniform scaling is itself a "
+    "rest-to-rest timing and bounds the optimum from above; without *, it is the "
+    "curve's own timing played faster or slower: it need not start or end at rest, "
+    "and it counts no impulse where the angular velocity jumps (SLERP's kinks), so "
+    "it can be shorter than the optimum and is no rest-to-rest timing"
+)
 
 
 def format_timings(timings: dict, angle_unit: str = "rad") -> str:
@@ -283,24 +319,32 @@ def format_timings(timings: dict, angle_unit: str = "rad") -> str:
     from ._validation import angle_unit_scale
 
     f = angle_unit_scale(angle_unit)
-    head = (f"{'method':12s} {'duration':>9s} {'within':>8s} {'>= L/W':>7s} {'uniform':>8s}  "
-            f"{'path':>7s} {'peak |w|':>8s} {'peak |a|':>8s}  stops")
-    units = (f"{'':12s} {'s':>9s} {'':>8s} {'s':>7s} {'s':>8s}  {'rad':>7s} "
-             f"{angle_unit + '/s':>8s} {angle_unit + '/s^2':>8s}")
+    head = (
+        f"{'method':12s} {'duration':>9s} {'within':>8s} {'>= L/W':>7s} {'uniform':>8s}  "
+        f"{'path':>7s} {'peak |w|':>8s} {'peak |a|':>8s}  stops"
+    )
+    units = (
+        f"{'':12s} {'s':>9s} {'':>8s} {'s':>7s} {'s':>8s}  {'rad':>7s} "
+        f"{angle_unit + '/s':>8s} {angle_unit + '/s^2':>8s}"
+    )
     lines = [head, units]
     for m, x in timings.items():
         mark = "*" if x.path_at_rest else " "
         stops = ", ".join(str(k) for k in x.stops) if x.stops else "none"
         if x.cusps:
             stops += f"; {len(x.cusps)} cusp(s) inside segments"
-        lines.append(f"{m:12s} {_cell(x.duration, 9, 4)} {accuracy_text(x.accuracy):>8s} "
-                     f"{_cell(x.lower_bound, 7, 3)} "
-                     f"{_cell(x.uniform_duration, 8, 3)}{mark} {_cell(x.path_length, 7, 4)} "
-                     f"{_cell(f * x.peak_speed, 8, 4)} {_cell(f * x.peak_acceleration, 8, 4)}  "
-                     f"{stops}")
-    lines.append("within: how far the duration may be above the converged optimum (its change "
-                 "when the\ntiming's grid is halved); stops: the knots where the motion comes "
-                 "to rest")
+        lines.append(
+            f"{m:12s} {_cell(x.duration, 9, 4)} {accuracy_text(x.accuracy):>8s} "
+            f"{_cell(x.lower_bound, 7, 3)} "
+            f"{_cell(x.uniform_duration, 8, 3)}{mark} {_cell(x.path_length, 7, 4)} "
+            f"{_cell(f * x.peak_speed, 8, 4)} {_cell(f * x.peak_acceleration, 8, 4)}  "
+            f"{stops}"
+        )
+    lines.append(
+        "within: how far the duration may be above the converged optimum (its change "
+        "when the\ntiming's grid is halved); stops: the knots where the motion comes "
+        "to rest"
+    )
     lines.append(textwrap.fill("* " + UNIFORM_NOTE, 90, break_on_hyphens=False))
     return "\n".join(lines)
 
@@ -313,6 +357,10 @@ def fastest(timings: dict):
         return None, []
     best = min(timings, key=lambda m: timings[m].duration)
     b = timings[best]
-    ties = [m for m, x in timings.items() if m != best
-            and not x.duration - b.duration > x.duration * x.accuracy + b.duration * b.accuracy]
+    ties = [
+        m
+        for m, x in timings.items()
+        if m != best
+        and not x.duration - b.duration > x.duration * x.accuracy + b.duration * b.accuracy
+    ]
     return best, ties

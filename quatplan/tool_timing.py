@@ -80,8 +80,11 @@ def bound_intervals(t, ratios: dict, binds: float = BINDS) -> dict:
     for name, r in ratios.items():
         on = np.asarray(r) >= 1.0 - binds
         edges = np.flatnonzero(np.diff(np.r_[0, on.astype(int), 0]))
-        out[name] = [(float(t[a]), float(t[b - 1])) for a, b in zip(edges[::2], edges[1::2],
-                                                                     strict=True) if b - 1 > a]
+        out[name] = [
+            (float(t[a]), float(t[b - 1]))
+            for a, b in zip(edges[::2], edges[1::2], strict=True)
+            if b - 1 > a
+        ]
     return out
 
 
@@ -89,36 +92,71 @@ def binding_shares(t, ratios: dict, binds: float = BINDS) -> dict:
     """The fraction of the time from ``t[0]`` to ``t[-1]`` during which each limit binds: the
     intervals of :func:`bound_intervals`, summed."""
     span = float(t[-1] - t[0])
-    return {name: sum(b - a for a, b in spans) / span
-            for name, spans in bound_intervals(t, ratios, binds).items()}
+    return {
+        name: sum(b - a for a, b in spans) / span
+        for name, spans in bound_intervals(t, ratios, binds).items()
+    }
 
 
-def time_tool(path: ToolPath, omega_max, alpha_max, v_max, a_max, *, per_axis=False,
-              grid=None) -> ToolTiming:
+def time_tool(
+    path: ToolPath, omega_max, alpha_max, v_max, a_max, *, per_axis=False, grid=None
+) -> ToolTiming:
     """``path`` timed within all four limits, and its orientation and position alone."""
-    both = time_optimal(path, omega_max, alpha_max, v_max=v_max, a_max=a_max,
-                        per_axis=per_axis, grid=grid)
+    both = time_optimal(
+        path, omega_max, alpha_max, v_max=v_max, a_max=a_max, per_axis=per_axis, grid=grid
+    )
     alone = _alone(path.orientation, omega_max, alpha_max, per_axis=per_axis, grid=grid)
-    moving = _alone(path.with_orientation_held(), omega_max, alpha_max, v_max=v_max,
-                    a_max=a_max, per_axis=per_axis, grid=grid)
+    moving = _alone(
+        path.with_orientation_held(),
+        omega_max,
+        alpha_max,
+        v_max=v_max,
+        a_max=a_max,
+        per_axis=per_axis,
+        grid=grid,
+    )
     t, ratios = both.sampled_ratios(8)
     return ToolTiming(path, both, alone, moving, binding_shares(t, ratios))
 
 
-def compare_tool_timings(positions, keys, methods, omega_max, alpha_max, v_max, a_max, *,
-                         times=None, per_axis=False, grid=None) -> dict:
+def compare_tool_timings(
+    positions,
+    keys,
+    methods,
+    omega_max,
+    alpha_max,
+    v_max,
+    a_max,
+    *,
+    times=None,
+    per_axis=False,
+    grid=None,
+) -> dict:
     """:func:`time_tool` for each method's :class:`ToolPath` through the same key poses:
     method -> :class:`ToolTiming`."""
-    return {m: time_tool(ToolPath(positions, keys, m, times), omega_max, alpha_max, v_max,
-                         a_max, per_axis=per_axis, grid=grid) for m in methods}
+    return {
+        m: time_tool(
+            ToolPath(positions, keys, m, times),
+            omega_max,
+            alpha_max,
+            v_max,
+            a_max,
+            per_axis=per_axis,
+            grid=grid,
+        )
+        for m in methods
+    }
 
 
 def format_tool_timings(timings: dict, length_unit: str = "mm") -> str:
     """A text table: per method the three durations (s), what the positions and the
     orientation cost, and the share of the time each limit binds."""
-    head = (f"{'method':12s} {'both':>8s} {'orient.':>8s} {'position':>8s} {'+pos.':>7s} "
-            f"{'+orient.':>8s}  binds (share of the time): w  alpha  v  a")
+    head = (
+        f"{'method':12s} {'both':>8s} {'orient.':>8s} {'position':>8s} {'+pos.':>7s} "
+        f"{'+orient.':>8s}  binds (share of the time): w  alpha  v  a"
+    )
     lines = [head, "-" * len(head)]
+
     def seconds(motion):
         return f"{'-':>8s}" if motion is None else f"{motion.duration:8.3f}"
 
@@ -132,7 +170,10 @@ def format_tool_timings(timings: dict, length_unit: str = "mm") -> str:
             f"{seconds(x.position)} {percent(x.cost_of_positions, 6)} "
             f"{percent(x.cost_of_orientation, 7)}  {s['angular velocity']:5.0%} "
             f"{s['angular acceleration']:5.0%} {s['linear velocity']:5.0%} "
-            f"{s['linear acceleration']:5.0%}")
-    lines.append(f"durations in s; limits on |omega|, |alpha| (rad/s, rad/s^2) and on |v|, |a| "
-                 f"({length_unit}/s, {length_unit}/s^2); -: that part does not move")
+            f"{s['linear acceleration']:5.0%}"
+        )
+    lines.append(
+        f"durations in s; limits on |omega|, |alpha| (rad/s, rad/s^2) and on |v|, |a| "
+        f"({length_unit}/s, {length_unit}/s^2); -: that part does not move"
+    )
     return "\n".join(lines)

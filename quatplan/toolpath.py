@@ -51,10 +51,23 @@ from ._spline import slope_system
 from ._validation import as_float_array, check_choice, check_positive
 
 #: The position curve of each method (:data:`POSITION_KINDS` names them all).
-COUNTERPARTS = {"slerp": "linear", "squad": "catmull_rom", "squad_timed": "catmull_rom_timed",
-                "spline": "chord_ends", "c2": "c2", "log_bspline": "natural"}
-POSITION_KINDS = ("linear", "catmull_rom", "catmull_rom_timed", "chord_ends", "natural",
-                  "repeated", "c2")
+COUNTERPARTS = {
+    "slerp": "linear",
+    "squad": "catmull_rom",
+    "squad_timed": "catmull_rom_timed",
+    "spline": "chord_ends",
+    "c2": "c2",
+    "log_bspline": "natural",
+}
+POSITION_KINDS = (
+    "linear",
+    "catmull_rom",
+    "catmull_rom_timed",
+    "chord_ends",
+    "natural",
+    "repeated",
+    "c2",
+)
 #: Two consecutive key positions closer than this fraction of the largest step between keys
 #: are a held position (for ``position="c2"`` with ``holds="stop"``): rounding, not motion.
 HOLD_FRACTION = 1e-9
@@ -103,7 +116,7 @@ def position_coefficients(p, dt, kind, *, ends="rest", holds="stop", hold_length
     if kind == "linear":
         return _cubic_coefficients(p, d, d)
     if kind in ("catmull_rom", "catmull_rom_timed"):
-        tangent = np.empty_like(p)                 # per unit of h (plain) or of time (timed)
+        tangent = np.empty_like(p)  # per unit of h (plain) or of time (timed)
         if kind == "catmull_rom":
             tangent[0], tangent[-1] = d[0], d[-1]
             tangent[1:-1] = 0.5 * (d[:-1] + d[1:])
@@ -166,28 +179,47 @@ class ToolPath:
     ([25.0, 0.0, 0.0], [100.0, 0.0, 0.0])
     """
 
-    def __init__(self, positions, keys, method="c2", times=None, *, position=None,
-                 hold_length=None, **options):
+    def __init__(
+        self,
+        positions,
+        keys,
+        method="c2",
+        times=None,
+        *,
+        position=None,
+        hold_length=None,
+        **options,
+    ):
         self.orientation = Curve(keys, method, times, **options)
         o = self.orientation
         p = as_float_array(positions, "positions", last=3)
         if p.ndim != 2 or len(p) != o.n_keys:
-            raise ValueError(f"Expected positions of shape ({o.n_keys}, 3), one per key, got "
-                             f"{p.shape}")
+            raise ValueError(
+                f"Expected positions of shape ({o.n_keys}, 3), one per key, got {p.shape}"
+            )
         self.method = o.method
         self.position_kind = check_choice(
-            self._default_kind() if position is None else position, "position", POSITION_KINDS)
+            self._default_kind() if position is None else position, "position", POSITION_KINDS
+        )
         step = float(np.linalg.norm(np.diff(p, axis=0), axis=1).max())
-        self.hold_length = (HOLD_FRACTION * step if hold_length is None
-                            else check_positive(hold_length, "hold_length", minimum=0.0))
+        self.hold_length = (
+            HOLD_FRACTION * step
+            if hold_length is None
+            else check_positive(hold_length, "hold_length", minimum=0.0)
+        )
         p = p.copy()
         p.setflags(write=False)
         self.positions = p
         self.knots, self.domain, self.dt, self.times = o.knots, o.domain, o.dt, o.times
         self._steps = np.ascontiguousarray(np.diff(p, axis=0))
         self._coef, self._coef_end = position_coefficients(
-            p, o.dt, self.position_kind, ends=o.ends if o.method == "c2" else "rest",
-            holds=getattr(o, "holds", "pass"), hold_length=self.hold_length)
+            p,
+            o.dt,
+            self.position_kind,
+            ends=o.ends if o.method == "c2" else "rest",
+            holds=getattr(o, "holds", "pass"),
+            hold_length=self.hold_length,
+        )
         self._inv_dt = 1.0 / o.dt
 
     def _default_kind(self):
@@ -195,8 +227,10 @@ class ToolPath:
         if o.method == "log_bspline":
             return o.ends
         if o.method not in COUNTERPARTS:
-            raise ValueError(f"method {o.method!r} has no position counterpart: pass position="
-                             f"one of {', '.join(POSITION_KINDS)}")
+            raise ValueError(
+                f"method {o.method!r} has no position counterpart: pass position="
+                f"one of {', '.join(POSITION_KINDS)}"
+            )
         return COUNTERPARTS[o.method]
 
     def with_orientation_held(self) -> ToolPath:
@@ -235,7 +269,7 @@ class ToolPath:
         if order == 0:
             p = np.take(self.positions, i, axis=0) + change[0]
             end = h == 1.0
-            if end.any():               # the next key itself, not p_i plus the step
+            if end.any():  # the next key itself, not p_i plus the step
                 p[end] = np.take(self.positions, i[end] + 1, axis=0)
             return p
         inv = np.take(self._inv_dt, i)[:, None]
@@ -243,8 +277,10 @@ class ToolPath:
 
     def __repr__(self) -> str:
         lo, hi = self.domain
-        return (f"ToolPath(method={self.method!r}, position={self.position_kind!r}, "
-                f"{self.n_keys} keys, {self.orientation.param} in [{lo:g}, {hi:g}])")
+        return (
+            f"ToolPath(method={self.method!r}, position={self.position_kind!r}, "
+            f"{self.n_keys} keys, {self.orientation.param} in [{lo:g}, {hi:g}])"
+        )
 
     def chord_distances(self, per_segment: int = 200) -> np.ndarray:
         """Each segment's largest distance from the straight line between its two keys (in
@@ -257,7 +293,7 @@ class ToolPath:
         p = self.on_segments(i, np.tile(h, nseg), 0).reshape(nseg, len(h), 3)
         a, d = self.positions[:-1, None], (self.positions[1:] - self.positions[:-1])[:, None]
         dd = np.sum(d * d, axis=-1, keepdims=True)
-        along = np.clip(np.sum((p - a) * d, axis=-1, keepdims=True) / np.where(dd > 0, dd, 1),
-                        0.0, 1.0)
+        along = np.clip(
+            np.sum((p - a) * d, axis=-1, keepdims=True) / np.where(dd > 0, dd, 1), 0.0, 1.0
+        )
         return np.linalg.norm(p - a - along * d, axis=-1).max(axis=1)
-

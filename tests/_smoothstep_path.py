@@ -57,8 +57,9 @@ class ConePath:
         u = np.asarray(u, float)
         c, s = np.cos(self.W * u), np.sin(self.W * u)
         if order == 0:
-            return qp.multiply(qp.from_axis_angle([0, 0, 1], self.W * u),
-                               qp.from_axis_angle([1, 0, 0], self.V * u))
+            return qp.multiply(
+                qp.from_axis_angle([0, 0, 1], self.W * u), qp.from_axis_angle([1, 0, 0], self.V * u)
+            )
         zero = np.zeros_like(u)
         if order == 1:
             return np.stack([self.V * c, self.V * s, zero + self.W], axis=-1)

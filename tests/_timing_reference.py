@@ -140,6 +140,7 @@ def reference_duration(curve, W, A, n=20000):
 
 # ------------------------------------------------------------------ a tool path ---------------
 
+
 def _tool_profile(path, W, A, V, Acc, L, n):
     knots = np.asarray(path.knots, float)
     nseg = len(knots) - 1
@@ -186,8 +187,15 @@ def _tool_profile(path, W, A, V, Acc, L, n):
         if n1 == 0 or n2 == 0 or math.acos(float(np.clip(u1 @ u2 / (n1 * n2), -1, 1))) > 1e-6:
             M[np.searchsorted(s, knots[k])] = 0.0
     M[0] = M[-1] = 0.0
-    coeffs = [(np.sum(vz**2, axis=1).tolist(), np.sum(vz * az, axis=1).tolist(),
-               np.sum(az**2, axis=1).tolist(), acc * acc) for vz, az, _, acc in geo]
+    coeffs = [
+        (
+            np.sum(vz**2, axis=1).tolist(),
+            np.sum(vz * az, axis=1).tolist(),
+            np.sum(az**2, axis=1).tolist(),
+            acc * acc,
+        )
+        for vz, az, _, acc in geo
+    ]
 
     def bounds(j, x):
         lo, hi = -math.inf, math.inf

@@ -106,10 +106,10 @@ class WarmKernel:
         self.cwd = str(Path(cwd).resolve())
         self.kernel_name = kernel_name
         self._sockets = tempfile.TemporaryDirectory(prefix="qp-warm-")
-        self.kc = None          # one client for every run: see WarmEngine
-        self.ready = False      # a kernel started and its snapshot taken
-        self.runs = 0           # notebooks run so far
-        self.starts = 0         # kernel starts (1 unless a run killed the kernel)
+        self.kc = None  # one client for every run: see WarmEngine
+        self.ready = False  # a kernel started and its snapshot taken
+        self.runs = 0  # notebooks run so far
+        self.starts = 0  # kernel starts (1 unless a run killed the kernel)
         self.km = self._manager()
 
     def _manager(self):
@@ -117,8 +117,11 @@ class WarmKernel:
 
         # IPC sockets, as the report build uses (no TCP ports, no warning about them); one
         # prefix per manager, since a new one follows a kernel that died
-        return AsyncKernelManager(kernel_name=self.kernel_name, transport="ipc",
-                                  ip=str(Path(self._sockets.name) / f"k{self.starts}"))
+        return AsyncKernelManager(
+            kernel_name=self.kernel_name,
+            transport="ipc",
+            ip=str(Path(self._sockets.name) / f"k{self.starts}"),
+        )
 
     def __enter__(self):
         return self
@@ -162,23 +165,39 @@ class _WarmClient(PapermillNotebookClient):
         reply = self.wait_for_reply(msg_id)
         if reply is None or reply["content"]["status"] != "ok":
             content = {} if reply is None else reply["content"]
-            raise RuntimeError(f"warm kernel reset failed: {content.get('ename')}: "
-                               f"{content.get('evalue')}")
+            raise RuntimeError(
+                f"warm kernel reset failed: {content.get('ename')}: {content.get('evalue')}"
+            )
 
 
 class WarmEngine(NBClientEngine):
     """Papermill engine ``"warm"``: runs the notebook in ``warm`` (a :class:`WarmKernel`)."""
 
     @classmethod
-    def execute_managed_notebook(cls, nb_man, kernel_name, log_output=False, stdout_file=None,
-                                 stderr_file=None, start_timeout=60, execution_timeout=None,
-                                 warm=None, **kwargs):
+    def execute_managed_notebook(
+        cls,
+        nb_man,
+        kernel_name,
+        log_output=False,
+        stdout_file=None,
+        stderr_file=None,
+        start_timeout=60,
+        execution_timeout=None,
+        warm=None,
+        **kwargs,
+    ):
         if warm is None:
             raise ValueError("the warm engine needs warm=WarmKernel(...)")
         kwargs = remove_args(["input_path", "timeout", "startup_timeout"], **kwargs)
-        final = merge_kwargs(kwargs, timeout=execution_timeout, startup_timeout=start_timeout,
-                             kernel_name=kernel_name, log_output=log_output,
-                             stdout_file=stdout_file, stderr_file=stderr_file)
+        final = merge_kwargs(
+            kwargs,
+            timeout=execution_timeout,
+            startup_timeout=start_timeout,
+            kernel_name=kernel_name,
+            log_output=log_output,
+            stdout_file=stdout_file,
+            stderr_file=stderr_file,
+        )
         from jupyter_core.utils import run_sync
 
         started = warm.ready
@@ -205,7 +224,7 @@ class WarmEngine(NBClientEngine):
             warm.runs += 1
             if not ok and not (warm.ready and run_sync(warm.km.is_alive)()):
                 warm.kc = client.kc
-                warm.replace_kernel()            # the next run starts a new kernel
+                warm.replace_kernel()  # the next run starts a new kernel
         return nb_man.nb
 
 

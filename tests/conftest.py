@@ -25,8 +25,9 @@ os.environ.pop("PYTHONDONTWRITEBYTECODE", None)
 # collects from the source) goes to build/, never into the work tree: CI checks that the tests
 # leave the work tree as they found it.
 set_hypothesis_home_dir(Path(__file__).resolve().parent.parent / "build" / "hypothesis")
-settings.register_profile("quatplan", derandomize=True, deadline=None, max_examples=60,
-                          print_blob=True, database=None)
+settings.register_profile(
+    "quatplan", derandomize=True, deadline=None, max_examples=60, print_blob=True, database=None
+)
 settings.load_profile("quatplan")
 
 
@@ -50,10 +51,15 @@ def diverse_keys(rng):
     import quatplan as qp
     from quatplan.poses_io import _EULER
 
-    sets = [random_unit_quaternions(rng, 200),
-            qp.keys_from_format(np.column_stack([rng.normal(size=(20, 3)),
-                                                 rng.choice([1e-9, 1e-5, 179.9999, 180.0], 20)]),
-                                "axis-angle")]
+    sets = [
+        random_unit_quaternions(rng, 200),
+        qp.keys_from_format(
+            np.column_stack(
+                [rng.normal(size=(20, 3)), rng.choice([1e-9, 1e-5, 179.9999, 180.0], 20)]
+            ),
+            "axis-angle",
+        ),
+    ]
     for fmt, (_, deg) in _EULER.items():
         mid = 90.0 if deg else np.pi / 2
         tiny = 1e-7 if deg else np.radians(1e-7)
@@ -71,13 +77,15 @@ def rng():
 @pytest.fixture
 def paper_keys():
     import quatplan as qp
+
     return qp.paper_key_poses()
 
 
 # A unit quaternion drawn by hypothesis: a 4-vector away from zero, normalised.
 _raw4 = hnp.arrays(np.float64, 4, elements=st.floats(-1, 1, allow_nan=False, width=64))
 unit_quaternions = _raw4.filter(lambda v: np.linalg.norm(v) > 0.1).map(
-    lambda v: v / np.linalg.norm(v))
+    lambda v: v / np.linalg.norm(v)
+)
 
 
 # ---- the built report, shared by the report and browser tests (built once per session) -----
@@ -86,20 +94,32 @@ from pathlib import Path  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
-CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader", "--disable-quic",
-                 "--no-first-run", "--disable-background-networking", "--disable-component-update",
-                 "--disable-sync"]
+CHROMIUM_ARGS = [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--enable-unsafe-swiftshader",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
 
 
 #: The test files that take longest (measured: 18 to 100 s of test time each on 2 cores, once
 #: the real-build test was gone), longest first. They run first, so that pytest-xdist's workers
 #: end together: each worker takes the next whole file (or battery class) when it is free, and
 #: the many short files fill the gaps at the end instead of one long file running alone.
-LONGEST_FIRST = ("tests/test_notebooks_rerun.py", "tests/test_browser.py",
-                 "tests/test_jupyterlab.py", "tests/test_report_poses.py",
-                 "tests/test_cli_check.py", "tests/test_timing_oracles.py",
-                 "tests/test_timing.py",
-                 "tests/test_report_build.py")
+LONGEST_FIRST = (
+    "tests/test_notebooks_rerun.py",
+    "tests/test_browser.py",
+    "tests/test_jupyterlab.py",
+    "tests/test_report_poses.py",
+    "tests/test_cli_check.py",
+    "tests/test_timing_oracles.py",
+    "tests/test_timing.py",
+    "tests/test_report_build.py",
+)
 
 
 def _tolerant_compare(compare):
@@ -115,8 +135,12 @@ def _tolerant_compare(compare):
             td, rd = t.get("data"), r.get("data")
             if td and rd:
                 for mime in TOLERANT:
-                    if mime in td and mime in rd and td[mime] != rd[mime] \
-                            and same_data(td, rd, mime):
+                    if (
+                        mime in td
+                        and mime in rd
+                        and td[mime] != rd[mime]
+                        and same_data(td, rd, mime)
+                    ):
                         td[mime] = copy.deepcopy(rd[mime])
         return compare(self, test, ref, skip_compare)
 
@@ -142,8 +166,9 @@ def pytest_collection_modifyitems(config, items):
             cls = type(item)
             if not getattr(cls.compare_outputs, "tolerant", False):
                 cls.compare_outputs = _tolerant_compare(cls.compare_outputs)
-        if (type(item).__module__.startswith("nbval")
-                or "built_report" in getattr(item, "fixturenames", ())):
+        if type(item).__module__.startswith("nbval") or "built_report" in getattr(
+            item, "fixturenames", ()
+        ):
             item.add_marker(pytest.mark.slow)
     rank = {name: j for j, name in enumerate(LONGEST_FIRST)}
     items.sort(key=lambda item: rank.get(item.nodeid.split("::")[0], len(rank)))  # stable

@@ -15,8 +15,11 @@ def to_scipy(q):
 
 def test_from_axis_angle_paper_keys():
     # Eq. (6) on the paper's statements; the printed values are these rounded to 3 decimals.
-    np.testing.assert_allclose(qp.from_axis_angle([1, 0, 0], 45, degrees=True),
-                               [np.cos(np.pi / 8), np.sin(np.pi / 8), 0, 0], atol=1e-15)
+    np.testing.assert_allclose(
+        qp.from_axis_angle([1, 0, 0], 45, degrees=True),
+        [np.cos(np.pi / 8), np.sin(np.pi / 8), 0, 0],
+        atol=1e-15,
+    )
     q3 = qp.from_axis_angle([1, 2, 3], 15, degrees=True)
     axis = np.array([1, 2, 3]) / np.sqrt(14)
     np.testing.assert_allclose(q3, np.r_[np.cos(np.radians(7.5)), np.sin(np.radians(7.5)) * axis])
@@ -56,8 +59,7 @@ def test_conjugate_inverse_norm(rng):
     q = rng.normal(size=(20, 4)) * 2.5  # not unit
     qinv = qp.inverse(q)
     np.testing.assert_allclose(qp.multiply(q, qinv), np.tile([1, 0, 0, 0], (20, 1)), atol=1e-14)
-    np.testing.assert_allclose(qp.norm(q) ** 2,
-                               qp.multiply(q, qp.conjugate(q))[:, 0], rtol=1e-14)
+    np.testing.assert_allclose(qp.norm(q) ** 2, qp.multiply(q, qp.conjugate(q))[:, 0], rtol=1e-14)
     np.testing.assert_allclose(qp.norm(qp.normalize(q)), 1, rtol=1e-15)
 
 

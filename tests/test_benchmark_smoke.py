@@ -27,8 +27,20 @@ EXAMPLES = {"paper": (qp.paper_key_poses(), None), "seam": SEAM}
 @pytest.mark.slow
 def test_benchmark_runs_and_writes_every_quatplan_row(tmp_path, capsys):
     out = tmp_path / "interpolation.md"
-    bench.main(["--sizes", "2000", "--repeat", "1", "--no-trace-calls", "--build-keys", "50",
-                "60", "--out", str(out)])
+    bench.main(
+        [
+            "--sizes",
+            "2000",
+            "--repeat",
+            "1",
+            "--no-trace-calls",
+            "--build-keys",
+            "50",
+            "60",
+            "--out",
+            str(out),
+        ]
+    )
     text = out.read_text()
     assert text == capsys.readouterr().out
     lines = text.splitlines()
@@ -36,11 +48,17 @@ def test_benchmark_runs_and_writes_every_quatplan_row(tmp_path, capsys):
     rows = [line.split(" | ") for line in lines if line.startswith("| ") and "---" not in line]
     assert rows[0][0] == "| row"
     quatplan_rows = {r[0][2:] for r in rows[1:] if r[2].startswith("quatplan")}
-    for name in ("slerp, 2 keys", "interpolate squad, 50 keys",
-                 "angular velocity (body), spline, 50 keys",
-                 "angular velocity (world), squad, 50 keys", "values, c2, 50 keys",
-                 "angular velocity (body), c2, 50 keys", "build c2, 50 keys",
-                 "build spline, 60 keys", *(f"build {m}, 50 keys" for m in qp.METHODS)):
+    for name in (
+        "slerp, 2 keys",
+        "interpolate squad, 50 keys",
+        "angular velocity (body), spline, 50 keys",
+        "angular velocity (world), squad, 50 keys",
+        "values, c2, 50 keys",
+        "angular velocity (body), c2, 50 keys",
+        "build c2, 50 keys",
+        "build spline, 60 keys",
+        *(f"build {m}, 50 keys" for m in qp.METHODS),
+    ):
         assert name in quatplan_rows
     assert any(name.startswith("time_optimal, c2 curve, 50 keys") for name in quatplan_rows)
     for r in rows[1:]:
@@ -57,7 +75,7 @@ def test_timing_benchmark_runs_and_writes_every_method_beside_toppra(tmp_path, c
     out = tmp_path / "timing.md"
     bench_timing.main(["--repeat", "1", "--quick", "--out", str(out)])
     text = out.read_text()
-    assert text + "\n" == capsys.readouterr().out          # printed, and written
+    assert text + "\n" == capsys.readouterr().out  # printed, and written
     rows = [line.split(" | ") for line in text.splitlines()[3:]]
     assert [r[1] for r in rows] == [*qp.METHODS, "toppra's own call at 401 and 1000 grid points"]
     for r in rows[:-1]:
@@ -83,9 +101,10 @@ def test_scipy_reference_is_quatplans_spline():
 
 # ---- InterpolatePy ---------------------------------------------------------------------------
 
-needs_interpolatepy = pytest.mark.skipif(not peers.HAS_INTERPOLATEPY,
-                                         reason="InterpolatePy is a benchmark peer "
-                                                "(pip install -r benchmarks/requirements.txt)")
+needs_interpolatepy = pytest.mark.skipif(
+    not peers.HAS_INTERPOLATEPY,
+    reason="InterpolatePy is a benchmark peer (pip install -r benchmarks/requirements.txt)",
+)
 
 
 @needs_interpolatepy

@@ -45,16 +45,21 @@ def open_page(browser, url, failed=None):
     if failed is not None:
         page.on("requestfailed", lambda r: failed.append(r.url))
     page.goto(url, wait_until="load")
-    page.wait_for_function("() => !window.MathJax || !window.MathJax.startup || "
-                           "window.MathJax.startup.promise", timeout=30000)
-    page.evaluate("() => window.MathJax && window.MathJax.startup ? "
-                  "window.MathJax.startup.promise : null")
-    page.evaluate("() => document.fonts.ready.then(() => true)")   # MathJax's web fonts
+    page.wait_for_function(
+        "() => !window.MathJax || !window.MathJax.startup || window.MathJax.startup.promise",
+        timeout=30000,
+    )
+    page.evaluate(
+        "() => window.MathJax && window.MathJax.startup ? window.MathJax.startup.promise : null"
+    )
+    page.evaluate("() => document.fonts.ready.then(() => true)")  # MathJax's web fonts
     if page.evaluate("() => document.querySelectorAll('.plotly-graph-div').length"):
-        page.wait_for_function("() => [...document.querySelectorAll('.plotly-graph-div')]"
-                               ".every(d => d._fullLayout && d.querySelector('canvas'))",
-                               timeout=30000)
-        page.wait_for_timeout(500)       # the WebGL scenes draw their first frame
+        page.wait_for_function(
+            "() => [...document.querySelectorAll('.plotly-graph-div')]"
+            ".every(d => d._fullLayout && d.querySelector('canvas'))",
+            timeout=30000,
+        )
+        page.wait_for_timeout(500)  # the WebGL scenes draw their first frame
     info = page.evaluate(PROBE)
     remote = [r for r in requests if not r.startswith(("file:", "data:", "blob:", "about:"))]
     return page, info, remote
@@ -62,9 +67,11 @@ def open_page(browser, url, failed=None):
 
 # notebook page -> expected trace types of its plotly figures, in order
 EXPECTED = {
-    "04-sphere-curves.html": [["surface", "scatter3d", "scatter3d"],
-                              ["surface", "scatter3d", "scatter3d"],
-                              ["surface", "scatter3d", "scatter3d", "scatter3d"]],
+    "04-sphere-curves.html": [
+        ["surface", "scatter3d", "scatter3d"],
+        ["surface", "scatter3d", "scatter3d"],
+        ["surface", "scatter3d", "scatter3d", "scatter3d"],
+    ],
     # the six methods' TCP paths and the keys
     "11-tool-path.html": [["scatter3d"] * 7],
 }
@@ -120,8 +127,10 @@ def test_the_pruned_notebook_style_looks_like_the_whole_one(built_report, browse
         assert shots[0] == shots[1], name
 
 
-HELD_SEAM = ("axis_x,axis_y,axis_z,angle_deg\n1,0,0,45\n1,0,0.1,46\n1,0.2,0.3,50\n"
-             "0.6,0.6,0.5,60\n0.6,0.6,0.5,60\n0.2,1,0.3,50\n0,1,0.1,46\n0,1,0,45\n")
+HELD_SEAM = (
+    "axis_x,axis_y,axis_z,angle_deg\n1,0,0,45\n1,0,0.1,46\n1,0.2,0.3,50\n"
+    "0.6,0.6,0.5,60\n0.6,0.6,0.5,60\n0.2,1,0.3,50\n0,1,0.1,46\n0,1,0,45\n"
+)
 
 CHECK_PROBE = """() => {
   const plots = [...document.querySelectorAll('div.qp-figure')];
@@ -150,21 +159,30 @@ def test_check_page(tmp_path, browser):
     poses = tmp_path / "held-seam.csv"
     poses.write_text(HELD_SEAM, encoding="utf-8")
     out = tmp_path / "check.html"
-    assert cli.main(["check", str(poses), "--out", str(out), "--omega-max", "1",
-                     "--alpha-max", "2"]) == 0
+    assert (
+        cli.main(["check", str(poses), "--out", str(out), "--omega-max", "1", "--alpha-max", "2"])
+        == 0
+    )
     page = browser.new_page(viewport={"width": 1200, "height": 900})
     requests, problems = [], []
     page.on("request", lambda r: requests.append(r.url))
     page.on("requestfailed", lambda r: problems.append(f"failed: {r.url}"))
-    page.on("console", lambda m: problems.append(f"{m.type}: {m.text}")
-            if m.type == "error" or "WebGL contexts" in m.text else None)
+    page.on(
+        "console",
+        lambda m: (
+            problems.append(f"{m.type}: {m.text}")
+            if m.type == "error" or "WebGL contexts" in m.text
+            else None
+        ),
+    )
     page.on("pageerror", lambda e: problems.append(f"page error: {e}"))
     page.goto(out.as_uri(), wait_until="load")
     figures = page.locator("div.qp-figure")
     count = figures.count()
     # drawn when they come into view: the last one is not drawn yet
-    assert page.evaluate(f"() => !document.querySelectorAll('div.qp-figure')[{count - 1}]"
-                         "._fullLayout")
+    assert page.evaluate(
+        f"() => !document.querySelectorAll('div.qp-figure')[{count - 1}]._fullLayout"
+    )
     # What every figure would draw, from its stored JSON; then draw the 2-D ones and the first
     # method's 3-D ones (a WebGL scene takes ~2 s in software: all 13 took 30 s and prove no
     # more than three, since they are the same code with other data)
@@ -173,33 +191,40 @@ def test_check_page(tmp_path, browser):
     n = len(qp.METHODS)
     drawn = [j for j, types in enumerate(specs) if "surface" not in types or j < 5]
     for j in drawn:
-        if j < 5:       # the page's own lazy drawing, as a reader scrolls
+        if j < 5:  # the page's own lazy drawing, as a reader scrolls
             figures.nth(j).scroll_into_view_if_needed()
-        else:           # the later 2-D figures drawn in place, without scrolling past 3-D ones
+        else:  # the later 2-D figures drawn in place, without scrolling past 3-D ones
             page.evaluate(f"""() => {{ const d = document.querySelectorAll('div.qp-figure')[{j}];
                 const f = JSON.parse(document.getElementById(d.id + '-json').textContent);
                 d.dataset.drawn = '1'; Plotly.newPlot(d, f.data, f.layout); }}""")
-        page.wait_for_function(f"() => {{ const d = document.querySelectorAll('div.qp-figure')"
-                               f"[{j}]; return d._fullLayout && (!d._fullLayout._has('gl3d') "
-                               f"|| d.querySelector('canvas')) }}", timeout=60000)
-    page.wait_for_timeout(1000)          # the WebGL scenes draw their first frame
+        page.wait_for_function(
+            f"() => {{ const d = document.querySelectorAll('div.qp-figure')"
+            f"[{j}]; return d._fullLayout && (!d._fullLayout._has('gl3d') "
+            f"|| d.querySelector('canvas')) }}",
+            timeout=60000,
+        )
+    page.wait_for_timeout(1000)  # the WebGL scenes draw their first frame
     info = page.evaluate(CHECK_PROBE)
     assert [r for r in requests if not r.startswith(("file:", "data:", "blob:", "about:"))] == []
     assert problems == []
-    rates = ["scatter", "scatter", "scatter", "scatter"]      # speed, acceleration, knots x 2
+    rates = ["scatter", "scatter", "scatter", "scatter"]  # speed, acceleration, knots x 2
     assert 1 <= info["timed"] <= n
-    expected = [["scatter"] * (2 * info["timed"]),                # timed motions, 2 panels
-                ["surface"] + ["scatter3d"] * (n + 1)]            # all Hopf images, the keys
-    expected += [["surface", "scatter3d", "scatter3d"],                     # Hopf, labelled keys
-                 ["surface", "scatter3d", "scatter3d", "scatter3d", "scatter3d"],  # axes, keys
-                 rates] * n
+    expected = [
+        ["scatter"] * (2 * info["timed"]),  # timed motions, 2 panels
+        ["surface"] + ["scatter3d"] * (n + 1),
+    ]  # all Hopf images, the keys
+    expected += [
+        ["surface", "scatter3d", "scatter3d"],  # Hopf, labelled keys
+        ["surface", "scatter3d", "scatter3d", "scatter3d", "scatter3d"],  # axes, keys
+        rates,
+    ] * n
     assert specs == expected
-    assert set(drawn) <= set(info["drawn"])       # drawn (with neighbours that came into view)
+    assert set(drawn) <= set(info["drawn"])  # drawn (with neighbours that came into view)
     for j in info["drawn"]:
         types, webgl, lines = info["types"][j], info["webgl"][j], info["lines"][j]
-        assert types == specs[j]                   # drawn as stored
+        assert types == specs[j]  # drawn as stored
         if "surface" in types:
-            assert webgl == 1, types                   # one WebGL scene each
+            assert webgl == 1, types  # one WebGL scene each
         else:
             assert webgl == 0 and all(m >= 1 for m in lines), (types, lines)
     # per method: its speed line is drawn in one piece per segment (7 segments, the hold
@@ -208,7 +233,7 @@ def test_check_page(tmp_path, browser):
     pieces = [info["lines"][j] for j in info["drawn"] if info["types"][j] == rates]
     assert pieces == [[7, 6, 7, 6]] * n
     assert not info["unsupported"]
-    assert info["tables"] == 2 + n                     # every method, timing, knot tables
+    assert info["tables"] == 2 + n  # every method, timing, knot tables
     text = " ".join(info["warnings"])
     assert "kinks (angular velocity jumps) at 6 knot(s)" in text
     assert "the hold on segment 3 (keys 3 and 4, lines 5 and 6, u 3 to 4) moves" in text
@@ -234,13 +259,15 @@ def test_claims_links_land_on_their_sections(built_report, browser):
     page.route("**/plotly.min.js", lambda route: route.abort())
     for link, claim in zip(links, CLAIMS, strict=True):
         name, fragment = link.split("#", 1)
-        if name != current:                         # a new page: load it with the fragment
+        if name != current:  # a new page: load it with the fragment
             page.goto((out / name).as_uri() + "#" + fragment, wait_until="domcontentloaded")
             current = name
-        else:                                       # the same page: follow the fragment
+        else:  # the same page: follow the fragment
             page.evaluate("f => { location.hash = f }", fragment)
-        target = page.evaluate("() => { const t = document.querySelector(':target');"
-                               " return t ? [t.tagName, t.textContent] : null }")
+        target = page.evaluate(
+            "() => { const t = document.querySelector(':target');"
+            " return t ? [t.tagName, t.textContent] : null }"
+        )
         assert target is not None and target[0] in ("H2", "H3"), link
         assert " ".join(target[1].replace("\u00b6", "").split()) == claim.section, link
     page.close()
@@ -250,14 +277,30 @@ def test_the_check_page_fits_a_narrow_window(tmp_path, browser):
     """At 800 px the page does not scroll sideways: a figure wider than its column is drawn at
     the column's width (wide tables scroll inside their own box)."""
     out = tmp_path / "check.html"
-    assert cli.main(["check", str(ROOT / "examples" / "weld-seam.csv"), "--out", str(out),
-                     "--omega-max", "1", "--alpha-max", "2", "--method", "c2"]) == 0
+    assert (
+        cli.main(
+            [
+                "check",
+                str(ROOT / "examples" / "weld-seam.csv"),
+                "--out",
+                str(out),
+                "--omega-max",
+                "1",
+                "--alpha-max",
+                "2",
+                "--method",
+                "c2",
+            ]
+        )
+        == 0
+    )
     page = browser.new_page(viewport={"width": 800, "height": 900})
     page.goto(out.as_uri(), wait_until="load")
     figure = page.locator("#timing ~ div.qp-figure").first
     figure.scroll_into_view_if_needed()
-    page.wait_for_function("() => document.querySelector('#timing ~ div.qp-figure')"
-                           "._fullLayout", timeout=60000)
+    page.wait_for_function(
+        "() => document.querySelector('#timing ~ div.qp-figure')._fullLayout", timeout=60000
+    )
     sizes = page.evaluate("""() => { const d = document.querySelector('#timing ~ div.qp-figure');
         return [d._fullLayout.width, d.parentElement.clientWidth,
                 document.documentElement.scrollWidth]; }""")

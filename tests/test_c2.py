@@ -37,7 +37,7 @@ def test_rest_ends_and_natural_ends():
     np.testing.assert_allclose(rest(ends, 2), 0, atol=1e-14)
     natural = qp.Curve(SEAM, "c2", times=TIMES, ends="natural")
     np.testing.assert_allclose(natural(ends, 2), 0, atol=1e-13)
-    assert np.linalg.norm(natural(ends, 1), axis=1).min() > 0.01   # moving at the ends
+    assert np.linalg.norm(natural(ends, 1), axis=1).min() > 0.01  # moving at the ends
     assert qp.path_metrics(rest).starts_and_ends_at_rest
     assert not qp.path_metrics(qp.Curve(SEAM, "spline", times=TIMES)).starts_and_ends_at_rest
 
@@ -48,8 +48,9 @@ def test_two_keys_rest_is_minimum_jerk_natural_is_slerp():
     rest = qp.Curve(keys, "c2")(h)
     s = 10 * h**3 - 15 * h**4 + 6 * h**5
     assert_same_rotation(rest, qp.slerp(keys[0], keys[1], s), atol=1e-14)
-    assert_same_rotation(qp.Curve(keys, "c2", ends="natural")(h), qp.slerp(keys[0], keys[1], h),
-                         atol=1e-14)
+    assert_same_rotation(
+        qp.Curve(keys, "c2", ends="natural")(h), qp.slerp(keys[0], keys[1], h), atol=1e-14
+    )
 
 
 def test_invariant_under_a_change_of_world_or_body_frame(rng):
@@ -93,8 +94,11 @@ def _near_hold():
 
     # KUKA A, B, C rows 0,0,0 / 90,0,0 / 90.0001,0,0 / 0,0,45: a held pose as a robot exports
     # it, rounded to 1e-4 deg
-    return qp.from_scipy(Rotation.from_euler(
-        "ZYX", [[0, 0, 0], [90, 0, 0], [90.0001, 0, 0], [0, 0, 45]], degrees=True))
+    return qp.from_scipy(
+        Rotation.from_euler(
+            "ZYX", [[0, 0, 0], [90, 0, 0], [90.0001, 0, 0], [0, 0, 45]], degrees=True
+        )
+    )
 
 
 def test_a_hold_within_export_rounding_holds_still():
@@ -106,7 +110,7 @@ def test_a_hold_within_export_rounding_holds_still():
         lo, hi = curve.knots[1], curve.knots[2]
         q = curve(np.linspace(lo, hi, 2001))
         away = np.minimum(qp.rotation_angle(q, keys[1]), qp.rotation_angle(q, keys[2]))
-        assert away.max() <= step                                # within the two poses' distance
+        assert away.max() <= step  # within the two poses' distance
         np.testing.assert_allclose(curve(np.array([lo, hi]), 1), 0.0, atol=1e-12)
         (h,) = qp.hold_excursions(curve)
         assert h.segment == 1 and h.step == pytest.approx(step) and h.max_angle <= step

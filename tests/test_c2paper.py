@@ -12,9 +12,12 @@ KEYS = c2paper.key_poses()
 
 # ---- the transcription ---------------------------------------------------------------------
 
+
 def test_the_stored_text_parses_to_the_hand_transcription():
-    for raw, typed in ((c2paper.TABLE4_RAW, c2paper.PRINTED_TABLE4),
-                       (c2paper.TABLE5_RAW, c2paper.PRINTED_TABLE5)):
+    for raw, typed in (
+        (c2paper.TABLE4_RAW, c2paper.PRINTED_TABLE4),
+        (c2paper.TABLE5_RAW, c2paper.PRINTED_TABLE5),
+    ):
         parsed = np.array([c2paper.parse_row(r) for r in raw])
         np.testing.assert_array_equal(parsed, typed)
     knots, labels, ctrl = c2paper.parse_table2()
@@ -25,16 +28,36 @@ def test_the_stored_text_parses_to_the_hand_transcription():
 
 
 def test_parse_row_splits_run_together_cells():
-    row = c2paper.parse_row("20.20.2690.697\u22120.1200.7570.3550.921\u22120.1590.9290.1310.340"
-                            "\u22120.059")
+    row = c2paper.parse_row(
+        "20.20.2690.697\u22120.1200.7570.3550.921\u22120.1590.9290.1310.340\u22120.059"
+    )
     assert row[:5].tolist() == [2.0, 0.2, 0.269, 0.697, -0.120]
     assert c2paper.parse_row("511.571001.5711000.7070.70700").tolist() == [
-        5, 1, 1.571, 0, 0, 1.571, 1, 0, 0, 0.707, 0.707, 0, 0]
+        5,
+        1,
+        1.571,
+        0,
+        0,
+        1.571,
+        1,
+        0,
+        0,
+        0.707,
+        0.707,
+        0,
+        0,
+    ]
 
 
-@pytest.mark.parametrize("raw, match", [
-    ("", "SN and u"), ("x0.2", "SN and u"), ("10.5abc", "Cannot split"),
-    ("101.5710", "Expected 11 cells")])
+@pytest.mark.parametrize(
+    "raw, match",
+    [
+        ("", "SN and u"),
+        ("x0.2", "SN and u"),
+        ("10.5abc", "Cannot split"),
+        ("101.5710", "Expected 11 cells"),
+    ],
+)
 def test_parse_row_refuses_what_is_not_a_row(raw, match):
     with pytest.raises(ValueError, match=match):
         c2paper.parse_row(raw)
@@ -63,8 +86,7 @@ def test_the_reconstructed_table1_is_the_keys_and_the_other_tables_rows():
     assert np.abs(KEYS - t1["quaternion"]).max() <= 0.0005
     # keys 2-4 are the first and last rows of Tables 4 and 5, as printed
     t4, t5 = c2paper.PRINTED_TABLE4, c2paper.PRINTED_TABLE5
-    np.testing.assert_array_equal(t1["quaternion"][1:], np.stack((t4[0, 9:], t4[4, 9:],
-                                                                  t5[4, 9:])))
+    np.testing.assert_array_equal(t1["quaternion"][1:], np.stack((t4[0, 9:], t4[4, 9:], t5[4, 9:])))
     np.testing.assert_array_equal(t4[4, 2:], t5[0, 2:])
     # the logarithm points of the keys are Table 2's P1..P4: angle times axis, not log q
     points = c2paper.logarithm_points(KEYS)
@@ -74,12 +96,14 @@ def test_the_reconstructed_table1_is_the_keys_and_the_other_tables_rows():
 
 # ---- the functions that recompute it ---------------------------------------------------------
 
+
 def test_rows_of_points_is_the_print_layout():
     rows = c2paper.rows_of_points(c2paper.PRINTED_TABLE5[:, 2:5])
     assert rows.shape == (5, 11)
     assert np.abs(rows - c2paper.PRINTED_TABLE5[:, 2:]).max() <= c2paper.ROW_CHECK_BOUND
-    np.testing.assert_array_equal(c2paper.rows_of_points([0.0, 0.0, 0.0]),
-                                  [[0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0]])
+    np.testing.assert_array_equal(
+        c2paper.rows_of_points([0.0, 0.0, 0.0]), [[0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0]]
+    )
     with pytest.raises(ValueError, match="3 components"):
         c2paper.rows_of_points([[1.0, 2.0]])
 
@@ -91,8 +115,9 @@ def test_control_points_solve_the_interpolation_rows():
         np.testing.assert_allclose((d[:-2] + 4 * d[1:-1] + d[2:]) / 6, points, atol=1e-14)
         # the B-spline passes through the knots at u = 0 and 1 of each segment
         for seg in range(3):
-            np.testing.assert_allclose(c2paper.bspline_points(d, seg, [0.0, 1.0]),
-                                       points[seg:seg + 2], atol=1e-14)
+            np.testing.assert_allclose(
+                c2paper.bspline_points(d, seg, [0.0, 1.0]), points[seg : seg + 2], atol=1e-14
+            )
     rep, nat = (c2paper.control_points(points, e) for e in ("repeated", "natural"))
     np.testing.assert_allclose(rep[0] - rep[1], 0.0, atol=1e-15)
     np.testing.assert_allclose(nat[0] - 2 * nat[1] + nat[2], 0.0, atol=1e-14)
@@ -115,8 +140,9 @@ def test_bspline_derivatives_are_those_of_its_points():
     for order in (1, 2):
         lo = c2paper.bspline_points(d, 1, u - h, order - 1)
         hi = c2paper.bspline_points(d, 1, u + h, order - 1)
-        np.testing.assert_allclose(c2paper.bspline_points(d, 1, u, order), (hi - lo) / (2 * h),
-                                   atol=1e-7)
+        np.testing.assert_allclose(
+            c2paper.bspline_points(d, 1, u, order), (hi - lo) / (2 * h), atol=1e-7
+        )
 
 
 def test_the_print_is_the_repeated_end_spline_at_u_minus_the_shift():
@@ -125,7 +151,7 @@ def test_the_print_is_the_repeated_end_spline_at_u_minus_the_shift():
     diff = c2paper.printed_differences(repeated)
     assert diff.shape == (2, 5, 11)
     assert int(c2paper.within_rounding(diff).sum()) == 108
-    assert np.abs(diff).max() < 0.0006                      # the other two: 0.00055, 0.00057
+    assert np.abs(diff).max() < 0.0006  # the other two: 0.00055, 0.00057
     # at the printed u, and with the natural ends, it does not reproduce
     for curve, shift in ((repeated, 0.0), (natural, 0.0), (natural, c2paper.PRINT_SHIFT)):
         assert np.abs(c2paper.printed_differences(curve, shift)).max() > 0.03
@@ -159,7 +185,7 @@ def test_the_printed_points_lie_on_cubics_only_at_the_shifted_u():
 def test_the_end_condition_that_fits_the_print_is_the_repeated_one():
     points = c2paper.logarithm_points(KEYS)
     fit = c2paper.fit_end_rows(points)
-    assert np.abs(fit.x).max() < 0.002                   # 0 repeated, 1 natural
+    assert np.abs(fit.x).max() < 0.002  # 0 repeated, 1 natural
     assert fit.residual_max < 0.0006
     unshifted = c2paper.fit_end_rows(points, 0.0)
     assert unshifted.residual_max > 0.02

@@ -13,15 +13,24 @@ from quatplan.html_report import markdown_heading_text
 
 def headings(notebook):
     nb = nbformat.read(ROOT / "notebooks" / f"{notebook}.ipynb", as_version=4)
-    return [line.lstrip("#").strip() for cell in nb.cells if cell.cell_type == "markdown"
-            for line in cell.source.splitlines() if re.match(r"#{1,6} ", line)]
+    return [
+        line.lstrip("#").strip()
+        for cell in nb.cells
+        if cell.cell_type == "markdown"
+        for line in cell.source.splitlines()
+        if re.match(r"#{1,6} ", line)
+    ]
 
 
 def test_verdicts_are_the_four_words():
-    assert VERDICTS == ("reproduced", "reproduced with errata", "not reproduced",
-                        "refuted in general")
+    assert VERDICTS == (
+        "reproduced",
+        "reproduced with errata",
+        "not reproduced",
+        "refuted in general",
+    )
     assert all(c.verdict in VERDICTS for c in CLAIMS)
-    assert {c.verdict for c in CLAIMS} == set(VERDICTS)    # each is used
+    assert {c.verdict for c in CLAIMS} == set(VERDICTS)  # each is used
 
 
 def test_every_claim_names_an_existing_notebook_and_heading():
@@ -35,10 +44,14 @@ def test_every_claim_names_an_existing_notebook_and_heading():
 
 def test_headings_as_the_page_shows_them():
     # the index matches sections by the text nbconvert renders (markdown and entities undone)
-    assert markdown_heading_text('"Simpler and cheaper"? Operation counts and timing') == \
-        '"Simpler and cheaper"? Operation counts and timing'
-    assert markdown_heading_text("Eq. (7): $v_1 = Q v_0 Q^{-1}$ rotates a vector") == \
-        "Eq. (7): $v_1 = Q v_0 Q^{-1}$ rotates a vector"
+    assert (
+        markdown_heading_text('"Simpler and cheaper"? Operation counts and timing')
+        == '"Simpler and cheaper"? Operation counts and timing'
+    )
+    assert (
+        markdown_heading_text("Eq. (7): $v_1 = Q v_0 Q^{-1}$ rotates a vector")
+        == "Eq. (7): $v_1 = Q v_0 Q^{-1}$ rotates a vector"
+    )
 
 
 def test_the_rows_the_lead_asked_for():
@@ -59,8 +72,10 @@ def test_the_rows_the_lead_asked_for():
 
 
 def _quadruples(text):
-    return [tuple(float(v) for v in m.split(","))
-            for m in re.findall(r"\((-?\d+(?:\.\d+)?(?:, -?\d+(?:\.\d+)?){3})\)", text)]
+    return [
+        tuple(float(v) for v in m.split(","))
+        for m in re.findall(r"\((-?\d+(?:\.\d+)?(?:, -?\d+(?:\.\d+)?){3})\)", text)
+    ]
 
 
 def test_s2_numbers_are_the_package_numbers():
@@ -83,8 +98,10 @@ def test_key_quaternion_numbers_are_the_printed_ones():
 #: Numbers in a row's text that are names, not results: equation, notebook, figure, table and
 #: section numbers, "7-pose", and the digits of formulas inside $...$ (subscripts, powers,
 #: coefficients such as the 2 of 2(wx + yz)).
-_REFERENCE = re.compile(r"\b(?:[Ee]qs?\.|[Nn]otebooks?|Figs?\.|Tables?|[Ss]ections?)\s*\(?\d+"
-                        r"(?:\.\d+)?\)?(?:\s*(?:-|and|,)\s*\(?\d+\)?)*|\b\d+-pose\b")
+_REFERENCE = re.compile(
+    r"\b(?:[Ee]qs?\.|[Nn]otebooks?|Figs?\.|Tables?|[Ss]ections?)\s*\(?\d+"
+    r"(?:\.\d+)?\)?(?:\s*(?:-|and|,)\s*\(?\d+\)?)*|\b\d+-pose\b"
+)
 _FORMULA_DIGITS = re.compile(r"[_^]\{?\d+\}?|(?<![\d.])\d+(?=\s*\(|[A-Za-z\\])")
 _NUMBER = re.compile(r"(?<![\w.])-?\d+(?:\.\d+)?(?:e-?\d+)?%?")
 
@@ -128,8 +145,10 @@ def shown(token, text):
     """Whether the number ``token`` of a claims row is in ``text``, to the digits it quotes:
     ``0.149`` matches a printed 0.1487, ``21%`` a printed 0.213 or 21.3%, ``4e-5`` a printed
     4.0e-05, ``180`` a printed 180.000."""
-    printed = [(m.group(0), float(m.group(0).rstrip("%")))
-               for m in re.finditer(r"-?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?%?", text)]
+    printed = [
+        (m.group(0), float(m.group(0).rstrip("%")))
+        for m in re.finditer(r"-?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?%?", text)
+    ]
     value = float(token.rstrip("%"))
     if "e" in token:
         return any(float(f"{v:.0e}") == value for _, v in printed)
@@ -138,14 +157,15 @@ def shown(token, text):
     for raw, v in printed:
         candidates.append(v)
         if token.endswith("%") and not raw.endswith("%"):
-            candidates.append(100 * v)            # a fraction printed, a percentage quoted
+            candidates.append(100 * v)  # a fraction printed, a percentage quoted
     return any(abs(round(c, d) - value) < 1e-9 * max(1.0, abs(value)) for c in candidates)
 
 
 def test_quoted_numbers_are_what_the_text_quotes():
-    assert quoted_numbers("jumps by 2.038 rad at K (notebook 07), eq. (9)'s $S_2$, 7-pose, "
-                          "$X = 2(wx + yz)$, $(0.7252, -0.1104)$, by 21%, 1e-5 and 1024") == \
-        ["2.038", "0.7252", "-0.1104", "21%", "1e-5", "1024"]
+    assert quoted_numbers(
+        "jumps by 2.038 rad at K (notebook 07), eq. (9)'s $S_2$, 7-pose, "
+        "$X = 2(wx + yz)$, $(0.7252, -0.1104)$, by 21%, 1e-5 and 1024"
+    ) == ["2.038", "0.7252", "-0.1104", "21%", "1e-5", "1024"]
     assert shown("0.149", "ours 0.1487") and not shown("0.149", "ours 0.1482")
     assert shown("21%", "printed S2   : 0.213") and shown("103%", "1.027")
     assert shown("4e-5", "beyond by 4e-05") and not shown("4e-5", "beyond by 5e-05")
@@ -155,8 +175,7 @@ def test_quoted_numbers_are_what_the_text_quotes():
 def test_every_number_a_row_quotes_is_in_its_evidence():
     missing = []
     for c in CLAIMS:
-        text = "\n".join(section_outputs(nb, sec)
-                         for nb, sec in ((c.notebook, c.section), *c.also))
+        text = "\n".join(section_outputs(nb, sec) for nb, sec in ((c.notebook, c.section), *c.also))
         assert text.strip(), (c.claim, "its sections have no outputs")
         missing += [(c.claim, n) for n in quoted_numbers(c.we_find) if not shown(n, text)]
     assert not missing, missing
@@ -169,11 +188,29 @@ def test_each_papers_rows_stand_together_and_the_index_heads_each_paper():
     order = [c.paper for c in CLAIMS]
     assert set(order) == set(PAPERS) and order == sorted(order, key=list(PAPERS).index)
     assert all(c.notebook == "10-c2-paper-example" for c in CLAIMS if c.paper == "c2")
-    entries = [{"page": f"{nb}.html", "notebook": nb, "title": nb, "summary": "", "download": "",
-                "headings": [(2, f"s{j}", s, s) for j, s in enumerate(
-                    sorted({sec for c in CLAIMS if c.notebook == nb
-                            for _, sec in ((c.notebook, c.section), *c.also)}))]}
-               for nb in dict.fromkeys(c.notebook for c in CLAIMS)]
+    entries = [
+        {
+            "page": f"{nb}.html",
+            "notebook": nb,
+            "title": nb,
+            "summary": "",
+            "download": "",
+            "headings": [
+                (2, f"s{j}", s, s)
+                for j, s in enumerate(
+                    sorted(
+                        {
+                            sec
+                            for c in CLAIMS
+                            if c.notebook == nb
+                            for _, sec in ((c.notebook, c.section), *c.also)
+                        }
+                    )
+                )
+            ],
+        }
+        for nb in dict.fromkeys(c.notebook for c in CLAIMS)
+    ]
     page = index_html(entries)
     for heading, anchor, _ in PAPERS.values():
         assert f'<h2 id="{anchor}">' in page and heading.replace("'", "&#x27;") in page

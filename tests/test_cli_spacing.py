@@ -17,8 +17,10 @@ EXPONENT = {"uniform": 0.0, "chord": 1.0, "centripetal": 0.5}
 def write(tmp_path, times=BAD_TIMES, name="poses.csv"):
     p = tmp_path / name
     head = "time,w,x,y,z\n" if times is not None else "w,x,y,z\n"
-    rows = [([] if times is None else [repr(float(t))]) + [repr(float(x)) for x in q]
-            for t, q in zip(BAD_TIMES if times is None else times, KEYS, strict=True)]
+    rows = [
+        ([] if times is None else [repr(float(t))]) + [repr(float(x)) for x in q]
+        for t, q in zip(BAD_TIMES if times is None else times, KEYS, strict=True)
+    ]
     p.write_text(head + "".join(",".join(r) + "\n" for r in rows), encoding="utf-8")
     return p
 
@@ -31,12 +33,20 @@ def run(capsys, *argv):
 
 def path_column(text, method):
     """The path length (rad) of ``method``'s row in the printed metrics table."""
-    head = next(line for line in text.splitlines() if line.startswith("method ")
-                and " path " in line)
+    head = next(
+        line for line in text.splitlines() if line.startswith("method ") and " path " in line
+    )
     row = next(line for line in text.splitlines() if line.split()[:1] == [method])
-    names = head.replace("|w| ends", "w0 w1").replace("|a| ends", "a0 a1").replace(
-        "peak |w|", "pw").replace("peak |a|", "pa").replace("peak jerk", "pj").replace(
-        "|w| jump", "wj").replace("|a| jump", "aj").split()
+    names = (
+        head.replace("|w| ends", "w0 w1")
+        .replace("|a| ends", "a0 a1")
+        .replace("peak |w|", "pw")
+        .replace("peak |a|", "pa")
+        .replace("peak jerk", "pj")
+        .replace("|w| jump", "wj")
+        .replace("|a| jump", "aj")
+        .split()
+    )
     return float(row.split()[names.index("path")])
 
 
@@ -65,8 +75,9 @@ def test_uniform_is_equal_intervals_and_geometric_spacings_shorten_the_detour(tm
     p = write(tmp_path)
     lengths = {}
     for spacing in ("keys", "uniform", "chord", "centripetal"):
-        status, text, _ = run(capsys, p, "--method", "c2", "--spacing", spacing,
-                              "--out", tmp_path / f"{spacing}.html")
+        status, text, _ = run(
+            capsys, p, "--method", "c2", "--spacing", spacing, "--out", tmp_path / f"{spacing}.html"
+        )
         assert status == 0
         lengths[spacing] = path_column(text, "c2")
     slerp = float(qp.rotation_angle(KEYS[:-1], KEYS[1:]).sum())
@@ -92,8 +103,9 @@ def test_a_file_without_times():
 
 def test_no_times_and_centripetal_spacing_runs_in_seconds(tmp_path, capsys):
     p = write(tmp_path, times=None)
-    status, text, err = run(capsys, p, "--method", "c2", "--spacing", "centripetal",
-                            "--out", tmp_path / "p.html")
+    status, text, err = run(
+        capsys, p, "--method", "c2", "--spacing", "centripetal", "--out", tmp_path / "p.html"
+    )
     assert status == 0, err
     assert "1 s per segment on average" in text.splitlines()[0]
     page = (tmp_path / "p.html").read_text(encoding="utf-8")
@@ -118,17 +130,20 @@ def test_detour_warning_names_the_method_the_lengths_and_the_spacing(tmp_path, c
     warning = next(line for line in text.splitlines() if line.startswith("- c2: the path is"))
     slerp = float(qp.rotation_angle(KEYS[:-1], KEYS[1:]).sum())
     bad = qp.path_metrics(KEYS, "c2", times=BAD_TIMES, per_segment=201).path_length
-    good = qp.path_metrics(KEYS, "c2", times=qp.centripetal_times(KEYS, 3.0),
-                           per_segment=201).path_length
+    good = qp.path_metrics(
+        KEYS, "c2", times=qp.centripetal_times(KEYS, 3.0), per_segment=201
+    ).path_length
     assert f"({bad:.4g} rad against {slerp:.4g} rad" in warning
-    assert (f"(--spacing centripetal) c2's path is {good:.4g} rad "
-            f"({good / slerp:.2f} times SLERP's)") in warning
+    assert (
+        f"(--spacing centripetal) c2's path is {good:.4g} rad ({good / slerp:.2f} times SLERP's)"
+    ) in warning
     assert "time-optimal timing" in warning and "--omega-max" in warning
     page = (tmp_path / "p.html").read_text(encoding="utf-8")
     assert "c2&#x27;s path is" in page or "c2's path is" in page
     # on centripetal times the path is close to SLERP's: no detour, no hint
-    status, text, _ = run(capsys, p, "--method", "c2", "--spacing", "centripetal",
-                          "--out", tmp_path / "q.html")
+    status, text, _ = run(
+        capsys, p, "--method", "c2", "--spacing", "centripetal", "--out", tmp_path / "q.html"
+    )
     assert status == 0 and "detours" not in text and "--spacing centripetal) c2" not in text
 
 
@@ -137,10 +152,13 @@ def test_no_hint_where_geometric_times_do_not_help(tmp_path, capsys):
     # whatever the times (tests/test_check_page.py): the warning then says nothing of spacing
     keys = qp.from_axis_angle([0, 0, 1], np.arange(0.0, 451.0, 50.0), degrees=True)
     p = tmp_path / "wrap.csv"
-    p.write_text("w,x,y,z\n" + "".join(",".join(repr(float(x)) for x in q) + "\n"
-                                        for q in keys), encoding="utf-8")
+    p.write_text(
+        "w,x,y,z\n" + "".join(",".join(repr(float(x)) for x in q) + "\n" for q in keys),
+        encoding="utf-8",
+    )
     status, text, _ = run(capsys, p, "--method", "log_bspline", "--out", tmp_path / "p.html")
     assert status == 0
-    warning = next(line for line in text.splitlines()
-                   if line.startswith("- log_bspline: the path is"))
+    warning = next(
+        line for line in text.splitlines() if line.startswith("- log_bspline: the path is")
+    )
     assert "--spacing" not in warning

@@ -14,9 +14,9 @@ def test_a_fibre_motion_collapses_to_one_point():
     u = np.linspace(0, 2, 401)
     for method in ("slerp", "squad"):
         p = qp.hopf_curve(keys, u, method)
-        assert np.ptp(p, axis=0).max() < 1e-12                     # one point on the sphere
+        assert np.ptp(p, axis=0).max() < 1e-12  # one point on the sphere
         speed = np.linalg.norm(qp.angular_velocity(keys, u, method), axis=1)
-        assert speed.min() > 0.5                                     # while the arm turns
+        assert speed.min() > 0.5  # while the arm turns
     # the other body axes do move
     axes = qp.body_axes(qp.interpolate(keys, u, "squad"))
     assert np.ptp(axes[:, 0, :], axis=0).max() > 0.5
@@ -25,8 +25,8 @@ def test_a_fibre_motion_collapses_to_one_point():
 def test_b_hidden_kink_fools_the_eye():
     keys = cx.hidden_kink(Q0, [0.6, 0.0, 0.4], extra_about_y=0.9)
     rep = qp.knot_smoothness(keys, "slerp")
-    assert rep[0].omega_jump == pytest.approx(0.9, rel=1e-12)       # a real kink, 0.9 rad/u
-    assert rep[0].hopf_tangent_angle < 1e-12                       # invisible in the picture
+    assert rep[0].omega_jump == pytest.approx(0.9, rel=1e-12)  # a real kink, 0.9 rad/u
+    assert rep[0].hopf_tangent_angle < 1e-12  # invisible in the picture
     # the Hopf image's velocity is the same on both sides (speed included)
     left = qp.hopf_velocity(keys, 1.0, "slerp", side="left")
     right = qp.hopf_velocity(keys, 1.0, "slerp", side="right")
@@ -59,9 +59,10 @@ def test_d_short_and_long_way_end_at_the_same_pose():
     q1 = qp.from_axis_angle([0, 0, 1], 1.0)
     t = np.linspace(0, 1, 101)
     short, long_ = cx.short_and_long_way(Q0, qp.multiply(q1, Q0), t)
-    np.testing.assert_allclose(qp.rotate(short[-1], np.eye(3)), qp.rotate(long_[-1], np.eye(3)),
-                               atol=1e-12)
-    np.testing.assert_allclose(short[-1], -long_[-1], atol=1e-12)   # q and -q
+    np.testing.assert_allclose(
+        qp.rotate(short[-1], np.eye(3)), qp.rotate(long_[-1], np.eye(3)), atol=1e-12
+    )
+    np.testing.assert_allclose(short[-1], -long_[-1], atol=1e-12)  # q and -q
     np.testing.assert_allclose(qp.hopf(short[-1]), qp.hopf(long_[-1]), atol=1e-12)
     # the long way turns by 2 pi - 1 instead of 1 rad, and its image leaves the short arc
     ang_short = 2 * np.arccos(np.clip(abs(short[0] @ short[-1]), -1, 1))

@@ -14,16 +14,19 @@ def test_registry_lists_every_method_once_and_curve_dispatches():
     for name, cls in qp.METHODS.items():
         curve = qp.Curve(KEYS, name)
         assert type(curve) is cls and isinstance(curve, qp.Curve) and curve.method == name
-        assert cls(KEYS).method == name              # the class can be used directly
+        assert cls(KEYS).method == name  # the class can be used directly
     with pytest.raises(TypeError):
-        qp.METHODS["cubic"] = qp.SlerpCurve           # read-only
+        qp.METHODS["cubic"] = qp.SlerpCurve  # read-only
 
 
 def test_unknown_method_and_option_are_refused_with_the_list():
     with pytest.raises(ValueError, match=r"method to be one of \['c2', 'log_bspline', 'slerp'"):
         qp.Curve(KEYS, "cubic")
-    with pytest.raises(ValueError, match=r"Unknown option\(s\) ends for method 'squad' "
-                                         r"\(its options: controls\)"):
+    with pytest.raises(
+        ValueError,
+        match=r"Unknown option\(s\) ends for method 'squad' "
+        r"\(its options: controls\)",
+    ):
         qp.Curve(KEYS, "squad", ends="rest")
     with pytest.raises(ValueError, match=r"SlerpCurve is method 'slerp', not 'squad'"):
         qp.SlerpCurve(KEYS, "squad")
@@ -42,8 +45,11 @@ def test_call_orders_frames_sides_and_shapes():
         curve(0.5, 1, "tool")
     with pytest.raises(ValueError, match="side to be one of"):
         curve(0.5, 1, side="both")
-    with pytest.raises(ValueError, match=r"u = 2\.5 is outside \[0, 2\] \(one unit of u per "
-                                         r"segment\)"):
+    with pytest.raises(
+        ValueError,
+        match=r"u = 2\.5 is outside \[0, 2\] \(one unit of u per "
+        r"segment\)",
+    ):
         curve(2.5)
     w = curve([0.3, 1.7], 1, "world")
     b = curve([0.3, 1.7], 1, "body")
@@ -56,7 +62,7 @@ def test_attributes_and_repr():
     np.testing.assert_array_equal(curve.knots, [0.0, 2.0, 5.0])
     np.testing.assert_array_equal(curve.dt, [2.0, 3.0])
     assert repr(curve) == "C2Curve(method='c2', 3 keys, t in [0, 5])"
-    assert qp.Curve(KEYS).method == "squad"          # the default method
+    assert qp.Curve(KEYS).method == "squad"  # the default method
 
 
 def test_functions_are_thin_users_of_one_curve():
@@ -65,8 +71,9 @@ def test_functions_are_thin_users_of_one_curve():
         curve = qp.Curve(KEYS, method)
         np.testing.assert_array_equal(qp.interpolate(KEYS, u, method), curve(u))
         np.testing.assert_array_equal(qp.interpolate(curve, u), curve(u))
-        np.testing.assert_array_equal(qp.angular_velocity(curve, u, frame="body"),
-                                      curve(u, 1, "body"))
+        np.testing.assert_array_equal(
+            qp.angular_velocity(curve, u, frame="body"), curve(u, 1, "body")
+        )
         np.testing.assert_array_equal(qp.angular_acceleration(KEYS, u, method), curve(u, 2))
         assert qp.knot_smoothness(curve).verdict == qp.knot_smoothness(KEYS, method).verdict
     with pytest.raises(ValueError, match="A Curve was given: times cannot be changed here"):
@@ -121,7 +128,7 @@ def test_rates_on_segments_are_the_velocity_and_acceleration_on_segments(method,
     keys = qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES)
     curve = qp.Curve(keys, method, times=qp.examples.WELD_SEAM_TIMES)
     i = np.repeat(np.arange(len(keys) - 1), 9)
-    h = np.tile(np.linspace(0.0, 1.0, 9), len(keys) - 1)       # both one-sided ends of each
+    h = np.tile(np.linspace(0.0, 1.0, 9), len(keys) - 1)  # both one-sided ends of each
     w, a = curve.rates_on_segments(i, h, frame)
     np.testing.assert_array_equal(w, curve.on_segments(i, h, 1, frame))
     np.testing.assert_array_equal(a, curve.on_segments(i, h, 2, frame))

@@ -11,7 +11,7 @@ def test_text_and_bytes(tmp_path):
     path = tmp_path / "page.html"
     with atomic_file(path) as f:
         f.write("a\nb\n")
-    assert path.read_bytes() == b"a\nb\n"          # LF on every platform
+    assert path.read_bytes() == b"a\nb\n"  # LF on every platform
     with atomic_file(path, "wb") as f:
         f.write(b"\x89PNG")
     assert path.read_bytes() == b"\x89PNG"
@@ -42,7 +42,7 @@ def test_writers_at_the_same_time_do_not_share_a_temporary_file(tmp_path):
                 f.write(byte * 1000)
                 both_open.wait()
                 f.write(byte * 1000)
-        except Exception as e:     # noqa: BLE001 -- reported below, in the test's thread
+        except Exception as e:  # noqa: BLE001 -- reported below, in the test's thread
             errors.append(e)
 
     threads = [threading.Thread(target=write, args=(b,)) for b in (b"a", b"b")]
@@ -65,8 +65,10 @@ def test_temporary_names():
 
 
 def test_mode_is_checked(tmp_path):
-    with pytest.raises(ValueError, match="mode must be 'w' or 'wb', not 'a'"), \
-            atomic_file(tmp_path / "x", "a"):
+    with (
+        pytest.raises(ValueError, match="mode must be 'w' or 'wb', not 'a'"),
+        atomic_file(tmp_path / "x", "a"),
+    ):
         pass
 
 

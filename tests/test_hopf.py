@@ -32,8 +32,9 @@ def test_hopf_fibre_reaches_minus_q_at_two_pi(rng):
 def test_hopf_is_relabelled_body_y_axis(rng):
     q = random_unit_quaternions(rng, 100)
     v = qp.rotate(q, [0.0, 1.0, 0.0])
-    np.testing.assert_allclose(qp.hopf(q), np.stack([v[:, 2], -v[:, 0], v[:, 1]], axis=1),
-                               atol=1e-14)
+    np.testing.assert_allclose(
+        qp.hopf(q), np.stack([v[:, 2], -v[:, 0], v[:, 1]], axis=1), atol=1e-14
+    )
 
 
 def test_hopf_separates_points_off_the_fibre(rng):
@@ -94,8 +95,9 @@ def test_construction_curve_w_zero_iff_s0_orthogonal_to_axis():
 def test_construction_curve_accepts_pure_quaternion_s0():
     p0 = qp.from_axis_angle([1, 0, 0], 0.2)
     p = qp.from_axis_angle([0, 1, 0], 0.5)
-    np.testing.assert_array_equal(qp.construction_curve(p0, p, [0, 1, 2, 3]),
-                                  qp.construction_curve(p0, p, [1, 2, 3]))
+    np.testing.assert_array_equal(
+        qp.construction_curve(p0, p, [0, 1, 2, 3]), qp.construction_curve(p0, p, [1, 2, 3])
+    )
     with pytest.raises(ValueError, match="must be pure"):
         qp.construction_curve(p0, p, [0.5, 1, 2, 3])
     with pytest.raises(ValueError, match=r"s0 with shape \(\.\.\., 3\) or \(\.\.\., 4\)"):

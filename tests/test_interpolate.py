@@ -13,6 +13,7 @@ import quatplan as qp
 
 # ---- an independent, per-sample, pure-Python implementation of eqs. (8)-(9) -----------------
 
+
 def _mul(p, q):
     # Hamilton product written as the 4x4 left-multiplication matrix of p.
     a, b, c, d = p
@@ -44,8 +45,10 @@ def _slerp_ref(q1, q2, t):
     th = math.acos(c)
     if th < 1e-9:
         return list(q1)
-    return [(math.sin((1 - t) * th) * a + math.sin(t * th) * b) / math.sin(th)
-            for a, b in zip(q1, q2, strict=True)]
+    return [
+        (math.sin((1 - t) * th) * a + math.sin(t * th) * b) / math.sin(th)
+        for a, b in zip(q1, q2, strict=True)
+    ]
 
 
 def _controls_ref(Q):
@@ -67,6 +70,7 @@ def _squad_ref(Q, S, u):
 
 
 # ---- SLERP ----------------------------------------------------------------------------------
+
 
 def test_slerp_matches_scipy(rng):
     q0, q1 = random_unit_quaternions(rng, 2)
@@ -112,8 +116,7 @@ def test_slerp_constant_speed(rng):
 def test_slerp_identical_and_nearly_identical_are_finite():
     # Identical quaternions gave 0/0 in eq. (8) as printed (sin(theta) = 0).
     q = qp.from_axis_angle([1, 2, 3], 0.4)
-    np.testing.assert_allclose(qp.slerp(q, q, np.linspace(0, 1, 5)), np.tile(q, (5, 1)),
-                               atol=1e-15)
+    np.testing.assert_allclose(qp.slerp(q, q, np.linspace(0, 1, 5)), np.tile(q, (5, 1)), atol=1e-15)
     q_near = qp.normalize(q + np.array([0, 1e-10, 0, 0]))
     out = qp.slerp(q, q_near, np.linspace(0, 1, 5))
     assert np.all(np.isfinite(out))
@@ -124,7 +127,7 @@ def test_slerp_double_cover_shortest_and_literal():
     # Two poses 60 deg apart, the second given with the "wrong" sign (dot < 0).
     q0 = qp.from_axis_angle([0, 0, 1], 0.0, degrees=True)
     q1 = -qp.from_axis_angle([0, 0, 1], 60.0, degrees=True)
-    mid_short = qp.slerp(q0, q1, 0.5)                      # default: the short way, 30 deg
+    mid_short = qp.slerp(q0, q1, 0.5)  # default: the short way, 30 deg
     assert_same_rotation(mid_short, qp.from_axis_angle([0, 0, 1], 30, degrees=True))
     mid_long = qp.slerp(q0, q1, 0.5, shortest_path=False)  # eq. (8) literally: 300 deg round
     assert_same_rotation(mid_long, qp.from_axis_angle([0, 0, 1], -150, degrees=True))
@@ -141,6 +144,7 @@ def test_slerp_antipodal_literal_refused():
 
 
 # ---- SQUAD ----------------------------------------------------------------------------------
+
 
 def test_squad_controls_match_independent_implementation(rng):
     keys = qp.hemisphere_consistent(random_unit_quaternions(rng, 7))
@@ -231,20 +235,22 @@ def test_interpolate_with_given_controls_equals_default(paper_keys):
     u = np.linspace(0, 2, 21)
     np.testing.assert_array_equal(
         qp.interpolate(paper_keys, u, controls=qp.squad_controls(paper_keys)),
-        qp.interpolate(paper_keys, u))
+        qp.interpolate(paper_keys, u),
+    )
 
 
-@pytest.mark.parametrize("method, spaced", [("squad", False), ("squad", True),
-                                            ("squad_timed", True)])
-def test_squad_acceleration_in_closed_form_matches_differences_of_its_velocity(rng, method,
-                                                                                spaced):
+@pytest.mark.parametrize(
+    "method, spaced", [("squad", False), ("squad", True), ("squad_timed", True)]
+)
+def test_squad_acceleration_in_closed_form_matches_differences_of_its_velocity(rng, method, spaced):
     # the closed form against the base class's 5-point one-sided differences of the closed-form
     # angular velocity (error O(step^4)), in both frames, one-sided at every knot (h = 0, 1)
     from quatplan._curve import Curve
 
     for n in (2, 3, 7):
-        keys = qp.keys_from_axis_angles([(rng.normal(size=3), rng.uniform(0.1, 2.8))
-                                         for _ in range(n)])
+        keys = qp.keys_from_axis_angles(
+            [(rng.normal(size=3), rng.uniform(0.1, 2.8)) for _ in range(n)]
+        )
         times = np.cumsum(np.r_[0.0, rng.uniform(0.01, 5.0, n - 1)]) if spaced else None
         curve = qp.Curve(keys, method, times=times)
         i = np.repeat(np.arange(n - 1), 41)

@@ -31,16 +31,28 @@ def free_port():
 @pytest.fixture
 def jupyterlab(tmp_path):
     port = free_port()
-    env = {**os.environ, "JUPYTER_CONFIG_DIR": str(tmp_path / "config"),
-           "JUPYTER_RUNTIME_DIR": str(tmp_path / "runtime"),
-           "JUPYTERLAB_WORKSPACES_DIR": str(tmp_path / "workspaces"),
-           "JUPYTERLAB_SETTINGS_DIR": str(tmp_path / "settings")}
-    cmd = [sys.executable, "-m", "jupyterlab", "--no-browser", f"--port={port}",
-           "--ServerApp.ip=127.0.0.1", "--IdentityProvider.token=", "--ServerApp.password=",
-           f"--ServerApp.root_dir={ROOT}", "--allow-root",
-           # checkpoints of the opened notebook under tmp_path, not notebooks/.ipynb_checkpoints
-           f"--FileCheckpoints.root_dir={tmp_path / 'checkpoints'}",
-           "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate"]
+    env = {
+        **os.environ,
+        "JUPYTER_CONFIG_DIR": str(tmp_path / "config"),
+        "JUPYTER_RUNTIME_DIR": str(tmp_path / "runtime"),
+        "JUPYTERLAB_WORKSPACES_DIR": str(tmp_path / "workspaces"),
+        "JUPYTERLAB_SETTINGS_DIR": str(tmp_path / "settings"),
+    }
+    cmd = [
+        sys.executable,
+        "-m",
+        "jupyterlab",
+        "--no-browser",
+        f"--port={port}",
+        "--ServerApp.ip=127.0.0.1",
+        "--IdentityProvider.token=",
+        "--ServerApp.password=",
+        f"--ServerApp.root_dir={ROOT}",
+        "--allow-root",
+        # checkpoints of the opened notebook under tmp_path, not notebooks/.ipynb_checkpoints
+        f"--FileCheckpoints.root_dir={tmp_path / 'checkpoints'}",
+        "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate",
+    ]
     # no "news" prompt over the page
     notif = tmp_path / "settings" / "@jupyterlab" / "apputils-extension"
     notif.mkdir(parents=True)
@@ -57,8 +69,10 @@ def jupyterlab(tmp_path):
         deadline = time.monotonic() + 60
         while True:
             if proc.poll() is not None:
-                pytest.fail(f"JupyterLab exited with {proc.returncode}: "
-                            + (tmp_path / "jupyterlab.log").read_text()[-2000:])
+                pytest.fail(
+                    f"JupyterLab exited with {proc.returncode}: "
+                    + (tmp_path / "jupyterlab.log").read_text()[-2000:]
+                )
             try:
                 urllib.request.urlopen(url + "/api/status", timeout=1)
                 break
@@ -84,19 +98,24 @@ def test_plotly_figures_render_in_jupyterlab(jupyterlab, browser):
     # JupyterLab picks plotly's renderer for the bundle (it is "safe" and ranks before PNG).
     # That renderer shows the bundle's PNG first and draws the interactive figure when the
     # pointer enters it (plotly's own design: it stores such a PNG in the outputs it renders).
-    page.wait_for_function("() => document.querySelectorAll('.jp-RenderedPlotly img.plot-img')"
-                           ".length >= 3", timeout=120000)
+    page.wait_for_function(
+        "() => document.querySelectorAll('.jp-RenderedPlotly img.plot-img').length >= 3",
+        timeout=120000,
+    )
     placeholders = page.evaluate("""() => [...document.querySelectorAll('.jp-RenderedPlotly')]
         .map(o => (o.querySelector('img.plot-img') || {}).src || '').map(s => s.slice(0, 22))""")
     assert placeholders == ["data:image/png;base64,"] * 3
-    assert page.evaluate("() => document.querySelectorAll('.jp-OutputArea-output img').length"
-                         " === document.querySelectorAll('.jp-RenderedPlotly img.plot-img').length")
+    assert page.evaluate(
+        "() => document.querySelectorAll('.jp-OutputArea-output img').length"
+        " === document.querySelectorAll('.jp-RenderedPlotly img.plot-img').length"
+    )
     for j in range(3):
         image = page.locator(".jp-RenderedPlotly").nth(j).locator("img.plot-img")
         image.scroll_into_view_if_needed()
-        image.dispatch_event("mouseenter")        # what the pointer entering it sends
-        page.wait_for_function(f"() => document.querySelectorAll('.js-plotly-plot').length > {j}",
-                               timeout=60000)
+        image.dispatch_event("mouseenter")  # what the pointer entering it sends
+        page.wait_for_function(
+            f"() => document.querySelectorAll('.js-plotly-plot').length > {j}", timeout=60000
+        )
     page.wait_for_timeout(1500)
     info = page.evaluate("""() => {
       const plots = [...document.querySelectorAll('.js-plotly-plot')];
@@ -108,9 +127,11 @@ def test_plotly_figures_render_in_jupyterlab(jupyterlab, browser):
                                && e.textContent.includes('WebGL is not supported')).length,
               inside_plotly_renderer: plots.filter(p => p.closest('.jp-RenderedPlotly')).length};
     }""")
-    assert info["types"] == [["surface", "scatter3d", "scatter3d"],
-                             ["surface", "scatter3d", "scatter3d"],
-                             ["surface", "scatter3d", "scatter3d", "scatter3d"]]
+    assert info["types"] == [
+        ["surface", "scatter3d", "scatter3d"],
+        ["surface", "scatter3d", "scatter3d"],
+        ["surface", "scatter3d", "scatter3d", "scatter3d"],
+    ]
     assert info["webgl"] == 3 and info["unsupported"] == 0
     assert info["inside_plotly_renderer"] == 3
     shots = ROOT / "build" / "screenshots"

@@ -25,7 +25,7 @@ def test_c2_and_exact_at_the_keys_but_not_at_rest_at_the_ends(rng):
     curve = qp.Curve(SEAM, "log_bspline")
     assert qp.knot_smoothness(curve).c2
     assert_same_rotation(curve(curve.knots), SEAM, atol=1e-13)
-    assert np.linalg.norm(curve(0.0, 1)) > 0.01          # it starts moving: not from rest
+    assert np.linalg.norm(curve(0.0, 1)) > 0.01  # it starts moving: not from rest
     # "zero curvature at the end points" is p'' = 0 in log space, not zero angular
     # acceleration: alpha = Jr(2p) 2p'' + dJr/dt 2p' keeps the second term
     keys = qp.hemisphere_consistent(random_unit_quaternions(rng, 5))
@@ -42,8 +42,8 @@ def test_changes_shape_under_a_change_of_world_frame(rng):
     # not a rigid rotation of the same curve: the rotation angle between them varies
     diff = qp.multiply(moved, qp.conjugate(qp.multiply(r, base)))
     angle = 2 * np.arctan2(np.linalg.norm(diff[:, 1:], axis=1), np.abs(diff[:, 0]))
-    assert angle.max() > np.radians(0.3)   # 0.47 deg on the seam, more for larger turns
-    for method in ("slerp", "squad", "c2"):        # left-invariant methods
+    assert angle.max() > np.radians(0.3)  # 0.47 deg on the seam, more for larger turns
+    for method in ("slerp", "squad", "c2"):  # left-invariant methods
         a = qp.Curve(SEAM, method)(u)
         b = qp.Curve(qp.multiply(r, SEAM), method)(u)
         assert_same_rotation(b, qp.multiply(r, a), atol=1e-12)
@@ -71,10 +71,11 @@ def test_sign_of_a_key_matters_without_shortest_path(rng):
     flipped[2] *= -1
     b = qp.Curve(flipped, "log_bspline", shortest_path=False)(u)
     dots = np.abs(np.einsum("ij,ij->i", a, b))
-    assert dots.min() < 0.99                     # a different motion through the same poses
+    assert dots.min() < 0.99  # a different motion through the same poses
     # quatplan's default fixes the signs first: the same curve whichever sign a key has
-    assert_same_rotation(qp.Curve(flipped, "log_bspline")(u), qp.Curve(keys, "log_bspline")(u),
-                         atol=1e-12)
+    assert_same_rotation(
+        qp.Curve(flipped, "log_bspline")(u), qp.Curve(keys, "log_bspline")(u), atol=1e-12
+    )
 
 
 def test_minus_one_has_no_logarithm():
@@ -100,7 +101,7 @@ def test_a_half_turn_step_takes_the_sign_that_has_a_logarithm():
 
 # ---- ends="repeated": the end condition of the paper's worked example (notebook 10) ---------
 
-PU_KEYS = c2paper.key_poses()          # the four keys of Pu et al.'s example
+PU_KEYS = c2paper.key_poses()  # the four keys of Pu et al.'s example
 
 
 def test_ends_default_is_natural_and_unchanged():
@@ -119,8 +120,11 @@ def test_ends_refuses_other_values_by_name(bad):
 
 
 def test_repeated_interpolates_the_keys_and_is_c2(rng):
-    for keys, times in ((SEAM, None), (SEAM, np.array(qp.examples.WELD_SEAM_TIMES)),
-                        (qp.hemisphere_consistent(random_unit_quaternions(rng, 6)), None)):
+    for keys, times in (
+        (SEAM, None),
+        (SEAM, np.array(qp.examples.WELD_SEAM_TIMES)),
+        (qp.hemisphere_consistent(random_unit_quaternions(rng, 6)), None),
+    ):
         curve = qp.Curve(keys, "log_bspline", times=times, ends="repeated")
         assert_same_rotation(curve(curve.knots), curve.keys, atol=1e-13)
         assert qp.knot_smoothness(curve).c2
@@ -133,8 +137,9 @@ def test_repeated_interpolates_the_keys_and_is_c2(rng):
             np.testing.assert_allclose(left, right, atol=1e-12 * max(scale, 1.0))
         # and its angular velocity and acceleration too, one-sided at each knot
         for order in (1, 2):
-            np.testing.assert_allclose(curve(inner, order, side="left"),
-                                       curve(inner, order, side="right"), atol=1e-10)
+            np.testing.assert_allclose(
+                curve(inner, order, side="left"), curve(inner, order, side="right"), atol=1e-10
+            )
 
 
 def test_repeated_end_condition_unit_knots():
@@ -168,8 +173,9 @@ def test_repeated_end_condition_with_times():
     uniform = qp.Curve(SEAM, "log_bspline", ends="repeated")
     timed = qp.Curve(SEAM, "log_bspline", times=2.0 * np.arange(7.0), ends="repeated")
     u = np.linspace(0.0, 6.0, 61)
-    np.testing.assert_allclose(timed.rotation_vectors(2.0 * u), uniform.rotation_vectors(u),
-                               atol=1e-13)
+    np.testing.assert_allclose(
+        timed.rotation_vectors(2.0 * u), uniform.rotation_vectors(u), atol=1e-13
+    )
     np.testing.assert_allclose(timed(2.0 * u, 1), uniform(u, 1) / 2.0, atol=1e-12)
 
 
@@ -178,13 +184,16 @@ def test_repeated_is_the_uniform_bspline_with_repeated_end_control_points():
     points = c2paper.logarithm_points(PU_KEYS)
     d = c2paper.control_points(points, "repeated")
     assert d.shape == (6, 3)
-    np.testing.assert_allclose(d[0], d[1], atol=1e-15)          # one solve: to rounding
+    np.testing.assert_allclose(d[0], d[1], atol=1e-15)  # one solve: to rounding
     np.testing.assert_allclose(d[-1], d[-2], atol=1e-15)
     u = np.linspace(0.0, 1.0, 21)
     for seg in range(3):
         for order in (0, 1, 2):
-            np.testing.assert_allclose(curve.rotation_vectors(seg + u, order, side="left"),
-                                       c2paper.bspline_points(d, seg, u, order), atol=1e-13)
+            np.testing.assert_allclose(
+                curve.rotation_vectors(seg + u, order, side="left"),
+                c2paper.bspline_points(d, seg, u, order),
+                atol=1e-13,
+            )
     # the print's control points (Table 2), within its rounding, but for d0 and d1's z
     # (printed 0.307 for 1.307: notebook 10)
     diff = np.abs(d - c2paper.PRINTED_CONTROL_POINTS)
@@ -193,8 +202,11 @@ def test_repeated_is_the_uniform_bspline_with_repeated_end_control_points():
     # the natural end condition is the default curve
     natural = c2paper.control_points(points, "natural")
     for seg in range(3):
-        np.testing.assert_allclose(qp.Curve(PU_KEYS, "log_bspline").rotation_vectors(seg + u),
-                                   c2paper.bspline_points(natural, seg, u), atol=1e-13)
+        np.testing.assert_allclose(
+            qp.Curve(PU_KEYS, "log_bspline").rotation_vectors(seg + u),
+            c2paper.bspline_points(natural, seg, u),
+            atol=1e-13,
+        )
 
 
 def test_repeated_through_two_keys():
@@ -209,22 +221,27 @@ def test_ends_reaches_every_function_that_takes_a_method():
     u = np.linspace(0.0, 3.0, 31)
     curve = qp.Curve(PU_KEYS, "log_bspline", ends="repeated")
     natural = qp.Curve(PU_KEYS, "log_bspline")
-    assert np.abs(curve(u) - natural(u)).max() > 1e-3              # a different curve
-    np.testing.assert_array_equal(qp.interpolate(PU_KEYS, u, "log_bspline", ends="repeated"),
-                                  curve(u))
+    assert np.abs(curve(u) - natural(u)).max() > 1e-3  # a different curve
     np.testing.assert_array_equal(
-        qp.angular_velocity(PU_KEYS, u, "log_bspline", ends="repeated"), curve(u, 1))
+        qp.interpolate(PU_KEYS, u, "log_bspline", ends="repeated"), curve(u)
+    )
     np.testing.assert_array_equal(
-        qp.angular_acceleration(PU_KEYS, u, "log_bspline", ends="repeated"), curve(u, 2))
+        qp.angular_velocity(PU_KEYS, u, "log_bspline", ends="repeated"), curve(u, 1)
+    )
+    np.testing.assert_array_equal(
+        qp.angular_acceleration(PU_KEYS, u, "log_bspline", ends="repeated"), curve(u, 2)
+    )
     assert qp.knot_smoothness(PU_KEYS, "log_bspline", ends="repeated").c2
     assert qp.path_metrics(PU_KEYS, "log_bspline", ends="repeated") == qp.path_metrics(curve)
     from quatplan.metrics import compare_methods, compare_timings
 
-    both = compare_methods(PU_KEYS, ["log_bspline"],
-                           method_options={"log_bspline": {"ends": "repeated"}})
+    both = compare_methods(
+        PU_KEYS, ["log_bspline"], method_options={"log_bspline": {"ends": "repeated"}}
+    )
     assert both["log_bspline"].metrics == qp.path_metrics(curve, per_segment=201)
-    timed = compare_timings(PU_KEYS, ["log_bspline"], 1.0, 2.0,
-                            method_options={"log_bspline": {"ends": "repeated"}})
+    timed = compare_timings(
+        PU_KEYS, ["log_bspline"], 1.0, 2.0, method_options={"log_bspline": {"ends": "repeated"}}
+    )
     assert timed["log_bspline"].duration == qp.time_optimal(curve, 1.0, 2.0).duration
 
 

@@ -46,7 +46,7 @@ ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = ROOT / "notebooks"
 PLOTLY_MIME = "application/vnd.plotly.v1+json"
 
-pytestmark = pytest.mark.slow      # every test here executes notebooks
+pytestmark = pytest.mark.slow  # every test here executes notebooks
 
 
 def _aa(*pairs):
@@ -62,39 +62,64 @@ def _aa(*pairs):
 #: names no times.
 CASES = {
     "two poses": {"POSES": _aa(((1, 0, 0), 30), ((0, 1, 0), 50))},
-    "179 deg step and 360 deg pose": {"POSES": _aa(
-        ((0, 0, 1), 0), ((0, 0, 1), 179), ((1, 0, 0), 40), ((0, 1, 0), 360), ((1, 1, 1), 60))},
+    "179 deg step and 360 deg pose": {
+        "POSES": _aa(
+            ((0, 0, 1), 0), ((0, 0, 1), 179), ((1, 0, 0), 40), ((0, 1, 0), 360), ((1, 1, 1), 60)
+        )
+    },
     # the axis turns by 103 deg from one pose to the next; TIMES None for 08: 1 s per segment
-    "twelve poses": {"POSES": [[[float(np.cos(1.8 * k)), float(np.sin(1.8 * k)), 0.4],
-                                20.0 + 13.0 * k] for k in range(12)], "TIMES": None},
-    "held pose": {"POSES": _aa(((1, 0, 0), 30), ((0, 1, 0), 50), ((0, 1, 0), 50),
-                               ((0, 0, 1), 40))},
-    "all about body y": {"POSES": _aa(((0, 1, 0), 0), ((0, 1, 0), 40), ((0, 1, 0), 100),
-                                      ((0, 1, 0), 170))},
+    "twelve poses": {
+        "POSES": [
+            [[float(np.cos(1.8 * k)), float(np.sin(1.8 * k)), 0.4], 20.0 + 13.0 * k]
+            for k in range(12)
+        ],
+        "TIMES": None,
+    },
+    "held pose": {"POSES": _aa(((1, 0, 0), 30), ((0, 1, 0), 50), ((0, 1, 0), 50), ((0, 0, 1), 40))},
+    "all about body y": {
+        "POSES": _aa(((0, 1, 0), 0), ((0, 1, 0), 40), ((0, 1, 0), 100), ((0, 1, 0), 170))
+    },
     # given as quaternions, one of them negated (the same pose)
-    "half turns as quaternions": {"KEYS": [[0.0, 1.0, 0.0, 0.0], [0.0, 0.0, -1.0, 0.0],
-                                           [0.0, 0.0, 0.0, 1.0],
-                                           [0.0, 0.5 ** 0.5, 0.5 ** 0.5, 0.0]]},
+    "half turns as quaternions": {
+        "KEYS": [
+            [0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, -1.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0],
+            [0.0, 0.5**0.5, 0.5**0.5, 0.0],
+        ]
+    },
     # equal intervals for 08: plain SQUAD's jumps are then zero, to the rounding of tiny rates
-    "near-identical poses": {"POSES": _aa(((1, 0, 0), 30), ((1, 0, 0), 30 + 1e-6),
-                                          ((1, 1e-7, 0), 30), ((1, 0, 1e-7), 30 - 1e-6)),
-                             "TIMES": [0.0, 1.0, 2.0, 3.0]},
+    "near-identical poses": {
+        "POSES": _aa(
+            ((1, 0, 0), 30), ((1, 0, 0), 30 + 1e-6), ((1, 1e-7, 0), 30), ((1, 0, 1e-7), 30 - 1e-6)
+        ),
+        "TIMES": [0.0, 1.0, 2.0, 3.0],
+    },
     "intervals 1000 times apart": {
-        "POSES": _aa(((1, 0, 0), 0), ((1, 0, 0), 40), ((0, 1, 0), 40), ((0, 0, 1), 50),
-                     ((1, 1, 0), 70)),
-        "TIMES": [0.0, 1.0, 1.001, 2.001, 3.0]},
+        "POSES": _aa(
+            ((1, 0, 0), 0), ((1, 0, 0), 40), ((0, 1, 0), 40), ((0, 0, 1), 50), ((1, 1, 0), 70)
+        ),
+        "TIMES": [0.0, 1.0, 1.001, 2.001, 3.0],
+    },
     # to 10 decimals, as a reader would paste them (and as examples/formats/kuka.csv gives them)
     "paper's keys as quaternions": {"KEYS": np.round(qp.paper_key_poses(), 10).tolist()},
     # a half turn about x and back (either way round is as short: at that tie the log spline
     # takes the sign of the key that has a logarithm), then a full turn about z in 120 deg
     # steps, which reaches -1: the log-quaternion B-spline refuses the keys, the others compare
-    "a half turn there and back": {"KEYS": [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0],
-                                            [1.0, 0.0, 0.0, 0.0], [0.5, 0.0, 0.0, 0.75 ** 0.5],
-                                            [-0.5, 0.0, 0.0, 0.75 ** 0.5],
-                                            [-1.0, 0.0, 0.0, 0.0]]},
+    "a half turn there and back": {
+        "KEYS": [
+            [1.0, 0.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0, 0.0],
+            [0.5, 0.0, 0.0, 0.75**0.5],
+            [-0.5, 0.0, 0.0, 0.75**0.5],
+            [-1.0, 0.0, 0.0, 0.0],
+        ]
+    },
     # distinct keys closer than smoothness.HOLD_TOL (1e-9 rad): every segment counts as a hold
-    "poses 1e-9 deg apart": {"POSES": _aa(((1, 2, 3), 0), ((1, 2, 3), 1e-9), ((1, 2, 3), 2e-9),
-                                          ((1, 2, 3), 3e-9))},
+    "poses 1e-9 deg apart": {
+        "POSES": _aa(((1, 2, 3), 0), ((1, 2, 3), 1e-9), ((1, 2, 3), 2e-9), ((1, 2, 3), 3e-9))
+    },
 }
 
 
@@ -107,8 +132,11 @@ def _uneven_times(n):
 def case_keys(case):
     """The keys of a case as the notebooks read them (not yet sign-corrected)."""
     c = CASES[case]
-    return (np.asarray(c["KEYS"], float) if "KEYS" in c
-            else qp.keys_from_axis_angles([(tuple(a), d) for a, d in c["POSES"]]))
+    return (
+        np.asarray(c["KEYS"], float)
+        if "KEYS" in c
+        else qp.keys_from_axis_angles([(tuple(a), d) for a, d in c["POSES"]])
+    )
 
 
 # ---- running and checking one notebook -------------------------------------------------------
@@ -137,10 +165,10 @@ def parameters(notebook: str, case: str, figures: Path) -> dict:
     p = {k: v for k, v in c.items() if k != "TIMES"}
     if "TIMES" in known:
         p["TIMES"] = c["TIMES"] if "TIMES" in c else _uneven_times(len(case_keys(case)))
-    if "POSES" in p or "KEYS" in p:                    # one of the two, the other None
+    if "POSES" in p or "KEYS" in p:  # one of the two, the other None
         p.setdefault("POSES", None)
         p.setdefault("KEYS", None)
-    if "POSITIONS" in known:                          # 11: the TCP on a climbing helix
+    if "POSITIONS" in known:  # 11: the TCP on a climbing helix
         p["POSITIONS"] = tool_positions(len(case_keys(case)))
     p.update({k: v for k, v in {**FAST, **FAST_09}.items() if k in known})
     if "FIGURES" in known:
@@ -155,11 +183,17 @@ def run(notebook: str, params: dict, warm: WarmKernel | None = None):
     nb = nbformat.read(NOTEBOOKS / notebook, as_version=4)
     engine = {"engine_name": ENGINE, "warm": warm} if warm is not None else {"cwd": str(NOTEBOOKS)}
     try:
-        out = papermill.execute_notebook(nb, None, parameters=params, kernel_name="python3",
-                                         progress_bar=False, execution_timeout=120, **engine)
+        out = papermill.execute_notebook(
+            nb,
+            None,
+            parameters=params,
+            kernel_name="python3",
+            progress_bar=False,
+            execution_timeout=120,
+            **engine,
+        )
     except papermill.PapermillExecutionError as exc:
-        pytest.fail(f"{notebook}, cell {exc.cell_index}: {exc.ename}: {exc.evalue}",
-                    pytrace=False)
+        pytest.fail(f"{notebook}, cell {exc.cell_index}: {exc.ename}: {exc.evalue}", pytrace=False)
     # How printed text is split into stream outputs depends on when the kernel flushed it
     # ("...values:" and " False" can come as two): merge consecutive streams, as the report
     # build and nbval do, so that a line is judged whole
@@ -172,15 +206,19 @@ def _text(out) -> str:
         return out.text
     if out.output_type == "error":
         return f"{out.ename}: {out.evalue}"
-    parts = [v if isinstance(v, str) else "".join(v)
-             for k, v in out.get("data", {}).items() if k.startswith("text/")]
+    parts = [
+        v if isinstance(v, str) else "".join(v)
+        for k, v in out.get("data", {}).items()
+        if k.startswith("text/")
+    ]
     return "\n".join(parts)
 
 
 def printed(nb) -> str:
     """Everything the notebook printed or displayed as text."""
-    return "\n".join(_text(o) for c in nb.cells if c.cell_type == "code"
-                     for o in c.get("outputs", []))
+    return "\n".join(
+        _text(o) for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])
+    )
 
 
 def _finite(v) -> int:
@@ -199,10 +237,16 @@ def plotly_is_empty(fig) -> bool:
     finite point."""
     traces = fig.get("data", [])
     curves = [t for t in traces if "lines" in t.get("mode", "")]
-    points = [t for t in traces if t.get("mode") == "markers"
-              and t.get("name", "").endswith("(stays at one point)")]
-    return (not curves and not points) or any(_finite(t.get("x", [])) < 2 for t in curves) \
+    points = [
+        t
+        for t in traces
+        if t.get("mode") == "markers" and t.get("name", "").endswith("(stays at one point)")
+    ]
+    return (
+        (not curves and not points)
+        or any(_finite(t.get("x", [])) < 2 for t in curves)
         or any(_finite(t.get("x", [])) != 1 for t in points)
+    )
 
 
 #: The share of strongly coloured pixels below which a line plot counts as empty. Its data
@@ -257,14 +301,16 @@ def problems(nb, figures: Path | None = None, expected_files=(), plotly_twins=Fa
                 found.append(f"{where}: stderr: {out.text[:200]!r}")
             text = _text(out)
             for m in re.finditer(r"\bnan\b", text, re.I):
-                found.append(f"{where}: prints nan: "
-                             f"{text[max(0, m.start() - 60):m.end() + 20]!r}")
+                found.append(
+                    f"{where}: prints nan: {text[max(0, m.start() - 60) : m.end() + 20]!r}"
+                )
             data = out.get("data", {})
             if PLOTLY_MIME in data and plotly_is_empty(data[PLOTLY_MIME]):
                 found.append(f"{where}: a plotly figure without a curve")
             if "image/png" in data:
-                bad = png_problem(base64.b64decode(data["image/png"]),
-                                  line_plot=PLOTLY_MIME not in data)
+                bad = png_problem(
+                    base64.b64decode(data["image/png"]), line_plot=PLOTLY_MIME not in data
+                )
                 if bad:
                     found.append(f"{where}: {bad}")
     if figures is not None:
@@ -279,6 +325,7 @@ def problems(nb, figures: Path | None = None, expected_files=(), plotly_twins=Fa
 
 
 # ---- the battery: one class per notebook -----------------------------------------------------
+
 
 @pytest.fixture(scope="session")
 def warm():
@@ -295,7 +342,7 @@ class Battery:
 
     notebook: str = ""
     figures: tuple = ()
-    plotly_twins = False        # the figure files are static twins of plotly figures (04)
+    plotly_twins = False  # the figure files are static twins of plotly figures (04)
 
     def expected_figures(self, case):
         return self.figures
@@ -305,8 +352,12 @@ class Battery:
         params = parameters(self.notebook, case, tmp_path)
         nb = run(self.notebook, params, warm)
         assert nb.cells[2].metadata.get("tags") == ["injected-parameters"]
-        found = problems(nb, tmp_path if "FIGURES" in params else None,
-                         self.expected_figures(case), self.plotly_twins)
+        found = problems(
+            nb,
+            tmp_path if "FIGURES" in params else None,
+            self.expected_figures(case),
+            self.plotly_twins,
+        )
         assert not found, "\n".join(found)
         keys = case_keys(case)
         self.expect(printed(nb), case, keys, nb)
@@ -354,18 +405,25 @@ class TestSphereCurves(Battery):
             assert one_point + "the poses are the same to within" in text
         else:
             assert one_point not in text
-        labels = [t.get("text") for c in nb.cells for o in c.get("outputs", [])
-                  for t in o.get("data", {}).get(PLOTLY_MIME, {}).get("data", [])
-                  if t.get("name") == "key points"]
+        labels = [
+            t.get("text")
+            for c in nb.cells
+            for o in c.get("outputs", [])
+            for t in o.get("data", {}).get(PLOTLY_MIME, {}).get("data", [])
+            if t.get("name") == "key points"
+        ]
         assert len(labels) == 3
-        if case == "all about body y":                # one label for the keys' one image
+        if case == "all about body y":  # one label for the keys' one image
             assert all(x == ["Q1, Q2 = K1, Q3 = K2, Q4"] for x in labels), labels
         elif case == "held pose":
             assert all(x == ["Q1", "Q2 = K1, Q3 = K2", "Q4"] for x in labels), labels
         # every key is named once, in order; keys with one image share a label
         images = qp.hopf(qp.Curve(keys, "squad").keys)
-        distinct = sum(1 for j, p in enumerate(images)
-                       if not any(np.linalg.norm(p - q) < 1e-6 for q in images[:j]))
+        distinct = sum(
+            1
+            for j, p in enumerate(images)
+            if not any(np.linalg.norm(p - q) < 1e-6 for q in images[:j])
+        )
         for x in labels:
             named = [int(n) for n in re.findall(r"Q(\d+)", ", ".join(x))]
             assert sorted(named) == list(range(1, len(keys) + 1)) and len(x) == distinct, x
@@ -373,8 +431,12 @@ class TestSphereCurves(Battery):
 
 class TestAngularVelocity(Battery):
     notebook = "05-angular-velocity.ipynb"
-    figures = ("fig3a-slerp-angular-velocity-world.png", "fig3b-squad-angular-velocity-world.png",
-               "fig3c-slerp-angular-velocity-body.png", "fig3d-squad-angular-velocity-body.png")
+    figures = (
+        "fig3a-slerp-angular-velocity-world.png",
+        "fig3b-squad-angular-velocity-world.png",
+        "fig3c-slerp-angular-velocity-body.png",
+        "fig3d-squad-angular-velocity-body.png",
+    )
 
     def expect(self, text, case, keys, nb):
         knots = knots_of(keys)
@@ -391,23 +453,27 @@ class TestInterpolatorsCompared(Battery):
 
     def expect(self, text, case, keys, nb):
         assert "paper example: 3 keys" in text
-        second = ("paper example (as given)" if case == "paper's keys as quaternions"
-                  else "your poses")
+        second = (
+            "paper example (as given)" if case == "paper's keys as quaternions" else "your poses"
+        )
         assert f"{second}: {len(keys)} keys" in text
         # a method refused for the second motion (and so for it with the hold) is named
         refused = ["log_bspline"] if case == "a half turn there and back" else []
-        if refused:     # at the full turn's end, not at the half turn's tie (keys[2])
+        if refused:  # at the full turn's end, not at the half turn's tie (keys[2])
             assert "your poses: log_bspline is refused for these keys: keys[5] is" in text
-        found = re.findall(r"^(your poses|with the hold): (\w+) is refused for these keys",
-                           text, re.M)
-        assert found == [(motion, m) for motion in ("your poses", "with the hold")
-                         for m in refused], found
+        found = re.findall(
+            r"^(your poses|with the hold): (\w+) is refused for these keys", text, re.M
+        )
+        assert found == [
+            (motion, m) for motion in ("your poses", "with the hold") for m in refused
+        ], found
         for m in ("slerp", "squad", "squad_timed", "spline", "c2", "log_bspline"):
             # in the tables of the paper, the second motion and the hold
             assert len(re.findall(rf"^{m}\s", text, re.M)) >= (1 if m in refused else 3), m
         # the frame-invariance claim is withheld where consecutive keys are a half turn apart
-        assert ("turn by half a turn" in text) == (case in ("half turns as quaternions",
-                                                           "a half turn there and back"))
+        assert ("turn by half a turn" in text) == (
+            case in ("half turns as quaternions", "a half turn there and back")
+        )
 
 
 class TestTimeAwareKeys(Battery):
@@ -435,23 +501,25 @@ STILL = ("near-identical poses", "poses 1e-9 deg apart")
 class TestPathToMotion(Battery):
     notebook = "09-from-path-to-motion.ipynb"
     figures = ("fig9a-paper-timed-motions.png", "fig9b-seam-timed-motions.png")
+
     def expected_figures(self, case):
         # poses that do not turn: nothing to time, no figure of the second motion
         return self.figures[:1] if case in STILL else self.figures
 
     def expect(self, text, case, keys, nb):
         assert "limits: |omega| <= 1 rad/s, |alpha| <= 2 rad/s^2" in text
-        second = ("paper example (as given)" if case == "paper's keys as quaternions"
-                  else "your poses")
+        second = (
+            "paper example (as given)" if case == "paper's keys as quaternions" else "your poses"
+        )
         assert f"paper example: 3 keys; {second}: {len(keys)} keys" in text
         methods = ["slerp", "squad", "squad_timed", "spline", "c2", "log_bspline"]
         rows = re.findall(rf"^({'|'.join(methods)})\s+\d", text, re.M)
         not_timed = re.findall(rf"^({'|'.join(methods)}): not timed: (.*)$", text, re.M)
         if case in STILL:
-            assert rows == methods                      # the paper's example only
+            assert rows == methods  # the paper's example only
             assert [m for m, _ in not_timed] == methods
             assert all("does not turn" in why for _, why in not_timed)
-        elif case == "a half turn there and back":     # the log spline refuses the keys
+        elif case == "a half turn there and back":  # the log spline refuses the keys
             assert rows == methods + methods[:-1]
             assert not_timed == [("log_bspline", not_timed[0][1])] and "-1" in not_timed[0][1]
         else:
@@ -459,8 +527,12 @@ class TestPathToMotion(Battery):
         # the paper's ranking is the same whatever the second motion; the second's names a
         # method that was timed, and those it cannot be told from within their accuracies
         assert "paper example, fastest path to execute: c2 (ties: none)" in text
-        ranked = re.findall(rf"^{re.escape(second)}, fastest path to execute: (\w+) "
-                            r"\(ties: (.*)\)$", text, re.M)
+        ranked = re.findall(
+            rf"^{re.escape(second)}, fastest path to execute: (\w+) "
+            r"\(ties: (.*)\)$",
+            text,
+            re.M,
+        )
         if case in STILL:
             assert not ranked
         else:
@@ -486,16 +558,16 @@ class TestToolPath(Battery):
         # the durations table: every method built is timed (the TCP always moves here), and
         # where the orientation does not turn its columns say so
         rows = re.findall(rf"^({'|'.join(methods)})\s+\d+\.\d{{3}}\s+(\S+)", text, re.M)
-        assert [m for m, _ in rows][:len(built)] == built, rows
+        assert [m for m, _ in rows][: len(built)] == built, rows
         if case in STILL:
-            assert all(alone == "-" for _, alone in rows[:len(built)])
+            assert all(alone == "-" for _, alone in rows[: len(built)])
         assert "not timed" not in text
         assert "angular velocity      binds" in text
 
 
 # ---- the warm kernel -------------------------------------------------------------------------
 
-_PROBE = r'''
+_PROBE = r"""
 print("names:", sorted(k for k in globals() if not k.startswith("_") and k not in
                        ("In", "Out", "exit", "quit", "get_ipython", "open")))
 import os, random, warnings
@@ -509,9 +581,9 @@ print("figures open:", len(plt.get_fignums()))
 print("warning filters:", len(warnings.filters))
 warnings.warn("shown once per location")
 print("execution count:", get_ipython().execution_count)
-'''
+"""
 
-_MUTATE = r'''
+_MUTATE = r"""
 import os, warnings
 import matplotlib, matplotlib.pyplot as plt, numpy as np, plotly.io as pio
 LEFT_BEHIND = 1
@@ -522,15 +594,18 @@ matplotlib.rcParams["lines.linewidth"] = 9.0
 pio.renderers.default = "json"
 plt.figure()
 warnings.simplefilter("ignore")
-'''
+"""
 
 
 def _probe_notebook(tmp_path, *sources):
     from nbformat.v4 import new_code_cell, new_notebook
 
     nb = new_notebook(cells=[new_code_cell(s) for s in sources])
-    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
-                                 "language": "python"}
+    nb.metadata["kernelspec"] = {
+        "name": "python3",
+        "display_name": "Python 3",
+        "language": "python",
+    }
     return nb
 
 
@@ -557,12 +632,20 @@ def _outputs(nb):
 def test_warm_kernel_replaces_a_kernel_that_died(tmp_path):
     """A run that kills the kernel fails, named; the next run gets a new kernel (snapshot
     taken) instead of failing on the dead one, as every later run of the worker would."""
-    def warm_run(nb, warm):
-        return papermill.execute_notebook(copy.deepcopy(nb), None, engine_name=ENGINE, warm=warm,
-                                          kernel_name="python3", progress_bar=False)
 
-    alive = _probe_notebook(tmp_path, "import numpy\nprint('alive', numpy.get_printoptions()"
-                                      "['precision'])")
+    def warm_run(nb, warm):
+        return papermill.execute_notebook(
+            copy.deepcopy(nb),
+            None,
+            engine_name=ENGINE,
+            warm=warm,
+            kernel_name="python3",
+            progress_bar=False,
+        )
+
+    alive = _probe_notebook(
+        tmp_path, "import numpy\nprint('alive', numpy.get_printoptions()['precision'])"
+    )
     with WarmKernel(NOTEBOOKS) as warm:
         assert "alive 8" in printed(warm_run(alive, warm))
         with pytest.raises(Exception, match="(?i)dead|died"):
@@ -582,17 +665,30 @@ def test_warm_kernel_does_not_leak(tmp_path):
     file."""
     probe = _probe_notebook(tmp_path, _PROBE)
     mutate = _probe_notebook(tmp_path, _PROBE, _MUTATE)
-    fresh = papermill.execute_notebook(copy.deepcopy(probe), None, kernel_name="python3",
-                                       progress_bar=False, cwd=str(NOTEBOOKS))
+    fresh = papermill.execute_notebook(
+        copy.deepcopy(probe), None, kernel_name="python3", progress_bar=False, cwd=str(NOTEBOOKS)
+    )
     nb05 = "05-angular-velocity.ipynb"
     a, b = "twelve poses", "paper's keys as quaternions"
     bad = parameters(nb05, "two poses", tmp_path / "bad")
     bad["POSES"] = _aa(((0, 0, 0), 30), ((0, 1, 0), 50))
     with WarmKernel(NOTEBOOKS) as warm:
-        first = papermill.execute_notebook(copy.deepcopy(mutate), None, engine_name=ENGINE,
-                                           warm=warm, kernel_name="python3", progress_bar=False)
-        again = papermill.execute_notebook(copy.deepcopy(probe), None, engine_name=ENGINE,
-                                           warm=warm, kernel_name="python3", progress_bar=False)
+        first = papermill.execute_notebook(
+            copy.deepcopy(mutate),
+            None,
+            engine_name=ENGINE,
+            warm=warm,
+            kernel_name="python3",
+            progress_bar=False,
+        )
+        again = papermill.execute_notebook(
+            copy.deepcopy(probe),
+            None,
+            engine_name=ENGINE,
+            warm=warm,
+            kernel_name="python3",
+            progress_bar=False,
+        )
         nb04 = "04-sphere-curves.ipynb"
         run(nb04, parameters(nb04, a, tmp_path / "a"), warm)
         with pytest.raises(pytest.fail.Exception) as exc:
@@ -603,14 +699,15 @@ def test_warm_kernel_does_not_leak(tmp_path):
     assert _outputs(again) == _outputs(fresh)
     text = printed(again)
     assert "names: []" in text and "cwd: notebooks" in text
-    assert "shown once per location" in text          # the warning is shown again
-    np.random.seed(7)                                 # the random state was reset, not seeded
+    assert "shown once per location" in text  # the warning is shown again
+    np.random.seed(7)  # the random state was reset, not seeded
     assert f"random: {np.random.random()}" not in text
 
     assert re.match(r"05-angular-velocity\.ipynb, cell 3: ValueError: .*axis", str(exc.value))
     fresh_b = run(nb05, parameters(nb05, b, tmp_path / "c"))
-    assert [c.get("execution_count") for c in warm_b.cells] == \
-        [c.get("execution_count") for c in fresh_b.cells]
+    assert [c.get("execution_count") for c in warm_b.cells] == [
+        c.get("execution_count") for c in fresh_b.cells
+    ]
     assert _outputs(warm_b) == _outputs(fresh_b)
     files = sorted(p.name for p in (tmp_path / "c").iterdir())
     assert files == sorted(p.name for p in (tmp_path / "b").iterdir()) and len(files) == 4
@@ -624,6 +721,7 @@ def test_the_checks_can_fail():
     grey PNG shown with a plotly figure that has a curve passes."""
     import matplotlib
     from nbformat.v4 import new_code_cell, new_output
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -636,12 +734,19 @@ def test_the_checks_can_fail():
         return base64.b64encode(buf.getvalue()).decode()
 
     line = png(lambda ax: ax.plot([0, 1, 2], [0, 1, 0], label="a"))
-    legend_only = png(lambda ax: (ax.plot([], [], label="a"), ax.plot([], [], label="b"),
-                                  ax.legend()))
+    legend_only = png(
+        lambda ax: (ax.plot([], [], label="a"), ax.plot([], [], label="b"), ax.legend())
+    )
     blank = png(lambda ax: ax.set_axis_off())
     sphere = {"type": "surface", "x": [[0.0, 1.0]], "y": [[0.0, 1.0]], "z": [[0.0, 1.0]]}
-    curve = {"type": "scatter3d", "mode": "lines", "x": {"dtype": "f4", "bdata": base64.b64encode(
-        np.array([0.5, 1.0], "f4").tobytes()).decode()}}
+    curve = {
+        "type": "scatter3d",
+        "mode": "lines",
+        "x": {
+            "dtype": "f4",
+            "bdata": base64.b64encode(np.array([0.5, 1.0], "f4").tobytes()).decode(),
+        },
+    }
     nan_curve = {"type": "scatter3d", "mode": "lines", "x": [None, None]}
     cell = new_code_cell("")
     cell.outputs = [
@@ -652,8 +757,9 @@ def test_the_checks_can_fail():
         new_output("display_data", data={"image/png": line}),
         new_output("display_data", data={"image/png": legend_only}),
         new_output("display_data", data={"image/png": blank}),
-        new_output("display_data", data={PLOTLY_MIME: {"data": [sphere, curve]},
-                                         "image/png": legend_only}),    # judged by the plotly
+        new_output(
+            "display_data", data={PLOTLY_MIME: {"data": [sphere, curve]}, "image/png": legend_only}
+        ),  # judged by the plotly
         new_output("display_data", data={PLOTLY_MIME: {"data": [sphere]}}),
         new_output("display_data", data={PLOTLY_MIME: {"data": [sphere, curve, nan_curve]}}),
     ]

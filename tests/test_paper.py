@@ -36,8 +36,9 @@ def test_printed_keys_are_off_unit_norm_by_rounding():
 
 
 def test_auxiliary_s1_s3_reproduce(results):
-    np.testing.assert_allclose(results["controls"][[0, 2]], paper.PRINTED_CONTROLS[[0, 2]],
-                               atol=HALF, rtol=0)
+    np.testing.assert_allclose(
+        results["controls"][[0, 2]], paper.PRINTED_CONTROLS[[0, 2]], atol=HALF, rtol=0
+    )
 
 
 def test_printed_s2_does_not_follow_from_eq9(results):
@@ -52,7 +53,7 @@ def test_no_simple_slip_reproduces_the_printed_s2():
     rows = paper.s2_variants()
     names = [r[0] for r in rows]
     assert "eq. (9) as printed" in names and len(rows) == 14
-    assert min(d for _, _, d in rows) > 0.009          # none within 3-decimal rounding
+    assert min(d for _, _, d in rows) > 0.009  # none within 3-decimal rounding
     close = [s for _, s, d in rows if d < 0.011]
     assert all(-0.0185 < s[2] < -0.017 for s in close)  # y stays near -0.018, not -0.008
     eq9 = dict((n, s) for n, s, _ in rows)["eq. (9) as printed"]
@@ -82,7 +83,10 @@ def test_table1_hopf_reproduces_except_three_named_cells(results):
     #   (1, 3, 1): Y at t = 0.5 printed 0.587, ours 0.58646 (4e-5 beyond rounding);
     #   (1, 4, 0): X at t = 0.8 printed 0.077, ours 0.07649 (1e-5 beyond rounding).
     assert cells_beyond_rounding(results["table1_hopf"], paper.PRINTED_TABLE1_HOPF) == {
-        (0, 4, 0), (1, 3, 1), (1, 4, 0)}
+        (0, 4, 0),
+        (1, 3, 1),
+        (1, 4, 0),
+    }
     d = np.abs(results["table1_hopf"] - paper.PRINTED_TABLE1_HOPF)
     assert d[1, 3, 1] < 0.00055 and d[1, 4, 0] < 0.00052
 
@@ -91,8 +95,9 @@ def test_rounded_keys_do_not_explain_table1():
     # Hypothesis rejected: the paper computed from its rounded keys. That puts 9 cells of
     # Table 1 beyond rounding, against 3 from the exact keys.
     q, p = paper.segment_tables(qp.normalize(paper.PRINTED_KEYS), "slerp")
-    n = (len(cells_beyond_rounding(q, paper.PRINTED_TABLE1_Q))
-         + len(cells_beyond_rounding(p, paper.PRINTED_TABLE1_HOPF)))
+    n = len(cells_beyond_rounding(q, paper.PRINTED_TABLE1_Q)) + len(
+        cells_beyond_rounding(p, paper.PRINTED_TABLE1_HOPF)
+    )
     assert n == 9
 
 
@@ -105,14 +110,16 @@ def test_table1_x_at_t08_is_a_misprint(results):
     assert abs(x_from_printed_q - ours) < 2 * (abs(w) + abs(x)) * 0.0005
     assert abs(x_from_printed_q - 0.147) > 0.0015
     # and Y, Z of the same printed point agree with ours
-    np.testing.assert_allclose(results["table1_hopf"][0, 4, 1:],
-                               paper.PRINTED_TABLE1_HOPF[0, 4, 1:], atol=HALF)
+    np.testing.assert_allclose(
+        results["table1_hopf"][0, 4, 1:], paper.PRINTED_TABLE1_HOPF[0, 4, 1:], atol=HALF
+    )
 
 
 def test_table2_endpoints_reproduce(results):
     for key in ("table2_q", "table2_printed_s_q"):
-        np.testing.assert_allclose(results[key][:, [0, -1]], paper.PRINTED_TABLE2_Q[:, [0, -1]],
-                                   atol=HALF, rtol=0)
+        np.testing.assert_allclose(
+            results[key][:, [0, -1]], paper.PRINTED_TABLE2_Q[:, [0, -1]], atol=HALF, rtol=0
+        )
 
 
 def test_table2_interior_follows_the_printed_s2(results):
@@ -123,8 +130,9 @@ def test_table2_interior_follows_the_printed_s2(results):
     with_printed_s = np.abs(results["table2_printed_s_q"] - paper.PRINTED_TABLE2_Q).max()
     assert ours > 0.0045
     assert with_printed_s < 0.0025
-    assert (len(cells_beyond_rounding(results["table2_printed_s_q"], paper.PRINTED_TABLE2_Q))
-            < len(cells_beyond_rounding(results["table2_q"], paper.PRINTED_TABLE2_Q)))
+    assert len(cells_beyond_rounding(results["table2_printed_s_q"], paper.PRINTED_TABLE2_Q)) < len(
+        cells_beyond_rounding(results["table2_q"], paper.PRINTED_TABLE2_Q)
+    )
 
 
 def test_table2_row_01_printed_w_is_a_misprint(results):
@@ -159,7 +167,7 @@ def test_the_least_squares_s2_behind_table2_is_near_the_printed_one():
     fit = paper.fit_s2_to_table2()
     np.testing.assert_allclose(np.linalg.norm(fit.s2), 1.0, atol=1e-12)
     assert fit.cells == 32 and fit.distance_to_printed < 0.002 and fit.distance_to_eq9 > 0.01
-    assert abs(fit.s2[2] - paper.PRINTED_CONTROLS[1, 2]) < 0.002      # y: the printed side
+    assert abs(fit.s2[2] - paper.PRINTED_CONTROLS[1, 2]) < 0.002  # y: the printed side
     assert abs(fit.s2[2] - qp.squad_controls(qp.paper_key_poses())[1, 2]) > 0.01
     # it is a minimum: perturbing S2 along any tangent direction only increases the misfit
     keys = qp.paper_key_poses()
@@ -181,18 +189,21 @@ def test_the_least_squares_s2_behind_table2_is_near_the_printed_one():
         paper.fit_s2_to_table2(exclude=[(s, r) for s in (0, 1) for r in (1, 2, 3, 4)])
 
 
-@pytest.mark.parametrize("poses, times, t_values, expected", [
-    (paper.PAPER_POSES, None, None, True),
-    (list(paper.PAPER_POSES), [0, 1, 2], paper.PAPER_T, True),
-    (qp.paper_key_poses(), None, None, True),
-    (-qp.paper_key_poses(), None, None, True),                # the same poses, other signs
-    (paper.PAPER_POSES[:2], None, None, False),
-    (paper.PAPER_POSES + paper.PAPER_POSES[:1], None, None, False),
-    ([((1, 0, 0), 45), ((0, 0, 1), 60), ((1, 2, 3), 15.1)], None, None, False),
-    (paper.PAPER_POSES, [0, 1, 3], None, False),
-    (paper.PAPER_POSES, None, [0, 0.5, 1], False),
-    ("nonsense", None, None, False),
-    (None, None, None, False),
-])
+@pytest.mark.parametrize(
+    "poses, times, t_values, expected",
+    [
+        (paper.PAPER_POSES, None, None, True),
+        (list(paper.PAPER_POSES), [0, 1, 2], paper.PAPER_T, True),
+        (qp.paper_key_poses(), None, None, True),
+        (-qp.paper_key_poses(), None, None, True),  # the same poses, other signs
+        (paper.PAPER_POSES[:2], None, None, False),
+        (paper.PAPER_POSES + paper.PAPER_POSES[:1], None, None, False),
+        ([((1, 0, 0), 45), ((0, 0, 1), 60), ((1, 2, 3), 15.1)], None, None, False),
+        (paper.PAPER_POSES, [0, 1, 3], None, False),
+        (paper.PAPER_POSES, None, [0, 0.5, 1], False),
+        ("nonsense", None, None, False),
+        (None, None, None, False),
+    ],
+)
 def test_is_paper_example_is_one_guard_for_every_notebook(poses, times, t_values, expected):
     assert paper.is_paper_example(poses, times, t_values) is expected

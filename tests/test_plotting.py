@@ -16,14 +16,17 @@ from quatplan import plotting  # noqa: E402
 @pytest.fixture
 def curves(paper_keys):
     u = np.linspace(0, 2, 201)
-    return {"SLERP": qp.hopf_curve(paper_keys, u, "slerp"),
-            "SQUAD": qp.hopf_curve(paper_keys, u, "squad")}
+    return {
+        "SLERP": qp.hopf_curve(paper_keys, u, "slerp"),
+        "SQUAD": qp.hopf_curve(paper_keys, u, "squad"),
+    }
 
 
 def test_sphere_figure_traces(curves, paper_keys):
     pts = {f"Q{i + 1}": p for i, p in enumerate(qp.hopf(paper_keys))}
-    fig = plotting.sphere_figure(curves, pts, title="t",
-                                 camera_eye=plotting.camera_eye_towards(pts["Q2"]))
+    fig = plotting.sphere_figure(
+        curves, pts, title="t", camera_eye=plotting.camera_eye_towards(pts["Q2"])
+    )
     types = [t.type for t in fig.data]
     assert types == ["surface", "scatter3d", "scatter3d", "scatter3d"]
     assert [t.name for t in fig.data[1:3]] == ["SLERP", "SQUAD"]
@@ -111,21 +114,26 @@ def test_hopf_and_axes_figure(paper_keys):
     assert len(fig.axes) == 2
     assert [t.get_text() for t in fig.axes[0].get_legend().get_texts()] == ["Hopf image"]
     assert [t.get_text() for t in fig.axes[1].get_legend().get_texts()] == [
-        "body x", "body y", "body z"]
+        "body x",
+        "body y",
+        "body z",
+    ]
     plt.close(fig)
     with pytest.raises(ValueError, match=r"axes_traces with shape \(21, 3, 3\)"):
         plotting.hopf_and_axes_figure(qp.hopf(q), np.zeros((20, 3, 3)))
 
 
 def test_sphere_figure_is_compact_float32(paper_keys):
-    fig = plotting.sphere_figure({"a": qp.hopf(qp.interpolate(paper_keys, np.linspace(0, 2, 11)))},
-                                 {"K": qp.hopf(paper_keys[1])})
+    fig = plotting.sphere_figure(
+        {"a": qp.hopf(qp.interpolate(paper_keys, np.linspace(0, 2, 11)))},
+        {"K": qp.hopf(paper_keys[1])},
+    )
     data = plotting.plotly_json(fig)["data"]
     assert [t["type"] for t in data] == ["surface", "scatter3d", "scatter3d"]
-    assert all(t[k]["dtype"] == "f4" for t in data for k in "xyz")   # 4 bytes a number
-    assert data[0]["z"]["shape"] == "25, 49"                          # the coarser mesh
+    assert all(t[k]["dtype"] == "f4" for t in data for k in "xyz")  # 4 bytes a number
+    assert data[0]["z"]["shape"] == "25, 49"  # the coarser mesh
     template = plotting.plotly_json(fig)["layout"]["template"]["data"]
-    assert set(template) <= {"surface", "scatter3d"}                   # unused defaults gone
+    assert set(template) <= {"surface", "scatter3d"}  # unused defaults gone
 
 
 def test_figure_bundle_is_deterministic_with_a_static_png(paper_keys):
@@ -160,15 +168,15 @@ def test_show_figure_displays_one_bundle_and_closes_the_static(monkeypatch, pape
     plotting.show_figure(fig, static, dpi=40)
     assert len(shown) == 1 and shown[0][1] is True
     assert set(shown[0][0]) == {plotting.PLOTLY_MIME, "image/png", "text/plain"}
-    assert not plt.fignum_exists(static.number)                   # not shown a second time
+    assert not plt.fignum_exists(static.number)  # not shown a second time
 
 
 def test_figure_html_draws_with_a_page_wide_plotly_js(paper_keys):
     fig = plotting.sphere_figure({"a": qp.hopf(paper_keys)})
     html = plotting.figure_html(plotting.plotly_json(fig), "figure-7")
-    assert 'id="figure-7"' in html and 'Plotly.newPlot(' in html
+    assert 'id="figure-7"' in html and "Plotly.newPlot(" in html
     assert "<script src=" not in html and "mathjax" not in html.lower()
-    assert len(html) < 100_000                                     # no plotly.js inside
+    assert len(html) < 100_000  # no plotly.js inside
     assert html == plotting.figure_html(plotting.plotly_json(fig), "figure-7")
 
 
@@ -195,8 +203,8 @@ def test_save_figure_shows_the_file_it_wrote(monkeypatch, tmp_path, paper_keys):
     assert len(shown) == 1 and shown[0].format == "png"
     written = Image.open(path)
     inline = Image.open(io.BytesIO(shown[0].data))
-    assert written.size == (768, 432)                       # 6.4 x 3.6 in at 120 dpi
-    assert inline.size == (512, 288) and inline.mode == "P"     # at plotting.INLINE_DPI, compact
+    assert written.size == (768, 432)  # 6.4 x 3.6 in at 120 dpi
+    assert inline.size == (512, 288) and inline.mode == "P"  # at plotting.INLINE_DPI, compact
     # the same picture: the file, averaged down and compacted, is what is shown
     assert shown[0].data == _averaged_down(path, inline.size)
 
@@ -211,7 +219,8 @@ def test_legends_are_outside_the_curves(make, paper_keys):
         fig = plotting.angular_velocity_axes(qp.angular_velocity_segments(paper_keys, 11, "squad"))
     elif make == "speed_acceleration_figure":
         fig = plotting.speed_acceleration_figure(
-            sample_rates(paper_keys, ["slerp", "squad"], per_segment=11), "x", knots=[1.0])
+            sample_rates(paper_keys, ["slerp", "squad"], per_segment=11), "x", knots=[1.0]
+        )
     legends = [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None]
     assert len(legends) == 1
     fig.canvas.draw()
@@ -219,12 +228,11 @@ def test_legends_are_outside_the_curves(make, paper_keys):
     for ax in fig.axes:
         assert not box.overlaps(ax.get_window_extent()), make
     assert box.x0 >= fig.axes[-1].get_window_extent().x1
-    assert box.x1 <= fig.bbox.x1 + 1                         # and inside the figure
+    assert box.x1 <= fig.bbox.x1 + 1  # and inside the figure
     plt.close(fig)
 
 
-def test_show_figure_can_write_the_static_rendering_drawn_once(monkeypatch, tmp_path,
-                                                               paper_keys):
+def test_show_figure_can_write_the_static_rendering_drawn_once(monkeypatch, tmp_path, paper_keys):
     import base64
     import io
 
@@ -239,8 +247,8 @@ def test_show_figure_can_write_the_static_rendering_drawn_once(monkeypatch, tmp_
     assert path == tmp_path / "fig2a-test-sphere.png" and not plt.fignum_exists(static.number)
     written = Image.open(path)
     bundled = Image.open(io.BytesIO(base64.b64decode(shown[0]["image/png"])))
-    assert written.size == (660, 660)                          # 5.5 in at 120 dpi
-    assert bundled.size == (495, 495)                          # resampled to 90 dpi
+    assert written.size == (660, 660)  # 5.5 in at 120 dpi
+    assert bundled.size == (495, 495)  # resampled to 90 dpi
     # the file, averaged down and compacted, is the bundle's picture: one drawing for both
     assert base64.b64decode(shown[0]["image/png"]) == _averaged_down(path, bundled.size)
     with pytest.raises(ValueError, match="save_as needs the static rendering"):
@@ -290,7 +298,7 @@ def test_resampling_shrinks_only_and_puts_transparency_on_white():
     Image.new("RGBA", (40, 20), (0, 0, 0, 0)).save(buf, format="png")
     small = Image.open(io.BytesIO(plotting._resampled(buf.getvalue(), 0.5)))
     assert small.size == (20, 10)
-    assert small.convert("RGB").getextrema() == ((255, 255),) * 3      # white, not black
+    assert small.convert("RGB").getextrema() == ((255, 255),) * 3  # white, not black
     for scale in (0, 1.5):
         with pytest.raises(ValueError, match=r"scale in \(0, 1\]"):
             plotting._resampled(buf.getvalue(), scale)
@@ -309,8 +317,9 @@ def test_the_notebooks_show_figures_through_the_package_only():
         assert "plt.show(" not in code and "display(fig" not in code, path.name
 
 
-def test_a_figure_saved_below_the_inline_resolution_is_shown_as_drawn(monkeypatch, tmp_path,
-                                                                        paper_keys):
+def test_a_figure_saved_below_the_inline_resolution_is_shown_as_drawn(
+    monkeypatch, tmp_path, paper_keys
+):
     import io
 
     import IPython.display
@@ -350,8 +359,9 @@ def test_timed_motions_are_small_multiples_on_one_time_axis(paper_keys):
     for line, trace in zip(axes.ravel(), fig.data, strict=True):
         np.testing.assert_array_equal(np.float32(line.lines[0].get_xdata()), trace.x)
     assert [a.text for a in fig.layout.annotations][::2] == [
-        f"{title}, |\u03c9| (rad/s)" for title in titles]
+        f"{title}, |\u03c9| (rad/s)" for title in titles
+    ]
     axes = [fig.layout[f"xaxis{k if k > 1 else ''}"] for k in range(1, 7)]
-    anchors = {a.matches for a in axes} - {None}          # one time axis for every panel
+    anchors = {a.matches for a in axes} - {None}  # one time axis for every panel
     assert len(anchors) == 1 and sum(a.matches is None for a in axes) <= 1
     plt.close("all")

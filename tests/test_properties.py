@@ -36,8 +36,20 @@ def _axis(draw):
 @st.composite
 def key_families(draw):
     """(family name, keys (n, 4), times or None)."""
-    family = draw(st.sampled_from(["random", "half turns", "opposite pairs", "179.999 deg",
-                                   "near-identical", "holds", "about body y", "full turns"]))
+    family = draw(
+        st.sampled_from(
+            [
+                "random",
+                "half turns",
+                "opposite pairs",
+                "179.999 deg",
+                "near-identical",
+                "holds",
+                "about body y",
+                "full turns",
+            ]
+        )
+    )
     n = draw(st.integers(2, 12))
     seed = draw(st.integers(0, 2**31 - 1))
     rng = np.random.default_rng(seed)
@@ -45,8 +57,9 @@ def key_families(draw):
     if family == "random":
         keys = _unit(rng.normal(size=(n, 4)))
     elif family in ("half turns", "179.999 deg", "near-identical"):
-        angle = {"half turns": np.pi, "179.999 deg": np.radians(179.999),
-                 "near-identical": 1e-6}[family]
+        angle = {"half turns": np.pi, "179.999 deg": np.radians(179.999), "near-identical": 1e-6}[
+            family
+        ]
         steps = qp.from_axis_angle(_unit(rng.normal(size=(n - 1, 3))), angle)
         keys = [q0]
         for s in steps:
@@ -109,11 +122,16 @@ def test_unit_and_through_the_keys(case):
             continue
         _, _, u = samples(curve)
         q = curve(u)
-        np.testing.assert_allclose(np.linalg.norm(q, axis=-1), 1.0, atol=1e-12,
-                                   err_msg=f"{method}, {family}")
+        np.testing.assert_allclose(
+            np.linalg.norm(q, axis=-1), 1.0, atol=1e-12, err_msg=f"{method}, {family}"
+        )
         for side in ("left", "right"):
-            assert_same_rotation(curve(curve.knots, side=side), keys, atol=1e-12,
-                                 err_msg=f"{method}, {side}, {family}")
+            assert_same_rotation(
+                curve(curve.knots, side=side),
+                keys,
+                atol=1e-12,
+                err_msg=f"{method}, {side}, {family}",
+            )
         assert np.all(np.isfinite(curve(u, 1))) and np.all(np.isfinite(curve(u, 2)))
         rep = qp.knot_smoothness(curve)
         if method in ("spline", "c2", "log_bspline"):
@@ -170,8 +188,9 @@ def test_rates_are_derivatives(case):
             wp, wm = curve.on_segments(i, h + e, 1), curve.on_segments(i, h - e, 1)
             fda = (wp - wm) / (2 * e * curve.dt[i])[:, None]
         a = curve(u, 2)
-        np.testing.assert_allclose(a, fda, atol=1e-5 * (1.0 + np.abs(a).max()),
-                                   err_msg=f"{method}, {family}")
+        np.testing.assert_allclose(
+            a, fda, atol=1e-5 * (1.0 + np.abs(a).max()), err_msg=f"{method}, {family}"
+        )
 
 
 @pytest.mark.slow
@@ -190,7 +209,9 @@ def test_verdicts_do_not_depend_on_the_unit_of_time(case, k):
         real = [x.omega_jump_rel > 1e-6 for x in ra]  # jumps above rounding scale exactly
         np.testing.assert_allclose(
             [x.omega_jump_rel for x, r in zip(ra, real, strict=True) if r],
-            [x.omega_jump_rel for x, r in zip(rb, real, strict=True) if r], rtol=1e-6)
+            [x.omega_jump_rel for x, r in zip(rb, real, strict=True) if r],
+            rtol=1e-6,
+        )
 
 
 @pytest.mark.slow
@@ -230,8 +251,14 @@ def test_verdicts_do_not_depend_on_the_size_of_the_motion(scale):
     rng = np.random.default_rng(5)
     rotvecs = np.cumsum(rng.normal(size=(6, 3)), axis=0) * 0.5
     keys = qp.from_axis_angle(rotvecs, np.linalg.norm(rotvecs, axis=1) * scale)
-    expected = {"slerp": (False, False), "squad": (False, False), "squad_timed": (True, False),
-                "spline": (True, True), "c2": (True, True), "log_bspline": (True, True)}
+    expected = {
+        "slerp": (False, False),
+        "squad": (False, False),
+        "squad_timed": (True, False),
+        "spline": (True, True),
+        "c2": (True, True),
+        "log_bspline": (True, True),
+    }
     for method, (c1, c2) in expected.items():
         rep = qp.knot_smoothness(keys, method, times=[0, 1, 1.5, 3, 3.2, 4])
         assert (rep.c1, rep.c2) == (c1, c2), (method, scale, rep)
@@ -248,7 +275,7 @@ def test_centripetal_times_keep_c2_close_to_slerp(case):
     times = qp.centripetal_times(keys, float(len(keys) - 1))
     shortest = qp.path_metrics(keys, "slerp", times=times).path_length
     length = qp.path_metrics(keys, "c2", times=times).path_length
-    if shortest == 0.0:       # every key one pose (opposite pairs, full turns): c2 holds still
+    if shortest == 0.0:  # every key one pose (opposite pairs, full turns): c2 holds still
         assert length <= 1e-12, family
     else:
         assert length <= 1.1 * shortest, (family, length, shortest)

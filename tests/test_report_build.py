@@ -50,28 +50,35 @@ class Tags(HTMLParser):
         """Attributes of the ``tag`` elements whose attributes include ``want``
         (``class_`` matches one class)."""
         cls = want.pop("class_", None)
-        return [a for t, a in self.tags if t == tag
-                and all(a.get(k) == v for k, v in want.items())
-                and (cls is None or cls in (a.get("class") or "").split())]
+        return [
+            a
+            for t, a in self.tags
+            if t == tag
+            and all(a.get(k) == v for k, v in want.items())
+            and (cls is None or cls in (a.get("class") or "").split())
+        ]
 
 
 def parse(path_or_text):
     p = Tags()
-    p.feed(path_or_text if isinstance(path_or_text, str) else
-           path_or_text.read_text(encoding="utf-8"))
+    p.feed(
+        path_or_text if isinstance(path_or_text, str) else path_or_text.read_text(encoding="utf-8")
+    )
     return p
 
 
 # ---- the report exported from the committed notebooks ------------------------------------
+
 
 def test_report_pages_files_and_progress(built_report):
     out, lines = built_report
     names = [p.stem for p in notebook_paths(ROOT)]
     assert sorted(p.stem for p in out.glob("*.html")) == sorted(names + ["index"])
     assert sorted(p.stem for p in out.glob("*.ipynb")) == sorted(names)
-    for name in names:     # the download is the committed notebook
-        assert (nbformat.read(out / f"{name}.ipynb", as_version=4)
-                == nbformat.read(ROOT / "notebooks" / f"{name}.ipynb", as_version=4))
+    for name in names:  # the download is the committed notebook
+        assert nbformat.read(out / f"{name}.ipynb", as_version=4) == nbformat.read(
+            ROOT / "notebooks" / f"{name}.ipynb", as_version=4
+        )
     static = out / "static"
     assert (static / "plotly.min.js").stat().st_size > 3_000_000
     assert (static / "mathjax" / html_page.MATHJAX_BUNDLE).stat().st_size > 1_000_000
@@ -104,8 +111,9 @@ def test_every_link_of_every_page_resolves(built_report):
             assert (out / target).is_file(), f"{name}: {tag} {link} -> missing {target}"
             if parts.fragment:
                 ids = pages[target].ids
-                assert parts.fragment in ids or unquote(parts.fragment) in ids, \
+                assert parts.fragment in ids or unquote(parts.fragment) in ids, (
                     f"{name}: {link} -> no id {parts.fragment!r} in {target}"
+                )
             checked += 1
     assert checked > 100
 
@@ -127,7 +135,7 @@ def test_index_holds_the_claims_table(built_report):
     hrefs = [a["href"] for a in parse(text).find("a")]
     for p in notebook_paths(ROOT):
         assert f"{p.stem}.html" in hrefs and p.name in hrefs
-    notebooks = text[text.index('id="notebooks"'):]
+    notebooks = text[text.index('id="notebooks"') :]
     assert notebooks.count("<p>") >= len(notebook_paths(ROOT))
     assert "**" not in notebooks and "`" not in notebooks
 
@@ -164,8 +172,8 @@ def test_figures_use_the_shared_plotly_js(built_report):
         if page.name == "04-sphere-curves.html":
             assert divs == ["figure-1", "figure-2", "figure-3"]
             assert len(loads) == 1 and text.count("Plotly.newPlot(") == 3
-            assert tags.find("img") == []                  # the interactive div, not the PNG
-            assert len(text) < 400_000                     # no plotly.js inside
+            assert tags.find("img") == []  # the interactive div, not the PNG
+            assert len(text) < 400_000  # no plotly.js inside
         elif page.name == "11-tool-path.html":
             # the TCP paths interactive (not their static twin); the limits figure a PNG
             assert divs == ["figure-1"]
@@ -206,11 +214,17 @@ def test_committed_figures_show_as_png_without_plotly():
     from nbconvert import HTMLExporter
 
     nb = nbformat.read(ROOT / "notebooks" / "04-sphere-curves.ipynb", as_version=4)
-    figures = [o for c in nb.cells for o in c.get("outputs", [])
-               if "application/vnd.plotly.v1+json" in o.get("data", {})]
+    figures = [
+        o
+        for c in nb.cells
+        for o in c.get("outputs", [])
+        if "application/vnd.plotly.v1+json" in o.get("data", {})
+    ]
     assert len(figures) == 3
-    assert all(set(o["data"]) == {"application/vnd.plotly.v1+json", "image/png", "text/plain"}
-               for o in figures)
+    assert all(
+        set(o["data"]) == {"application/vnd.plotly.v1+json", "image/png", "text/plain"}
+        for o in figures
+    )
     body, _ = HTMLExporter(template_name="lab").from_notebook_node(nb)
     images = [a["src"] for a in parse(body).find("img")]
     assert len(images) == 3 and all(i.startswith("data:image/png;base64,") for i in images)
@@ -219,11 +233,18 @@ def test_committed_figures_show_as_png_without_plotly():
 
 # ---- the pieces --------------------------------------------------------------------------
 
+
 def test_strip_remote_scripts():
     nb = new_notebook(cells=[new_code_cell("x")])
-    nb.cells[0].outputs = [nbformat.v4.new_output(
-        "display_data", data={"text/html": '<div><script src="https://cdn.example/m.js"></script>'
-                                           "<script>local()</script></div>"})]
+    nb.cells[0].outputs = [
+        nbformat.v4.new_output(
+            "display_data",
+            data={
+                "text/html": '<div><script src="https://cdn.example/m.js"></script>'
+                "<script>local()</script></div>"
+            },
+        )
+    ]
     assert strip_remote_scripts(nb) == 1
     assert nb.cells[0].outputs[0]["data"]["text/html"] == "<div><script>local()</script></div>"
 
@@ -233,7 +254,7 @@ def _png(mode, size=(40, 30), alpha=255):
 
     img = Image.new(mode, size, (255, 255, 255, alpha) if mode == "RGBA" else (255, 255, 255))
     d = ImageDraw.Draw(img)
-    for k in range(0, 40, 3):   # antialiased-looking lines: a few hundred colours
+    for k in range(0, 40, 3):  # antialiased-looking lines: a few hundred colours
         d.line([(0, k), (39, 29 - k % 30)], fill=(k * 6, 90, 255 - k * 6), width=1)
     buf = io.BytesIO()
     img.save(buf, format="PNG")
@@ -245,13 +266,14 @@ def test_compact_images_palette_once_and_keeps_transparency():
 
     opaque, clear = _png("RGBA"), _png("RGBA", alpha=0)
     nb = new_notebook(cells=[new_code_cell("x")])
-    nb.cells[0].outputs = [nbformat.v4.new_output("display_data", data={"image/png": d})
-                           for d in (opaque, clear)]
+    nb.cells[0].outputs = [
+        nbformat.v4.new_output("display_data", data={"image/png": d}) for d in (opaque, clear)
+    ]
     assert compact_images(nb) == 1
     first = nb.cells[0].outputs[0]["data"]["image/png"]
     img = Image.open(io.BytesIO(base64.b64decode(first)))
     assert img.mode == "P" and img.size == (40, 30) and len(first) < len(opaque)
-    assert nb.cells[0].outputs[1]["data"]["image/png"] == clear     # transparent: left alone
+    assert nb.cells[0].outputs[1]["data"]["image/png"] == clear  # transparent: left alone
     assert compact_images(nb) == 0 and nb.cells[0].outputs[0]["data"]["image/png"] == first
 
 
@@ -259,8 +281,16 @@ def test_plotly_outputs_become_divs_in_page_order():
     fig = {"data": [{"type": "scatter", "x": [0, 1], "y": [1, 0]}], "layout": {}}
     nb = new_notebook(cells=[new_code_cell("a"), new_code_cell("b")])
     for cell in nb.cells:
-        cell.outputs = [nbformat.v4.new_output("display_data", data={
-            "application/vnd.plotly.v1+json": fig, "image/png": "AAAA", "text/plain": "<fig>"})]
+        cell.outputs = [
+            nbformat.v4.new_output(
+                "display_data",
+                data={
+                    "application/vnd.plotly.v1+json": fig,
+                    "image/png": "AAAA",
+                    "text/plain": "<fig>",
+                },
+            )
+        ]
     assert plotly_to_html(nb) == 2
     for j, cell in enumerate(nb.cells, 1):
         data = cell.outputs[0]["data"]
@@ -273,10 +303,18 @@ def test_plotly_outputs_become_divs_in_page_order():
 def test_streams_are_merged_so_committed_notebooks_do_not_churn(tmp_path):
     from quatplan.html_report import execute_notebook
 
-    nb = new_notebook(cells=[new_code_cell(
-        "import sys, time\nprint('a'); sys.stdout.flush(); time.sleep(0.2)\nprint('b')")])
-    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
-                                 "language": "python"}
+    nb = new_notebook(
+        cells=[
+            new_code_cell(
+                "import sys, time\nprint('a'); sys.stdout.flush(); time.sleep(0.2)\nprint('b')"
+            )
+        ]
+    )
+    nb.metadata["kernelspec"] = {
+        "name": "python3",
+        "display_name": "Python 3",
+        "language": "python",
+    }
     path = tmp_path / "n.ipynb"
     nbformat.write(nb, path)
     out = execute_notebook(path, tmp_path)
@@ -286,21 +324,38 @@ def test_streams_are_merged_so_committed_notebooks_do_not_churn(tmp_path):
 
 # ---- end to end on a small fake project ------------------------------------------------------
 
+
 def make_project(tmp_path, bad_source, extra=()):
     root = tmp_path / "project"
     (root / "notebooks").mkdir(parents=True)
     (root / "figures").mkdir()
-    good = new_notebook(cells=[new_markdown_cell("# 01 fine\n\nSays **hello**, $x^2$."),
-                               new_code_cell("print(1 + 1)")])
-    bad = new_notebook(cells=[new_markdown_cell("# 02 broken\n\n## A section"),
-                              new_code_cell("x = 1"), new_code_cell(bad_source)])
+    good = new_notebook(
+        cells=[
+            new_markdown_cell("# 01 fine\n\nSays **hello**, $x^2$."),
+            new_code_cell("print(1 + 1)"),
+        ]
+    )
+    bad = new_notebook(
+        cells=[
+            new_markdown_cell("# 02 broken\n\n## A section"),
+            new_code_cell("x = 1"),
+            new_code_cell(bad_source),
+        ]
+    )
     nbs = [("01-fine", good), ("02-broken", bad)]
     for j, source in enumerate(extra, 3):
-        nbs.append((f"{j:02d}-extra", new_notebook(cells=[new_markdown_cell(f"# {j:02d} extra"),
-                                                          new_code_cell(source)])))
+        nbs.append(
+            (
+                f"{j:02d}-extra",
+                new_notebook(cells=[new_markdown_cell(f"# {j:02d} extra"), new_code_cell(source)]),
+            )
+        )
     for name, nb in nbs:
-        nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
-                                     "language": "python"}
+        nb.metadata["kernelspec"] = {
+            "name": "python3",
+            "display_name": "Python 3",
+            "language": "python",
+        }
         nbformat.write(nb, root / "notebooks" / f"{name}.ipynb")
     (root / "figures" / "fig1a-old-figure.png").write_bytes(b"old")
     return root
@@ -340,11 +395,26 @@ def test_report_command_is_quiet_and_writes_back(tmp_path):
     """The real command in a subprocess: progress lines on stdout, nothing at all on stderr
     (no "Kernel is running over TCP without encryption", nor what a kernel process writes to
     its own stderr, as ipykernel can as it shuts down), and the executed notebooks back."""
-    root = make_project(tmp_path, "import sys\nsys.__stderr__.write('kernel process noise\\n')\n"
-                                  "sys.__stderr__.flush()\nprint('fixed')")
-    proc = subprocess.run([sys.executable, "-m", "quatplan", "report", "--root", str(root),
-                           "--out", str(tmp_path / "r")], capture_output=True, text=True,
-                          timeout=120)
+    root = make_project(
+        tmp_path,
+        "import sys\nsys.__stderr__.write('kernel process noise\\n')\n"
+        "sys.__stderr__.flush()\nprint('fixed')",
+    )
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "quatplan",
+            "report",
+            "--root",
+            str(root),
+            "--out",
+            str(tmp_path / "r"),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.returncode == 0, proc.stderr
     assert proc.stderr == ""
     lines = proc.stdout.splitlines()
@@ -354,21 +424,26 @@ def test_report_command_is_quiet_and_writes_back(tmp_path):
     assert lines[2].startswith("report: 2 notebooks (3 at a time) in ") and len(lines) == 4
     nb = json.loads((root / "notebooks" / "02-broken.ipynb").read_text())
     assert "".join(nb["cells"][2]["outputs"][0]["text"]) == "fixed\n"
-    assert "execution" not in nb["cells"][2]["metadata"]     # no timestamps in committed files
+    assert "execution" not in nb["cells"][2]["metadata"]  # no timestamps in committed files
     assert not (root / "figures" / "fig1a-old-figure.png").exists()  # figures/ = what ran
     index = (tmp_path / "r" / "index.html").read_text()
-    assert "<strong>hello</strong>" in index and "$x^2$" in index   # summary as HTML
-    assert "claims" not in index       # no claim names a notebook of this project
-    assert not (tmp_path / "r" / "static" / "plotly.min.js").exists()   # no figure, no plotly
+    assert "<strong>hello</strong>" in index and "$x^2$" in index  # summary as HTML
+    assert "claims" not in index  # no claim names a notebook of this project
+    assert not (tmp_path / "r" / "static" / "plotly.min.js").exists()  # no figure, no plotly
     page = (tmp_path / "r" / "02-broken.html").read_text()
     assert [a["href"] for a in parse(page).find("a") if a["href"].startswith("#A")] == [
-        "#A-section", "#A-section"]           # the contents list, and the heading's anchor
+        "#A-section",
+        "#A-section",
+    ]  # the contents list, and the heading's anchor
 
 
 @pytest.mark.slow
 def test_a_kernel_that_dies_is_named_with_its_last_words(tmp_path):
-    root = make_project(tmp_path, "import os, sys\nsys.__stderr__.write('out of memory\\n')\n"
-                                  "sys.__stderr__.flush()\nos._exit(3)")
+    root = make_project(
+        tmp_path,
+        "import os, sys\nsys.__stderr__.write('out of memory\\n')\n"
+        "sys.__stderr__.flush()\nos._exit(3)",
+    )
     with pytest.raises(ReportError) as exc:
         build_report(root, tmp_path / "report", progress=lambda line: None)
     assert exc.value.notebook == "02-broken.ipynb"
@@ -379,15 +454,18 @@ def test_a_kernel_that_dies_is_named_with_its_last_words(tmp_path):
 @pytest.mark.slow
 def test_notebooks_run_at_the_same_time(tmp_path):
     # two notebooks that each hold their kernel for 2 s: run side by side, they overlap
-    stamp = ("import time, pathlib\nt0 = time.time(); time.sleep(2)\n"
-             "pathlib.Path('{0}').write_text(f'{{t0}} {{time.time()}}')")
-    root = make_project(tmp_path, stamp.format(tmp_path / "a.txt"),
-                        extra=[stamp.format(tmp_path / "b.txt")])
+    stamp = (
+        "import time, pathlib\nt0 = time.time(); time.sleep(2)\n"
+        "pathlib.Path('{0}').write_text(f'{{t0}} {{time.time()}}')"
+    )
+    root = make_project(
+        tmp_path, stamp.format(tmp_path / "a.txt"), extra=[stamp.format(tmp_path / "b.txt")]
+    )
     lines = []
     build_report(root, tmp_path / "r", write_back=False, progress=lines.append, jobs=3)
     a0, a1 = map(float, (tmp_path / "a.txt").read_text().split())
     b0, b1 = map(float, (tmp_path / "b.txt").read_text().split())
-    assert a0 < b1 and b0 < a1            # the two intervals overlap
+    assert a0 < b1 and b0 < a1  # the two intervals overlap
     assert len(lines) == 4
 
 
@@ -406,14 +484,15 @@ def test_export_failure_leaves_nothing_behind(tmp_path, monkeypatch):
     with pytest.raises(ReportError, match="remote"):
         build_report(root, out, progress=lambda line: None)
     assert not out.exists()
-    assert not [p for p in tmp_path.iterdir() if is_temporary(p)]     # nor its staging folder
+    assert not [p for p in tmp_path.iterdir() if is_temporary(p)]  # nor its staging folder
     assert snapshot(root) == before
 
 
 def test_export_without_execution_refuses_unexecuted_notebooks(tmp_path):
     root = make_project(tmp_path, "print('never run')")
     with pytest.raises(ReportError) as exc:
-        build_report(root, tmp_path / "r", write_back=False, execute=False,
-                     progress=lambda line: None)
+        build_report(
+            root, tmp_path / "r", write_back=False, execute=False, progress=lambda line: None
+        )
     assert exc.value.notebook == "01-fine.ipynb" and exc.value.cell == 1
     assert "not executed" in str(exc.value) and not (tmp_path / "r").exists()

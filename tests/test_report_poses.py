@@ -22,9 +22,12 @@ def committed_files():
     """Every file of the committed notebooks and figures, by content. Another test worker may
     be writing the same figures meanwhile (nbval runs the notebooks in place), with identical
     bytes: its temporary files in flight are not the report's."""
-    return {str(p.relative_to(ROOT)): hashlib.sha256(p.read_bytes()).hexdigest()
-            for folder in ("notebooks", "figures") for p in sorted((ROOT / folder).rglob("*"))
-            if p.is_file() and not is_temporary(p)}
+    return {
+        str(p.relative_to(ROOT)): hashlib.sha256(p.read_bytes()).hexdigest()
+        for folder in ("notebooks", "figures")
+        for p in sorted((ROOT / folder).rglob("*"))
+        if p.is_file() and not is_temporary(p)
+    }
 
 
 def plain(page) -> str:
@@ -38,13 +41,19 @@ def run_report(tmp_path_factory, capsys, csv, *extra):
     code = cli.main(["report", "--poses", str(ROOT / csv), "--out", str(out), *extra])
     captured = capsys.readouterr()
     assert code == 0, captured.err
-    assert committed_files() == before          # write-back never
+    assert committed_files() == before  # write-back never
     return out, captured.out
 
 
 PAGES = sorted(p.stem for p in notebook_paths(ROOT))
-RUN = ["03-paper-example", "04-sphere-curves", "05-angular-velocity",
-       "07-interpolators-compared", "08-time-aware-keys", "09-from-path-to-motion"]
+RUN = [
+    "03-paper-example",
+    "04-sphere-curves",
+    "05-angular-velocity",
+    "07-interpolators-compared",
+    "08-time-aware-keys",
+    "09-from-path-to-motion",
+]
 
 
 def check_pages(out, run=RUN):
@@ -65,20 +74,25 @@ def check_pages(out, run=RUN):
     assert (out / "static" / "plotly.min.js").is_file()
 
 
-@pytest.mark.slow       # executes notebooks
+@pytest.mark.slow  # executes notebooks
 def test_report_on_the_weld_seam(tmp_path_factory, capsys):
     out, stdout = run_report(tmp_path_factory, capsys, "examples/weld-seam.csv")
     check_pages(out)
     index = plain(out / "index.html")
     assert "on the poses of weld-seam.csv" in index
-    assert ("the key poses of weld-seam.csv : 7 poses, read as axis-angle" in index
-            and "with key times from 0 to 7.2 s" in index)
+    assert (
+        "the key poses of weld-seam.csv : 7 poses, read as axis-angle" in index
+        and "with key times from 0 to 7.2 s" in index
+    )
     assert "They are the weld seam of notebooks 07 to 09." in index
-    assert "Notebooks 03, 04, 05, 07, 08 and 09 take key poses: each ran with KEYS and TIMES" \
-        in index
+    assert (
+        "Notebooks 03, 04, 05, 07, 08 and 09 take key poses: each ran with KEYS and TIMES" in index
+    )
     assert "Notebooks 01, 02, 06 and 10 take no poses: shown as committed" in index
-    assert ("Notebook 11 times the tool path and needs positions (x, y, z columns), which the "
-            "file has not: shown as committed" in index)
+    assert (
+        "Notebook 11 times the tool path and needs positions (x, y, z columns), which the "
+        "file has not: shown as committed" in index
+    )
     assert "This table is about the paper's example" in index
     assert 'href="03-paper-example.html#' not in (out / "index.html").read_text("utf-8")
     assert "6 run on the 7 poses of weld-seam.csv" in stdout
@@ -88,7 +102,7 @@ def test_report_on_the_weld_seam(tmp_path_factory, capsys):
     assert "comparing with the paper's printed values: False" in page_03
 
 
-@pytest.mark.slow       # executes notebooks
+@pytest.mark.slow  # executes notebooks
 def test_report_on_the_weld_seam_with_positions(tmp_path_factory, capsys):
     """examples/weld-seam-tool.csv, the seam as a KUKA export with the TCP's positions: notebook
     11 runs on them too (with their length unit) and recognises the seam."""
@@ -100,13 +114,13 @@ def test_report_on_the_weld_seam_with_positions(tmp_path_factory, capsys):
     nb = nbformat.read(out / "11-tool-path.ipynb", as_version=4)
     injected = nb.cells[2].source
     assert "POSITIONS = [[0.0, 0.0, 0.0], [200.0, 0.0, 0.0]" in injected
-    assert "LENGTH_UNIT = \"mm\"" in injected or "LENGTH_UNIT = 'mm'" in injected
+    assert 'LENGTH_UNIT = "mm"' in injected or "LENGTH_UNIT = 'mm'" in injected
     page = plain(out / "11-tool-path.html")
     assert "weld seam: 7 keys with positions in mm" in page
     assert "7 run on the 7 poses of weld-seam-tool.csv" in stdout
 
 
-@pytest.mark.slow       # executes notebooks
+@pytest.mark.slow  # executes notebooks
 def test_report_on_the_papers_poses_in_kuka_format(tmp_path, capsys):
     """examples/formats/kuka.csv holds the paper's poses as KUKA A, B, C angles (to 10
     digits): notebook 03 recognises them and compares with the printed values. Run on a
@@ -120,22 +134,34 @@ def test_report_on_the_papers_poses_in_kuka_format(tmp_path, capsys):
     for name in ("03-paper-example", "08-time-aware-keys"):
         shutil.copy2(ROOT / "notebooks" / f"{name}.ipynb", root / "notebooks")
     out = tmp_path / "report"
-    code = cli.main(["report", "--root", str(root), "--poses",
-                     str(ROOT / "examples" / "formats" / "kuka.csv"), "--format", "kuka",
-                     "--out", str(out)])
+    code = cli.main(
+        [
+            "report",
+            "--root",
+            str(root),
+            "--poses",
+            str(ROOT / "examples" / "formats" / "kuka.csv"),
+            "--format",
+            "kuka",
+            "--out",
+            str(out),
+        ]
+    )
     assert code == 0, capsys.readouterr().err
     index = plain(out / "index.html")
     assert "the key poses of kuka.csv : 3 poses, read as kuka" in index
     assert "without key times" in index and "They are the paper's example" in index
-    assert "The file has no times: notebook 08, which takes them, uses one second per segment" \
-        in index
+    assert (
+        "The file has no times: notebook 08, which takes them, uses one second per segment" in index
+    )
     assert "each ran with KEYS injected" in index
     page_03 = plain(out / "03-paper-example.html")
     assert "comparing with the paper's printed values: True" in page_03
     assert "no key times given: one second per segment" in plain(out / "08-time-aware-keys.html")
-    for name in ("03-paper-example", "08-time-aware-keys"):   # the project's own: untouched
-        assert ((root / "notebooks" / f"{name}.ipynb").read_bytes()
-                == (ROOT / "notebooks" / f"{name}.ipynb").read_bytes())
+    for name in ("03-paper-example", "08-time-aware-keys"):  # the project's own: untouched
+        assert (root / "notebooks" / f"{name}.ipynb").read_bytes() == (
+            ROOT / "notebooks" / f"{name}.ipynb"
+        ).read_bytes()
 
 
 def test_a_bad_file_is_refused_and_nothing_is_written(tmp_path, capsys):
@@ -148,8 +174,16 @@ def test_a_bad_file_is_refused_and_nothing_is_written(tmp_path, capsys):
     assert "bad.csv line 3" in err and "axis" in err
     assert not (tmp_path / "r").exists()
     assert committed_files() == before
-    code = cli.main(["report", "--poses", str(ROOT / "examples" / "weld-seam.csv"),
-                     "--no-execute", "--out", str(tmp_path / "r")])
+    code = cli.main(
+        [
+            "report",
+            "--poses",
+            str(ROOT / "examples" / "weld-seam.csv"),
+            "--no-execute",
+            "--out",
+            str(tmp_path / "r"),
+        ]
+    )
     assert code == 2 and "--no-execute" in capsys.readouterr().err
     code = cli.main(["report", "--format", "kuka", "--out", str(tmp_path / "r")])
     assert code == 2 and "--poses" in capsys.readouterr().err
@@ -188,10 +222,12 @@ def test_an_unwritable_output_folder_is_refused_before_any_work(tmp_path, capsys
     a_file = tmp_path / "a-file.txt"
     a_file.write_text("keep me")
     before = sorted(tmp_path.iterdir())
-    for out, reason in (("/sys/rep", "cannot create a folder in /sys: "),
-                        ("/sys/a/b/rep", "cannot create a folder in /sys: "),
-                        ("/proc/rep", "cannot create a folder in /proc: "),
-                        (str(a_file / "rep"), f"{a_file} is a file, not a folder")):
+    for out, reason in (
+        ("/sys/rep", "cannot create a folder in /sys: "),
+        ("/sys/a/b/rep", "cannot create a folder in /sys: "),
+        ("/proc/rep", "cannot create a folder in /proc: "),
+        (str(a_file / "rep"), f"{a_file} is a file, not a folder"),
+    ):
         for argv in (["--poses", str(poses)], []):
             code = cli.main(["report", *argv, "--out", out])
             err = capsys.readouterr().err
@@ -205,20 +241,25 @@ def test_poses_above_the_bound_are_refused(tmp_path, capsys):
 
     poses = tmp_path / "six.csv"
     poses.write_text("w,x,y,z\n" + "1,0,0,0\n0,1,0,0\n" * 3)
-    code = cli.main(["report", "--poses", str(poses), "--max-poses", "5", "--out",
-                     str(tmp_path / "r")])
+    code = cli.main(
+        ["report", "--poses", str(poses), "--max-poses", "5", "--out", str(tmp_path / "r")]
+    )
     err = capsys.readouterr().err
-    assert code == 2 and err == (f"quatplan report: error: {poses} line 7: more than 5 poses, "
-                                 f"the bound of --max-poses (default {MAX_CHECK_POSES:,}, "
-                                 "about 25 MB of memory per 1,000 poses); not read; pass "
-                                 "--max-poses N to read more\n")
+    assert code == 2 and err == (
+        f"quatplan report: error: {poses} line 7: more than 5 poses, "
+        f"the bound of --max-poses (default {MAX_CHECK_POSES:,}, "
+        "about 25 MB of memory per 1,000 poses); not read; pass "
+        "--max-poses N to read more\n"
+    )
     assert not (tmp_path / "r").exists()
 
 
 def test_default_folder():
     assert cli.default_report_output(ROOT) == ROOT / "build" / "report"
-    assert cli.default_report_output(ROOT, "examples/weld-seam.csv") == \
-        ROOT / "build" / "report-weld-seam"
+    assert (
+        cli.default_report_output(ROOT, "examples/weld-seam.csv")
+        == ROOT / "build" / "report-weld-seam"
+    )
 
 
 def _project(tmp_path):
@@ -226,23 +267,29 @@ def _project(tmp_path):
     root = tmp_path / "project"
     (root / "notebooks").mkdir(parents=True)
     (root / "figures").mkdir()
-    done = new_code_cell("1 + 1", execution_count=1)   # committed with its output
+    done = new_code_cell("1 + 1", execution_count=1)  # committed with its output
     done.outputs = [new_output("execute_result", {"text/plain": "2"}, execution_count=1)]
     plain_nb = new_notebook(cells=[new_markdown_cell("# 01 no poses"), done])
-    takes = new_notebook(cells=[
-        new_markdown_cell("# 02 takes poses\n\n## A section"),
-        new_code_cell("POSES = None\nKEYS = None"),
-        new_code_cell("n = len(KEYS)"),
-        new_code_cell("assert n == 3, f'{n} keys'")])
+    takes = new_notebook(
+        cells=[
+            new_markdown_cell("# 02 takes poses\n\n## A section"),
+            new_code_cell("POSES = None\nKEYS = None"),
+            new_code_cell("n = len(KEYS)"),
+            new_code_cell("assert n == 3, f'{n} keys'"),
+        ]
+    )
     takes.cells[1].metadata["tags"] = ["parameters"]
     for name, nb in (("01-plain", plain_nb), ("02-takes", takes)):
-        nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
-                                     "language": "python"}
+        nb.metadata["kernelspec"] = {
+            "name": "python3",
+            "display_name": "Python 3",
+            "language": "python",
+        }
         nbformat.write(nb, root / "notebooks" / f"{name}.ipynb")
     return root
 
 
-@pytest.mark.slow       # executes notebooks
+@pytest.mark.slow  # executes notebooks
 def test_a_failing_notebook_is_named_with_its_own_cell_number(tmp_path, capsys):
     import numpy as np
 

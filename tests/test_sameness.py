@@ -21,8 +21,7 @@ def figure_png(curves, title="paper example: angular speed (4.28 s)", colours=No
     notebooks show it: drawn at ``dpi`` and compacted to the fixed palette."""
     import matplotlib.pyplot as plt
 
-    series = {f"m{j}": [(u, np.column_stack([y, 0 * y, 0 * y]))]
-              for j, (u, y) in enumerate(curves)}
+    series = {f"m{j}": [(u, np.column_stack([y, 0 * y, 0 * y]))] for j, (u, y) in enumerate(curves)}
     old = plotting.COLOURS
     plotting.COLOURS = tuple(colours or old)
     try:
@@ -37,8 +36,11 @@ def figure_png(curves, title="paper example: angular speed (4.28 s)", colours=No
 
 
 U = np.linspace(0.0, 2.0, 403)
-CURVES = [(U, 1.3 + 0.4 * np.sin(3 * U)), (U, 0.8 + 0.6 * np.cos(2 * U) ** 2),
-          (U, 2.0 * np.abs(np.sin(U)))]
+CURVES = [
+    (U, 1.3 + 0.4 * np.sin(3 * U)),
+    (U, 0.8 + 0.6 * np.cos(2 * U) ** 2),
+    (U, 2.0 * np.abs(np.sin(U))),
+]
 
 
 @pytest.fixture(scope="module")
@@ -73,15 +75,16 @@ def test_flipped_grid_points_are_the_same_picture(reference, seed):
     assert sameness.same_png(png, reference), sameness.picture_difference(png, reference)
 
 
-@pytest.mark.parametrize("change", ["scaled 1%", "shifted 0.25 px", "removed", "colour",
-                                    "label digit", "one kink"])
+@pytest.mark.parametrize(
+    "change", ["scaled 1%", "shifted 0.25 px", "removed", "colour", "label digit", "one kink"]
+)
 def test_a_one_curve_change_is_not_the_same_picture(reference, change):
     curves = [list(c) for c in CURVES]
     colours, title = None, "paper example: angular speed (4.28 s)"
     u, y = curves[1]
     if change == "scaled 1%":
         curves[1][1] = 1.01 * y
-    elif change == "shifted 0.25 px":            # the axes are about 200 px for 2.6 units
+    elif change == "shifted 0.25 px":  # the axes are about 200 px for 2.6 units
         curves[1][1] = y + 0.25 * 2.6 / 200
     elif change == "removed":
         del curves[2]
@@ -90,7 +93,7 @@ def test_a_one_curve_change_is_not_the_same_picture(reference, change):
         colours[1] = plotting.COLOURS[4]
     elif change == "label digit":
         title = "paper example: angular speed (4.27 s)"
-    elif change == "one kink":                   # one sample of 403 moved by 2% of the range
+    elif change == "one kink":  # one sample of 403 moved by 2% of the range
         curves[1][1] = y.copy()
         curves[1][1][200] += 0.05
     png = figure_png([tuple(c) for c in curves], title=title, colours=colours)
@@ -111,22 +114,23 @@ def test_picture_rules():
     base[20:40, 10:70] = (0, 114, 178)
     ref = png_of(base)
     speck = base.copy()
-    speck[5, 5] = (0, 0, 0)                        # one strong pixel
-    speck[50, 70:72] = (200, 200, 200)             # a 1 x 2 strong speck
+    speck[5, 5] = (0, 0, 0)  # one strong pixel
+    speck[50, 70:72] = (200, 200, 200)  # a 1 x 2 strong speck
     assert sameness.same_png(png_of(speck), ref)
     patch = base.copy()
-    patch[5:9, 5:9] = (0, 0, 0)                    # 4 x 4: larger than a speck
+    patch[5:9, 5:9] = (0, 0, 0)  # 4 x 4: larger than a speck
     diff = sameness.picture_difference(png_of(patch), ref)
     assert not diff.same and diff.largest_speck == 4
     many = base.copy()
-    many[::4, ::4][:5, :5] = (0, 0, 0)             # 25 isolated strong pixels: too many
+    many[::4, ::4][:5, :5] = (0, 0, 0)  # 25 isolated strong pixels: too many
     assert not sameness.same_png(png_of(many), ref)
     faint = base.copy()
-    faint[:, :] -= np.array([3, 3, 3], np.uint8) * (np.indices(faint.shape[:2]).sum(0) % 7 == 0
-                                                     )[..., None].astype(np.uint8)
+    faint[:, :] -= np.array([3, 3, 3], np.uint8) * (np.indices(faint.shape[:2]).sum(0) % 7 == 0)[
+        ..., None
+    ].astype(np.uint8)
     assert (np.abs(faint.astype(int) - base).max(axis=2) > 0).sum() > sameness.FAINT_PIXELS
-    assert not sameness.same_png(png_of(faint), ref)     # faint, but everywhere
-    assert sameness.picture_difference(png_of(base[:59]), ref) is None    # another size
+    assert not sameness.same_png(png_of(faint), ref)  # faint, but everywhere
+    assert sameness.picture_difference(png_of(base[:59]), ref) is None  # another size
     assert not sameness.same_png(png_of(base[:59]), ref)
 
 
@@ -142,9 +146,9 @@ def test_plotly_figures():
     # beyond the grid by a step: the same figure
     step = 2.0 ** (np.frexp(1.37)[1] - plotting.GRID_BITS)
     assert sameness.same_plotly(plotly_figure(p + [step, 0, 0]), ref)
-    assert not sameness.same_plotly(plotly_figure(p + [1e-3, 0, 0]), ref)   # a moved curve
-    assert not sameness.same_plotly(plotly_figure(p, title="u"), ref)        # a changed text
-    assert not sameness.same_plotly(plotly_figure(p[:-1]), ref)              # a shorter curve
+    assert not sameness.same_plotly(plotly_figure(p + [1e-3, 0, 0]), ref)  # a moved curve
+    assert not sameness.same_plotly(plotly_figure(p, title="u"), ref)  # a changed text
+    assert not sameness.same_plotly(plotly_figure(p[:-1]), ref)  # a shorter curve
 
 
 def test_minus_zero_is_drawn_as_zero():

@@ -34,8 +34,10 @@ def test_angular_acceleration_matches_central_difference(method, frame, rng):
     keys = qp.hemisphere_consistent(random_unit_quaternions(rng, 5))
     u = np.array([0.3, 1.45, 2.7, 3.2])
     e = 1e-5
-    fd = (qp.angular_velocity(keys, u + e, method, frame=frame)
-          - qp.angular_velocity(keys, u - e, method, frame=frame)) / (2 * e)
+    fd = (
+        qp.angular_velocity(keys, u + e, method, frame=frame)
+        - qp.angular_velocity(keys, u - e, method, frame=frame)
+    ) / (2 * e)
     acc = qp.angular_acceleration(keys, u, method, frame=frame)
     scale = max(np.abs(fd).max(), 1.0)
     np.testing.assert_allclose(acc, fd, atol=1e-7 * scale)
@@ -47,20 +49,28 @@ def test_slerp_angular_acceleration_is_zero(paper_keys):
 
 
 def test_alpha_jump_same_in_both_frames(paper_keys):
-    al = {f: qp.angular_acceleration(paper_keys, 1.0, "squad", frame=f, side="left")
-          for f in ("world", "body")}
-    ar = {f: qp.angular_acceleration(paper_keys, 1.0, "squad", frame=f, side="right")
-          for f in ("world", "body")}
-    np.testing.assert_allclose(np.linalg.norm(ar["world"] - al["world"]),
-                               np.linalg.norm(ar["body"] - al["body"]), rtol=1e-7)
+    al = {
+        f: qp.angular_acceleration(paper_keys, 1.0, "squad", frame=f, side="left")
+        for f in ("world", "body")
+    }
+    ar = {
+        f: qp.angular_acceleration(paper_keys, 1.0, "squad", frame=f, side="right")
+        for f in ("world", "body")
+    }
+    np.testing.assert_allclose(
+        np.linalg.norm(ar["world"] - al["world"]),
+        np.linalg.norm(ar["body"] - al["body"]),
+        rtol=1e-7,
+    )
 
 
 def test_hopf_velocity_matches_finite_difference(paper_keys):
     u = np.array([0.25, 0.9, 1.6])
     e = 1e-6
     for method in ("slerp", "squad"):
-        fd = (qp.hopf_curve(paper_keys, u + e, method)
-              - qp.hopf_curve(paper_keys, u - e, method)) / (2 * e)
+        fd = (
+            qp.hopf_curve(paper_keys, u + e, method) - qp.hopf_curve(paper_keys, u - e, method)
+        ) / (2 * e)
         np.testing.assert_allclose(qp.hopf_velocity(paper_keys, u, method), fd, atol=1e-8)
 
 
@@ -97,8 +107,11 @@ def test_a_kink_beside_a_very_fast_segment_is_still_a_kink():
     # like rounding, and squad_timed's acceleration jump at knot 2 (1.86 -> 2.71) like none
     from scipy.spatial.transform import Rotation
 
-    keys = qp.from_scipy(Rotation.from_euler(
-        "ZYX", [[0, 0, 0], [10, 0, 0], [0, 0, 20], [0, 30, 0], [40, 0, 0]], degrees=True))
+    keys = qp.from_scipy(
+        Rotation.from_euler(
+            "ZYX", [[0, 0, 0], [10, 0, 0], [0, 0, 20], [0, 30, 0], [40, 0, 0]], degrees=True
+        )
+    )
     rep = qp.knot_smoothness(keys, "slerp", times=[0, 1e-7, 1, 2, 3])
     assert [k.c1 for k in rep] == [False, False, False]
     assert [round(k.omega_jump, 3) for k in rep[1:]] == [0.885, 1.29]
@@ -120,8 +133,7 @@ def test_a_swing_between_keys_that_barely_move_is_found_for_every_method_but_sle
     # two poses 1 deg apart between 90 deg turns: every smooth method swings 11-22 deg away
     keys = _kuka([0, 0, 0], [90, 0, 0], [91, 0, 0], [0, 0, 45])
     step = qp.rotation_angle(keys[1], keys[2])
-    expected = {"squad": 11.0, "squad_timed": 11.0, "spline": 14.8, "c2": 22.4,
-                "log_bspline": 13.4}
+    expected = {"squad": 11.0, "squad_timed": 11.0, "spline": 14.8, "c2": 22.4, "log_bspline": 13.4}
     for method in qp.METHODS:
         swings = qp.segment_swings(keys, method)
         if method == "slerp":
@@ -137,13 +149,14 @@ def test_a_swing_between_keys_that_barely_move_is_found_for_every_method_but_sle
 
 
 def test_no_swing_where_the_keys_are_far_apart_or_a_hold():
-    for keys, times in ((qp.paper_key_poses(), None),
-                        (qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES),
-                         qp.examples.WELD_SEAM_TIMES)):
+    for keys, times in (
+        (qp.paper_key_poses(), None),
+        (qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES), qp.examples.WELD_SEAM_TIMES),
+    ):
         for method in qp.METHODS:
             assert qp.segment_swings(keys, method, times=times) == []
     held = _kuka([0, 0, 0], [90, 0, 0], [90.0001, 0, 0], [0, 0, 45])
-    assert qp.segment_swings(held, "squad") == []              # a hold: hold_excursions's
+    assert qp.segment_swings(held, "squad") == []  # a hold: hold_excursions's
     assert qp.segment_swings(held, "squad", hold_tol=0.0)[0].segment == 1
 
 

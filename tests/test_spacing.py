@@ -16,13 +16,16 @@ def test_in_the_public_api():
     assert qp.centripetal_times.__doc__ and "-q" in qp.centripetal_times.__doc__
 
 
-@pytest.mark.parametrize("exponent, expected", [
-    (0.0, [0.0, 1.0, 2.0, 3.0]),
-    # chord length: 10 : 40 : 90 degrees of 140
-    (1.0, [0.0, 3 * 10 / 140, 3 * 50 / 140, 3.0]),
-    # centripetal: sqrt(10) : sqrt(40) : sqrt(90) = 1 : 2 : 3 (of 6)
-    (0.5, [0.0, 0.5, 1.5, 3.0]),
-])
+@pytest.mark.parametrize(
+    "exponent, expected",
+    [
+        (0.0, [0.0, 1.0, 2.0, 3.0]),
+        # chord length: 10 : 40 : 90 degrees of 140
+        (1.0, [0.0, 3 * 10 / 140, 3 * 50 / 140, 3.0]),
+        # centripetal: sqrt(10) : sqrt(40) : sqrt(90) = 1 : 2 : 3 (of 6)
+        (0.5, [0.0, 0.5, 1.5, 3.0]),
+    ],
+)
 def test_hand_computed(exponent, expected):
     t = qp.centripetal_times(KEYS, duration=3.0, exponent=exponent)
     np.testing.assert_allclose(t, expected, rtol=0, atol=1e-14)
@@ -36,7 +39,7 @@ def test_default_is_centripetal_over_one():
 
 def test_intermediate_exponent_and_scaling():
     e = 0.3
-    d = STEPS ** e
+    d = STEPS**e
     expected = np.concatenate(([0.0], np.cumsum(d))) / d.sum()
     for duration in (1e-6, 1.0, 7.5, 1e6):
         t = qp.centripetal_times(KEYS, duration, e)
@@ -49,12 +52,15 @@ def test_angle_is_the_shortest_one_and_the_sign_does_not_matter():
     keys = qp.normalize(rng.normal(size=(9, 4)))
     flipped = keys * np.where(rng.integers(0, 2, 9) == 1, -1.0, 1.0)[:, None]
     for e in (0.0, 0.5, 1.0):
-        np.testing.assert_allclose(qp.centripetal_times(flipped, 2.0, e),
-                                   qp.centripetal_times(keys, 2.0, e), rtol=0, atol=1e-13)
+        np.testing.assert_allclose(
+            qp.centripetal_times(flipped, 2.0, e),
+            qp.centripetal_times(keys, 2.0, e),
+            rtol=0,
+            atol=1e-13,
+        )
     # a 350 degree turn is a 10 degree one the other way
     keys = qp.from_axis_angle([0, 0, 1], [0.0, 350.0, 310.0], degrees=True)
-    np.testing.assert_allclose(qp.centripetal_times(keys, 3.0, 1.0), [0.0, 0.6, 3.0],
-                               atol=1e-13)
+    np.testing.assert_allclose(qp.centripetal_times(keys, 3.0, 1.0), [0.0, 0.6, 3.0], atol=1e-13)
 
 
 def test_holds_get_the_mean_moving_interval():
@@ -65,15 +71,16 @@ def test_holds_get_the_mean_moving_interval():
     # moving intervals 1 and 2 (sqrt 10 : sqrt 40), the hold their mean 1.5: of 4.5
     np.testing.assert_allclose(t, [0.0, 3 / 4.5, 3 * 2.5 / 4.5, 3.0], atol=1e-14)
     assert np.all(np.diff(t) > 0)
-    qp.Curve(keys, "c2", t)                 # a curve takes these times
+    qp.Curve(keys, "c2", t)  # a curve takes these times
 
 
 def test_a_hold_within_the_tolerance_and_a_near_hold_beyond_it():
     base = qp.from_axis_angle([0, 0, 1], 0.3)
     # 1e-6 rad (below 0.001 deg): a pose repeated to an export's rounding; 1e-4 rad: a move
     for small, is_hold in ((0.5 * qp.HOLD_TOL, True), (1e-6, True), (1e-4, False)):
-        keys = np.array([[1.0, 0, 0, 0], base,
-                         qp.multiply(base, qp.from_axis_angle([1, 0, 0], small))])
+        keys = np.array(
+            [[1.0, 0, 0, 0], base, qp.multiply(base, qp.from_axis_angle([1, 0, 0], small))]
+        )
         t = qp.centripetal_times(keys, 1.0, 1.0)
         share = (t[2] - t[1]) / (t[1] - t[0])
         if is_hold:
@@ -113,19 +120,22 @@ def test_times_shape_a_path_close_to_slerps():
     assert (round(bad, 2), round(good, 2), round(slerp, 2)) == (5.81, 1.48, 1.44)
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    (dict(keys=[[1.0, 0, 0, 0]]), "at least 2 key quaternions in keys"),
-    (dict(keys=[[1.0, 0, 0, 0], [1.0, 1, 0, 0]]), r"keys\[1\] has norm"),
-    (dict(keys=[1.0, 0, 0, 0]), "keys with shape"),
-    (dict(keys=KEYS, duration=0.0), "duration to be > 0"),
-    (dict(keys=KEYS, duration=-1.0), "duration to be > 0"),
-    (dict(keys=KEYS, duration=np.inf), "duration to be finite"),
-    (dict(keys=KEYS, duration="1"), "duration to be a number"),
-    (dict(keys=KEYS, exponent=1.5), r"exponent = 1.5 is outside \[0, 1\]"),
-    (dict(keys=KEYS, exponent=-0.1), "exponent = -0.1 is outside"),
-    (dict(keys=KEYS, exponent=np.nan), "exponent contains NaN"),
-    (dict(keys=KEYS, exponent=[0.5, 0.5]), "exponent to be a number"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(keys=[[1.0, 0, 0, 0]]), "at least 2 key quaternions in keys"),
+        (dict(keys=[[1.0, 0, 0, 0], [1.0, 1, 0, 0]]), r"keys\[1\] has norm"),
+        (dict(keys=[1.0, 0, 0, 0]), "keys with shape"),
+        (dict(keys=KEYS, duration=0.0), "duration to be > 0"),
+        (dict(keys=KEYS, duration=-1.0), "duration to be > 0"),
+        (dict(keys=KEYS, duration=np.inf), "duration to be finite"),
+        (dict(keys=KEYS, duration="1"), "duration to be a number"),
+        (dict(keys=KEYS, exponent=1.5), r"exponent = 1.5 is outside \[0, 1\]"),
+        (dict(keys=KEYS, exponent=-0.1), "exponent = -0.1 is outside"),
+        (dict(keys=KEYS, exponent=np.nan), "exponent contains NaN"),
+        (dict(keys=KEYS, exponent=[0.5, 0.5]), "exponent to be a number"),
+    ],
+)
 def test_refusals(kwargs, match):
     with pytest.raises(ValueError, match=match):
         qp.centripetal_times(**kwargs)

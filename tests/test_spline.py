@@ -25,8 +25,11 @@ def test_same_curve_as_scipy_and_its_rate_is_body_frame(rng):
     np.testing.assert_allclose(curve(t, 1, "body"), ref(t, 1), atol=1e-12)
     np.testing.assert_allclose(curve(t, 2, "body"), ref(t, 2), atol=1e-10)
     # the end conditions: the chord rate of the end segments (body frame), not rest
-    first = 2 * qp.log(qp.multiply(qp.conjugate(curve.keys[0]), curve.keys[1]))[1:] / (
-        times[1] - times[0])
+    first = (
+        2
+        * qp.log(qp.multiply(qp.conjugate(curve.keys[0]), curve.keys[1]))[1:]
+        / (times[1] - times[0])
+    )
     np.testing.assert_allclose(curve(times[0], 1, "body"), first, atol=1e-12)
 
 
@@ -85,7 +88,10 @@ def test_refused_with_a_message_naming_times_when_scipy_fails(monkeypatch):
     import quatplan._spline as sp
 
     keys = qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES)
-    monkeypatch.setattr(sp, "SPLINE_MAX_ITER", 1)   # an unconverged solve, on purpose
-    with pytest.raises(ValueError, match=r"times: scipy's RotationSpline did not converge .* "
-                                         r"not C2 here; use method='c2'"):
+    monkeypatch.setattr(sp, "SPLINE_MAX_ITER", 1)  # an unconverged solve, on purpose
+    with pytest.raises(
+        ValueError,
+        match=r"times: scipy's RotationSpline did not converge .* "
+        r"not C2 here; use method='c2'",
+    ):
         qp.Curve(keys, "spline", times=[0, 0.01, 2, 2.01, 7, 7.05, 30])

@@ -5,9 +5,19 @@ import pytest
 
 import quatplan as qp
 
-KEYS = np.array([qp.from_axis_angle(a, d, degrees=True) for a, d in
-                 [((1, 0, 0), 0), ((1, 0, 0), 40), ((1, 1, 0), 70), ((0, 1, 1), 90),
-                  ((0, 0, 1), 110), ((1, 0, 1), 120)]])
+KEYS = np.array(
+    [
+        qp.from_axis_angle(a, d, degrees=True)
+        for a, d in [
+            ((1, 0, 0), 0),
+            ((1, 0, 0), 40),
+            ((1, 1, 0), 70),
+            ((0, 1, 1), 90),
+            ((0, 0, 1), 110),
+            ((1, 0, 1), 120),
+        ]
+    ]
+)
 TIMES = np.array([0.0, 0.5, 2.0, 2.4, 4.0, 5.0])
 
 
@@ -29,9 +39,9 @@ def test_uniform_squad_is_not_c1_in_real_time_the_timed_one_is():
     timed = qp.knot_smoothness(KEYS, "squad_timed", times=TIMES)
     assert min(k.omega_jump_rel for k in plain) > 0.3
     assert timed.c1 and max(k.omega_jump_rel for k in timed) < 1e-12
-    assert not timed.c2                      # still only C1
+    assert not timed.c2  # still only C1
     spline = qp.knot_smoothness(KEYS, "spline", times=TIMES)
-    assert spline.c2                         # scipy's RotationSpline is C2
+    assert spline.c2  # scipy's RotationSpline is C2
     assert "rad/t" in repr(timed)
 
 
@@ -41,8 +51,9 @@ def test_timed_controls_reduce_to_eq9_for_uniform_times():
     np.testing.assert_allclose(a, s, atol=1e-14)
     np.testing.assert_allclose(b, s, atol=1e-14)
     u = np.linspace(0, 5, 51)
-    np.testing.assert_allclose(qp.interpolate(KEYS, u, "squad_timed"), qp.interpolate(KEYS, u),
-                               atol=1e-14)
+    np.testing.assert_allclose(
+        qp.interpolate(KEYS, u, "squad_timed"), qp.interpolate(KEYS, u), atol=1e-14
+    )
 
 
 @pytest.mark.parametrize("method", ["slerp", "squad", "squad_timed", "spline"])
@@ -66,18 +77,24 @@ def test_times_scale_rates():
 def test_spline_acceleration_matches_finite_difference():
     t = np.array([0.7, 2.2, 4.4])
     e = 1e-5
-    fd = (qp.angular_velocity(KEYS, t + e, "spline", times=TIMES)
-          - qp.angular_velocity(KEYS, t - e, "spline", times=TIMES)) / (2 * e)
-    np.testing.assert_allclose(qp.angular_acceleration(KEYS, t, "spline", times=TIMES), fd,
-                               atol=1e-6 * np.abs(fd).max())
+    fd = (
+        qp.angular_velocity(KEYS, t + e, "spline", times=TIMES)
+        - qp.angular_velocity(KEYS, t - e, "spline", times=TIMES)
+    ) / (2 * e)
+    np.testing.assert_allclose(
+        qp.angular_acceleration(KEYS, t, "spline", times=TIMES), fd, atol=1e-6 * np.abs(fd).max()
+    )
 
 
-@pytest.mark.parametrize("times, match", [
-    ([0, 1, 1, 2, 3, 4], r"times\[2\] = 1\.0 is not greater than times\[1\] = 1\.0"),
-    ([0, 2, 1, 3, 4, 5], r"times\[2\] = 1\.0 is not greater than times\[1\] = 2\.0"),
-    ([0, 1, 2], r"times with shape \(6,\), one per key, got \(3,\)"),
-    ([0, 1, np.nan, 3, 4, 5], r"times\[2\] contains NaN or inf"),
-])
+@pytest.mark.parametrize(
+    "times, match",
+    [
+        ([0, 1, 1, 2, 3, 4], r"times\[2\] = 1\.0 is not greater than times\[1\] = 1\.0"),
+        ([0, 2, 1, 3, 4, 5], r"times\[2\] = 1\.0 is not greater than times\[1\] = 2\.0"),
+        ([0, 1, 2], r"times with shape \(6,\), one per key, got \(3,\)"),
+        ([0, 1, np.nan, 3, 4, 5], r"times\[2\] contains NaN or inf"),
+    ],
+)
 def test_bad_times(times, match):
     with pytest.raises(ValueError, match=match):
         qp.interpolate(KEYS, 0.5, "squad_timed", times=times)
@@ -130,8 +147,9 @@ def test_the_mean_rate_weighting_of_numpy_quaternion_wraps_and_loses_c1():
     # (L_(i-1) r - L_i)/4 with r = dt_i/dt_(i-1) passes pi for large ratios: C1 is lost.
     from quatplan._algebra import _conjugate, _exp_vec, _log_vec, _multiply
 
-    keys = qp.keys_from_axis_angles([((1, 0, 0), 0), ((0, 0, 1), 150), ((1, 0, 0), 160),
-                                     ((0, 1, 0), 170)])
+    keys = qp.keys_from_axis_angles(
+        [((1, 0, 0), 0), ((0, 0, 1), 150), ((1, 0, 0), 160), ((0, 1, 0), 170)]
+    )
     k = qp.hemisphere_consistent(keys)
     for ratio, c1 in ((2.0, True), (30.0, False)):
         times = np.array([0.0, 1.0, 1.0 + ratio, 2.0 + ratio])
@@ -143,6 +161,6 @@ def test_the_mean_rate_weighting_of_numpy_quaternion_wraps_and_loses_c1():
         a[1:-1] = _multiply(k[1:-1], _exp_vec(0.25 * (-L[1:] + L[:-1] * r_out)))
         b[1:-1] = _multiply(k[1:-1], _exp_vec(-0.25 * (L[1:] * r_in - L[:-1])))
         curve = qp.SquadCurve(k, times=times, shortest_path=False)
-        curve._build(a, b)          # the same SQUAD kernel with the other controls
+        curve._build(a, b)  # the same SQUAD kernel with the other controls
         assert qp.knot_smoothness(curve).c1 is c1
         assert qp.knot_smoothness(keys, "squad_timed", times=times).c1

@@ -38,8 +38,9 @@ def bang_bang(phi, W, A):
 
 
 def dense(motion, n=100_001):
-    t = np.union1d(np.linspace(0.0, motion.duration, n),
-                   np.clip(motion.grid_times, 0.0, motion.duration))
+    t = np.union1d(
+        np.linspace(0.0, motion.duration, n), np.clip(motion.grid_times, 0.0, motion.duration)
+    )
     return t, motion(t, 1), motion(t, 2)
 
 
@@ -60,20 +61,27 @@ def random_keys(rng, n, big=2.5):
 SEAM = qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES)
 SEAM_TIMES = qp.examples.WELD_SEAM_TIMES
 #: KUKA A, B, C rows 0,0,0 / 10,0,0 / 0,0,20 / 0,30,0 / 40,0,0 at 0, 1e-7, 1, 2, 3 s
-KUKA = qp.from_scipy(Rotation.from_euler("ZYX", [[0, 0, 0], [10, 0, 0], [0, 0, 20], [0, 30, 0],
-                                                 [40, 0, 0]], degrees=True))
+KUKA = qp.from_scipy(
+    Rotation.from_euler(
+        "ZYX", [[0, 0, 0], [10, 0, 0], [0, 0, 20], [0, 30, 0], [40, 0, 0]], degrees=True
+    )
+)
 KUKA_TIMES = [0.0, 1e-7, 1.0, 2.0, 3.0]
 
 
 # ---------------------------------------------------------------- closed forms ----------
 
-@pytest.mark.parametrize("deg, W, A", [
-    (90, 1.0, 2.0),    # trapezoid: cruises at W
-    (10, 1.0, 2.0),    # triangle: W never reached
-    (170, 3.0, 0.5),   # triangle, slow acceleration
-    (120, 0.2, 5.0),   # nearly all cruise
-    (179.9, 100.0, 0.01),
-])
+
+@pytest.mark.parametrize(
+    "deg, W, A",
+    [
+        (90, 1.0, 2.0),  # trapezoid: cruises at W
+        (10, 1.0, 2.0),  # triangle: W never reached
+        (170, 3.0, 0.5),  # triangle, slow acceleration
+        (120, 0.2, 5.0),  # nearly all cruise
+        (179.9, 100.0, 0.01),
+    ],
+)
 def test_a_rotation_about_one_axis_is_bang_bang(deg, W, A):
     phi = np.deg2rad(deg)
     keys = np.array([rot((1, 2, 3), 0.3), qp.multiply(rot((1, -1, 2), phi), rot((1, 2, 3), 0.3))])
@@ -95,8 +103,9 @@ def test_per_axis_limits_of_a_rotation_about_one_axis():
     n = np.array([1.0, -2.0, 0.5]) / np.linalg.norm([1.0, -2.0, 0.5])
     Wk, Ak = np.array([1.0, 0.8, 2.0]), np.array([2.0, 3.0, 0.5])
     phi = 1.3
-    motion = qp.time_optimal(qp.Curve(np.array([[1.0, 0, 0, 0], rot(n, phi)]), "slerp"), Wk, Ak,
-                             per_axis=True)
+    motion = qp.time_optimal(
+        qp.Curve(np.array([[1.0, 0, 0, 0], rot(n, phi)]), "slerp"), Wk, Ak, per_axis=True
+    )
     W, A = (Wk / np.abs(n)).min(), (Ak / np.abs(n)).min()
     expected = bang_bang(phi, W, A)
     assert motion.duration == pytest.approx(expected, rel=EXACT / 5)
@@ -113,10 +122,16 @@ def cone_duration(path, W, A):
     cap = min(W * W, A / k)
     theta1 = np.arcsin(min(1.0, k * cap / A)) / (2 * k)
 
-    def rising(theta):   # time from rest to theta; phi = 2 k theta, dt = dphi / (2k sqrt(x))
-        val, _ = integrate.quad(lambda phi: np.sqrt(phi / np.sin(phi)) if phi > 0 else 1.0,
-                                0.0, 2 * k * theta, weight="alg", wvar=(-0.5, 0.0),
-                                epsabs=1e-13, epsrel=1e-12)
+    def rising(theta):  # time from rest to theta; phi = 2 k theta, dt = dphi / (2k sqrt(x))
+        val, _ = integrate.quad(
+            lambda phi: np.sqrt(phi / np.sin(phi)) if phi > 0 else 1.0,
+            0.0,
+            2 * k * theta,
+            weight="alg",
+            wvar=(-0.5, 0.0),
+            epsabs=1e-13,
+            epsrel=1e-12,
+        )
         return val / (2 * k) / np.sqrt(A / k)
 
     if 2 * theta1 <= L:
@@ -124,12 +139,15 @@ def cone_duration(path, W, A):
     return 2 * rising(L / 2)
 
 
-@pytest.mark.parametrize("speed, spin, W, A", [
-    (2.0, 3.0, 1.0, 2.0),      # cruises at W
-    (2.0, 3.0, 10.0, 2.0),     # cruises on the curvature's own bound A / kappa
-    (0.5, 0.4, 10.0, 10.0),    # never cruises
-    (4.0, 1.0, 0.3, 50.0),     # nearly all cruise
-])
+@pytest.mark.parametrize(
+    "speed, spin, W, A",
+    [
+        (2.0, 3.0, 1.0, 2.0),  # cruises at W
+        (2.0, 3.0, 10.0, 2.0),  # cruises on the curvature's own bound A / kappa
+        (0.5, 0.4, 10.0, 10.0),  # never cruises
+        (4.0, 1.0, 0.3, 50.0),  # nearly all cruise
+    ],
+)
 def test_a_path_of_constant_curvature_matches_its_closed_form(speed, spin, W, A):
     path = ConePath(speed, spin)
     motion = qp.time_optimal(path, W, A)
@@ -153,10 +171,10 @@ METHODS = list(qp.METHODS)
 
 # ----------------------------------------------------- a property of the path ----------
 
+
 @pytest.mark.slow
 @settings(max_examples=25)
-@given(seed=st.integers(0, 10_000), n=st.integers(3, 7), method=st.sampled_from(["slerp",
-                                                                                 "squad"]))
+@given(seed=st.integers(0, 10_000), n=st.integers(3, 7), method=st.sampled_from(["slerp", "squad"]))
 def test_the_same_path_gets_the_same_duration_whatever_its_key_times(seed, n, method):
     # intervals spanning 1e-7 to 1e3 s in one file
     rng = np.random.default_rng(seed)
@@ -174,8 +192,9 @@ def test_a_1e7_s_interval_is_timed_as_its_path():
     motion = qp.time_optimal(curve, 1.0, 2.0)
     assert motion.duration == pytest.approx(3.9671, abs=1e-3)
     np.testing.assert_array_equal(motion.stops, KUKA_TIMES[1:-1])
-    assert motion.duration == pytest.approx(qp.time_optimal(qp.Curve(KUKA, "slerp"), 1.0,
-                                                            2.0).duration, rel=EXACT)
+    assert motion.duration == pytest.approx(
+        qp.time_optimal(qp.Curve(KUKA, "slerp"), 1.0, 2.0).duration, rel=EXACT
+    )
     # SQUAD's path does not depend on the key times either: nor does its duration
     timed = qp.time_optimal(qp.Curve(KUKA, "squad", times=KUKA_TIMES), 1.0, 2.0)
     even = qp.time_optimal(qp.Curve(KUKA, "squad"), 1.0, 2.0)
@@ -218,6 +237,7 @@ def test_a_jump_of_speed_alone_is_not_a_stop():
 
 # ------------------------------------------------------------ stops, holds, cusps -------
 
+
 @pytest.mark.slow
 def test_stops_are_where_the_direction_of_travel_jumps():
     out = {m: qp.time_optimal(qp.Curve(SEAM, m, times=SEAM_TIMES), 1.0, 2.0) for m in METHODS}
@@ -238,7 +258,7 @@ def test_a_held_pose_takes_no_time_and_the_motion_passes_it(method):
     motion = qp.time_optimal(curve, 1.0, 2.0)
     rw, ra = ratios(motion, 1.0, 2.0, n=20001)
     assert rw <= 1 + WITHIN and ra <= 1 + WITHIN
-    if method == "slerp":         # the path stands still between the two keys: no time there
+    if method == "slerp":  # the path stands still between the two keys: no time there
         alone = qp.time_optimal(qp.Curve(SEAM, "slerp"), 1.0, 2.0)
         assert motion.duration == pytest.approx(alone.duration, rel=1e-9)
         np.testing.assert_array_equal(motion.stops, [1, 2, 3, 4, 5, 6])
@@ -247,8 +267,11 @@ def test_a_held_pose_takes_no_time_and_the_motion_passes_it(method):
 @pytest.mark.slow
 def test_near_held_poses_are_timed():
     # KUKA rows 0,0,0 / 90,0,0 / 90.0001,0,0 / 0,0,45: two poses 1e-4 deg apart
-    keys = qp.from_scipy(Rotation.from_euler("ZYX", [[0, 0, 0], [90, 0, 0], [90.0001, 0, 0],
-                                                     [0, 0, 45]], degrees=True))
+    keys = qp.from_scipy(
+        Rotation.from_euler(
+            "ZYX", [[0, 0, 0], [90, 0, 0], [90.0001, 0, 0], [0, 0, 45]], degrees=True
+        )
+    )
     for m in METHODS:
         motion = qp.time_optimal(qp.Curve(keys, m), 1.0, 2.0)
         rw, ra = ratios(motion, 1.0, 2.0, n=20001)
@@ -289,6 +312,7 @@ def test_a_path_that_swings_out_is_timed_as_its_length():
 
 # ------------------------------------------------------------- the motion itself -------
 
+
 @pytest.mark.parametrize("method", METHODS)
 def test_the_motion_passes_through_the_keys_from_rest_to_rest(method):
     curve = qp.Curve(SEAM, method, times=SEAM_TIMES)
@@ -308,7 +332,7 @@ def test_the_rates_are_the_derivatives_of_the_motion(method):
     rng = np.random.default_rng(5)
     i = rng.integers(0, len(gt) - 1, 200)
     i = i[np.diff(gt)[i] > 0]
-    t = gt[i] + (0.2 + 0.6 * rng.random(len(i))) * np.diff(gt)[i]    # inside intervals
+    t = gt[i] + (0.2 + 0.6 * rng.random(len(i))) * np.diff(gt)[i]  # inside intervals
     h = 1e-4 * np.diff(gt)[i]
     q0, q1 = motion(t - h), motion(t + h)
     w_fd = 2 * qp.multiply((q1 - q0) / (2 * h)[:, None], qp.conjugate(motion(t)))[:, 1:]
@@ -347,8 +371,13 @@ def test_within_the_limits_when_sampled_densely(method, per_axis):
 
 #: x 0, x 40, y 40, z 50 and (1, 1, 0) 70 degrees at 0, 1 ms, 1.001 s, 1.002 s and 1000 s: the
 #: smooth methods detour (log_bspline by 4.3e5 rad) through turns far sharper than their keys'
-UNEVEN = qp.from_scipy(Rotation.from_rotvec(np.radians(
-    [[0, 0, 0], [40, 0, 0], [0, 40, 0], [0, 0, 50], [70 / np.sqrt(2), 70 / np.sqrt(2), 0]])))
+UNEVEN = qp.from_scipy(
+    Rotation.from_rotvec(
+        np.radians(
+            [[0, 0, 0], [40, 0, 0], [0, 40, 0], [0, 0, 50], [70 / np.sqrt(2), 70 / np.sqrt(2), 0]]
+        )
+    )
+)
 UNEVEN_TIMES = [0.0, 0.001, 1.001, 1.002, 1000.0]
 
 
@@ -370,29 +399,39 @@ def test_within_the_limits_in_every_grid_interval_on_uneven_times(method):
 #: Six random poses at 0, 1 us, 1 ms, 1 s, 1000 s and 1000.001 s: squad_timed's timing did
 #: not return (after 420 s): its intervals beside the knot at 1000 s were too short to halve,
 #: and the refinement went on halving nothing
-SIX = np.array([[0.6245375361916958, -0.009617611414231427, -0.16535602963229007,
-                 -0.7632285050379972],
-                [0.7334610494390518, 0.32829432173548506, 0.32863677490225185,
-                 0.4962414709129511],
-                [0.2594847981645881, -0.47497753067460835, -0.5946008874666318,
-                 -0.5945702393322662],
-                [0.6481187185521761, -0.6908397200362993, -0.28211520814748375,
-                 -0.15196584226185392],
-                [0.10111543596703727, 0.2590016770036262, -0.5622987119791965,
-                 -0.7787900605587119],
-                [-0.0030516377865637697, 0.8389583292960308, 0.5233677466100981,
-                 0.14908323520738476]])
+SIX = np.array(
+    [
+        [0.6245375361916958, -0.009617611414231427, -0.16535602963229007, -0.7632285050379972],
+        [0.7334610494390518, 0.32829432173548506, 0.32863677490225185, 0.4962414709129511],
+        [0.2594847981645881, -0.47497753067460835, -0.5946008874666318, -0.5945702393322662],
+        [0.6481187185521761, -0.6908397200362993, -0.28211520814748375, -0.15196584226185392],
+        [0.10111543596703727, 0.2590016770036262, -0.5622987119791965, -0.7787900605587119],
+        [-0.0030516377865637697, 0.8389583292960308, 0.5233677466100981, 0.14908323520738476],
+    ]
+)
 SIX_TIMES = [0.0, 1e-6, 1e-3, 1.0, 1000.0, 1000.001]
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("method", [
-    pytest.param(m, marks=pytest.mark.xfail(
-        strict=True, reason="c2 detours by 3e11 rad through these keys; beside a cusp 600 s "
-        "along its parameter, halving the intervals moves the excess outwards (1.0009, 1.30, "
-        "1.17, 1.14, 1.004) instead of removing it, and the motion is stretched by 0.085%: "
-        "within the limits, 0.085% above the grid's optimum (motion.accuracy says so)"))
-    if m == "c2" else m for m in METHODS])
+@pytest.mark.parametrize(
+    "method",
+    [
+        pytest.param(
+            m,
+            marks=pytest.mark.xfail(
+                strict=True,
+                reason="c2 detours by 3e11 rad through these keys; beside a cusp 600 s "
+                "along its parameter, halving the intervals moves the excess outwards "
+                "(1.0009, 1.30, 1.17, 1.14, 1.004) instead of removing it, "
+                "and the motion is stretched by 0.085%: "
+                "within the limits, 0.085% above the grid's optimum (motion.accuracy says so)",
+            ),
+        )
+        if m == "c2"
+        else m
+        for m in METHODS
+    ],
+)
 def test_a_grid_that_cannot_be_cut_further_ends_the_refinement(method):
     if method == "spline":
         with pytest.raises(ValueError, match="scipy's RotationSpline cannot be built"):
@@ -424,7 +463,7 @@ def test_within_the_limits_on_key_times_from_1e7_to_1e3_s(seed, method):
     keys, times = random_keys(rng, n), _spread_times(rng, n)
     try:
         curve = qp.Curve(keys, method, times=times)
-    except ValueError:                  # scipy's spline refuses some keys: named elsewhere
+    except ValueError:  # scipy's spline refuses some keys: named elsewhere
         if method != "spline":
             raise
         return
@@ -467,12 +506,15 @@ def test_limits_far_beyond_any_arm_are_timed_and_beyond_those_refused():
     curve = qp.Curve(qp.paper_key_poses(), "c2")
     for W, A in ((hi, hi), (lo, lo), (hi, lo), (lo, hi), (0.01, 100.0), (100.0, 0.01)):
         with warnings.catch_warnings():
-            warnings.simplefilter("error")                 # no overflow or division warning
+            warnings.simplefilter("error")  # no overflow or division warning
             motion = qp.time_optimal(curve, W, A)
         rw, ra = ratios(motion, W, A, n=20001)
         assert rw <= 1 + WITHIN and ra <= 1 + WITHIN
-    for W, A, name in ((10 * hi, 1.0, "omega_max"), (1.0, lo / 10, "alpha_max"),
-                       (1e300, 1e300, "omega_max")):
+    for W, A, name in (
+        (10 * hi, 1.0, "omega_max"),
+        (1.0, lo / 10, "alpha_max"),
+        (1e300, 1e300, "omega_max"),
+    ):
         with pytest.raises(ValueError, match=f"Expected {name} between 1e-12 and 1e\\+12"):
             qp.time_optimal(curve, W, A)
     with pytest.raises(ValueError, match="between"):
@@ -509,11 +551,22 @@ def test_uniform_scaling_duration_of_a_slerp():
 
 # --------------------------------------------------------------------- bad input ----
 
-@pytest.mark.parametrize("name, value", [
-    ("omega_max", 0.0), ("omega_max", -1.0), ("omega_max", np.nan), ("omega_max", np.inf),
-    ("omega_max", "fast"), ("omega_max", [1.0, 2.0, 3.0]),
-    ("alpha_max", 0.0), ("alpha_max", -2.0), ("alpha_max", np.inf), ("alpha_max", [[1.0]]),
-])
+
+@pytest.mark.parametrize(
+    "name, value",
+    [
+        ("omega_max", 0.0),
+        ("omega_max", -1.0),
+        ("omega_max", np.nan),
+        ("omega_max", np.inf),
+        ("omega_max", "fast"),
+        ("omega_max", [1.0, 2.0, 3.0]),
+        ("alpha_max", 0.0),
+        ("alpha_max", -2.0),
+        ("alpha_max", np.inf),
+        ("alpha_max", [[1.0]]),
+    ],
+)
 def test_bad_limits(name, value):
     curve = qp.Curve(qp.paper_key_poses(), "squad")
     kw = dict(omega_max=1.0, alpha_max=2.0)
@@ -524,10 +577,15 @@ def test_bad_limits(name, value):
         qp.uniform_scaling_duration(curve, **kw)
 
 
-@pytest.mark.parametrize("name, value", [
-    ("omega_max", [1.0, 2.0]), ("omega_max", [1.0, 0.0, 1.0]), ("alpha_max", [1.0, -1.0, 1.0]),
-    ("alpha_max", [1.0, np.nan, 1.0]),
-])
+@pytest.mark.parametrize(
+    "name, value",
+    [
+        ("omega_max", [1.0, 2.0]),
+        ("omega_max", [1.0, 0.0, 1.0]),
+        ("alpha_max", [1.0, -1.0, 1.0]),
+        ("alpha_max", [1.0, np.nan, 1.0]),
+    ],
+)
 def test_bad_per_axis_limits(name, value):
     curve = qp.Curve(qp.paper_key_poses(), "squad")
     kw = dict(omega_max=1.0, alpha_max=2.0)
@@ -561,13 +619,16 @@ class _BadKnots(SmoothstepSlerp):
         self.knots = np.array([0.0, 0.7])
 
 
-@pytest.mark.parametrize("curve, match", [
-    ("not a curve", "curve"),
-    (_NoKnots(), "knots"),
-    (_BadShape(np.array([1.0, 0, 0, 0]), rot((1, 0, 0), 1.0)), r"curve\(s, 1\)"),
-    (_NaNRates(np.array([1.0, 0, 0, 0]), rot((1, 0, 0), 1.0)), r"curve\(s, 2\)"),
-    (_BadKnots(np.array([1.0, 0, 0, 0]), rot((1, 0, 0), 1.0)), "curve.knots"),
-])
+@pytest.mark.parametrize(
+    "curve, match",
+    [
+        ("not a curve", "curve"),
+        (_NoKnots(), "knots"),
+        (_BadShape(np.array([1.0, 0, 0, 0]), rot((1, 0, 0), 1.0)), r"curve\(s, 1\)"),
+        (_NaNRates(np.array([1.0, 0, 0, 0]), rot((1, 0, 0), 1.0)), r"curve\(s, 2\)"),
+        (_BadKnots(np.array([1.0, 0, 0, 0]), rot((1, 0, 0), 1.0)), "curve.knots"),
+    ],
+)
 def test_bad_curve(curve, match):
     with pytest.raises(ValueError, match=match):
         qp.time_optimal(curve, 1.0, 2.0)
@@ -579,16 +640,22 @@ def test_a_curve_that_does_not_turn_is_refused():
         with pytest.raises(ValueError, match="curve does not turn"):
             qp.time_optimal(qp.Curve(np.array([q, q, q]), method), 1.0, 2.0)
     # poses 1e-7 rad apart: rates at the rounding of a near-identity logarithm, not a path
-    near = np.array([q, qp.multiply(q, rot((1, 0, 0), 1e-7)), qp.multiply(q, rot((0, 1, 0),
-                                                                               1e-7))])
+    near = np.array([q, qp.multiply(q, rot((1, 0, 0), 1e-7)), qp.multiply(q, rot((0, 1, 0), 1e-7))])
     with pytest.raises(ValueError, match="curve does not turn .* less than 1e-06"):
         qp.time_optimal(qp.Curve(near, "slerp"), 1.0, 2.0)
 
 
-@pytest.mark.parametrize("kw, match", [
-    (dict(per_axis="yes"), "per_axis"), (dict(grid=0), "grid"), (dict(grid=2.5), "grid"),
-    (dict(grid=[0.0, 1.0]), "grid"), (dict(rtol=0.0), "rtol"), (dict(rtol=-1.0), "rtol"),
-])
+@pytest.mark.parametrize(
+    "kw, match",
+    [
+        (dict(per_axis="yes"), "per_axis"),
+        (dict(grid=0), "grid"),
+        (dict(grid=2.5), "grid"),
+        (dict(grid=[0.0, 1.0]), "grid"),
+        (dict(rtol=0.0), "rtol"),
+        (dict(rtol=-1.0), "rtol"),
+    ],
+)
 def test_bad_options(kw, match):
     curve = qp.Curve(qp.paper_key_poses(), "squad")
     with pytest.raises(ValueError, match=match):
@@ -597,8 +664,7 @@ def test_bad_options(kw, match):
 
 def test_bad_samples():
     with pytest.raises(ValueError, match="samples"):
-        qp.uniform_scaling_duration(qp.Curve(qp.paper_key_poses(), "squad"), 1.0, 2.0,
-                                    samples=1)
+        qp.uniform_scaling_duration(qp.Curve(qp.paper_key_poses(), "squad"), 1.0, 2.0, samples=1)
 
 
 @pytest.fixture(scope="module")

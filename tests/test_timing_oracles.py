@@ -16,33 +16,42 @@ import quatplan as qp
 # ------------------------------------------------- against an independent solver ---------
 
 
-
 @pytest.mark.slow
 @settings(max_examples=30)
-@given(seed=st.integers(0, 10_000), n=st.integers(2, 6), timed=st.booleans(),
-       W=st.sampled_from([0.01, 0.1, 1.0, 3.0, 100.0]),
-       A=st.sampled_from([0.01, 0.1, 2.0, 10.0, 100.0]), method=st.sampled_from(METHODS))
+@given(
+    seed=st.integers(0, 10_000),
+    n=st.integers(2, 6),
+    timed=st.booleans(),
+    W=st.sampled_from([0.01, 0.1, 1.0, 3.0, 100.0]),
+    A=st.sampled_from([0.01, 0.1, 2.0, 10.0, 100.0]),
+    method=st.sampled_from(METHODS),
+)
 def test_the_duration_is_the_converged_optimum(seed, n, timed, W, A, method):
     rng = np.random.default_rng(seed)
     keys = random_keys(rng, n)
     times = np.cumsum(np.r_[0, rng.uniform(0.3, 3.0, n - 1)]) if timed else None
     try:
         curve = qp.Curve(keys, method, times=times)
-    except ValueError:                  # scipy's spline refuses some keys: named elsewhere
+    except ValueError:  # scipy's spline refuses some keys: named elsewhere
         return
     motion = qp.time_optimal(curve, W, A)
     if method == "slerp":
         # a rotation about a fixed axis per segment, at rest at every knot (random keys: a
         # corner at each): closed form, where the reference's first-order grid cannot follow
         # acceleration phases W^2 / A far below its step
-        ref, spread = sum(bang_bang(float(qp.rotation_angle(a, b)), W, A)
-                          for a, b in zip(curve.keys[:-1], curve.keys[1:], strict=True)), 0.0
+        ref, spread = (
+            sum(
+                bang_bang(float(qp.rotation_angle(a, b)), W, A)
+                for a, b in zip(curve.keys[:-1], curve.keys[1:], strict=True)
+            ),
+            0.0,
+        )
     else:
         ref, t1, t2 = reference_duration(curve, W, A, 20000)
-        spread = abs(t2 - ref)          # how far the reference itself is from converged
+        spread = abs(t2 - ref)  # how far the reference itself is from converged
     assert spread < 1e-4 * ref
     assert abs(motion.duration / ref - 1) <= EXACT
-    assert motion.duration >= ref - 2 * spread - 1e-6 * ref          # never faster
+    assert motion.duration >= ref - 2 * spread - 1e-6 * ref  # never faster
     assert motion.duration / ref - 1 <= motion.accuracy + 2 * spread / ref + 1e-5  # honest
 
 
@@ -50,10 +59,13 @@ def test_the_duration_is_the_converged_optimum(seed, n, timed, W, A, method):
 @pytest.mark.parametrize("method", METHODS)
 @pytest.mark.parametrize("case", ["paper", "seam", "seam times", "hold", "two keys"])
 def test_every_method_on_the_report_s_families(method, case):
-    keys, times = {"paper": (qp.paper_key_poses(), None), "seam": (SEAM, None),
-                   "seam times": (SEAM, SEAM_TIMES),
-                   "hold": (np.concatenate([SEAM[:4], SEAM[3:]]), None),
-                   "two keys": (SEAM[2:4], None)}[case]
+    keys, times = {
+        "paper": (qp.paper_key_poses(), None),
+        "seam": (SEAM, None),
+        "seam times": (SEAM, SEAM_TIMES),
+        "hold": (np.concatenate([SEAM[:4], SEAM[3:]]), None),
+        "two keys": (SEAM[2:4], None),
+    }[case]
     curve = qp.Curve(keys, method, times=times)
     motion = qp.time_optimal(curve, 1.0, 2.0)
     ref, _, t2 = reference_duration(curve, 1.0, 2.0, 20000)
@@ -73,6 +85,7 @@ def test_the_paper_s_keys_rank_as_the_converged_optima_do():
 
 
 # ------------------------------------------------------ toppra, per-axis limits ---------
+
 
 def toppra_duration(path, W, A, n):
     """toppra's TOPP-RA on the same problem: box limits on the components of the world angular
@@ -101,7 +114,7 @@ def toppra_duration(path, W, A, n):
     sp = np.sqrt(np.sum(rates(s, 1) ** 2 * metric, axis=1))
     cum = np.concatenate([[0.0], np.cumsum(0.5 * np.diff(s) * (sp[1:] + sp[:-1]))])
     length = cum[-1]
-    edge = 1e-7 * (hi - lo)   # c2's curvature grows without bound at its rest ends
+    edge = 1e-7 * (hi - lo)  # c2's curvature grows without bound at its rest ends
     dof = len(metric)
 
     class Path(toppra.interpolator.AbstractGeometricPath):
@@ -132,9 +145,13 @@ def toppra_duration(path, W, A, n):
     grid = np.linspace(0.0, length, n)
     vlim = np.column_stack([-np.asarray(W), np.asarray(W)])
     alim = np.column_stack([-np.asarray(A), np.asarray(A)])
-    inst = algo.TOPPRA([constraint.JointVelocityConstraint(vlim),
-                        constraint.JointAccelerationConstraint(alim)], Path(), gridpoints=grid,
-                       solver_wrapper="seidel", parametrizer="ParametrizeConstAccel")
+    inst = algo.TOPPRA(
+        [constraint.JointVelocityConstraint(vlim), constraint.JointAccelerationConstraint(alim)],
+        Path(),
+        gridpoints=grid,
+        solver_wrapper="seidel",
+        parametrizer="ParametrizeConstAccel",
+    )
     return float(inst.compute_trajectory(0, 0).duration)
 
 
@@ -145,7 +162,7 @@ def test_per_axis_limits_agree_with_toppra(method):
     W, A = np.array([1.0, 0.8, 1.2]), np.array([2.0, 1.5, 2.5])
     motion = qp.time_optimal(curve, W, A, per_axis=True)
     coarse, fine = toppra_duration(curve, W, A, 2000), toppra_duration(curve, W, A, 4000)
-    ref = 2 * fine - coarse                 # toppra converges to first order
+    ref = 2 * fine - coarse  # toppra converges to first order
     assert abs(fine - ref) < 1e-3 * ref
     assert abs(motion.duration / ref - 1) <= EXACT + abs(fine - ref) / ref
     rw, ra = ratios(motion, W, A, per_axis=True)

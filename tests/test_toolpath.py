@@ -24,11 +24,13 @@ def seam_positions(n, rng):
 
 def tool(kind, times=None, n=6, seed=1, method="squad", **kw):
     rng = np.random.default_rng(seed)
-    return qp.ToolPath(seam_positions(n, rng), random_keys(rng, n), method, times,
-                       position=kind, **kw)
+    return qp.ToolPath(
+        seam_positions(n, rng), random_keys(rng, n), method, times, position=kind, **kw
+    )
 
 
 # ------------------------------------------------------------- the position curves ----------
+
 
 @pytest.mark.parametrize("times", [None, UNEVEN])
 @pytest.mark.parametrize("kind", KINDS)
@@ -48,13 +50,20 @@ def test_the_rates_are_the_derivatives_of_the_position(kind, times):
     for order in (1, 2):
         fd = (path.position(u + h, order - 1) - path.position(u - h, order - 1)) / (2 * h)
         got = path.position(u, order)
-        scale = max(np.abs(got).max(), np.abs(path.position(u, 1)).max())   # (linear: a = 0)
+        scale = max(np.abs(got).max(), np.abs(path.position(u, 1)).max())  # (linear: a = 0)
         assert np.allclose(got, fd, rtol=1e-6, atol=1e-6 * scale)
 
 
 #: the order up to which each kind is continuous at the knots, in the curve parameter
-CONTINUITY = {"linear": 0, "catmull_rom": 1, "catmull_rom_timed": 1, "chord_ends": 2,
-              "natural": 2, "repeated": 2, "c2": 2}
+CONTINUITY = {
+    "linear": 0,
+    "catmull_rom": 1,
+    "catmull_rom_timed": 1,
+    "chord_ends": 2,
+    "natural": 2,
+    "repeated": 2,
+    "c2": 2,
+}
 
 
 @pytest.mark.parametrize("times", [None, UNEVEN])
@@ -67,7 +76,8 @@ def test_each_kind_is_as_smooth_as_it_says(kind, times):
         scale = np.abs(right).max()
         # SQUAD's counterpart is C1 in the local parameter h, so in time only at equal steps
         smooth = CONTINUITY[kind] >= order and not (
-            kind == "catmull_rom" and times is not None and order == 1)
+            kind == "catmull_rom" and times is not None and order == 1
+        )
         if smooth:
             assert np.allclose(left, right, rtol=0, atol=1e-12 * scale)
         else:
@@ -78,7 +88,7 @@ def test_squad_s_counterpart_is_eq_9_with_straight_lines():
     path = tool("catmull_rom")
     p = path.positions
     d = np.diff(p, axis=0)
-    ctrl = np.zeros_like(p)                         # S_i - P_i, with S_0 = P_0, S_n = P_n
+    ctrl = np.zeros_like(p)  # S_i - P_i, with S_0 = P_0, S_n = P_n
     ctrl[1:-1] = (d[:-1] - d[1:]) / 4.0
     s = p + ctrl
     h = np.linspace(0, 1, 11)
@@ -99,8 +109,9 @@ def test_the_cubic_splines_are_scipy_s(times):
         ref = CubicSpline(k, p, bc_type=bc)
         u = np.linspace(k[0], k[-1], 301)
         for order in (0, 1, 2):
-            assert np.allclose(path.position(u, order), ref(u, order),
-                               atol=1e-10 * np.abs(ref(u, order)).max())
+            assert np.allclose(
+                path.position(u, order), ref(u, order), atol=1e-10 * np.abs(ref(u, order)).max()
+            )
 
 
 def test_the_repeated_ends_relate_acceleration_and_velocity():
@@ -144,7 +155,7 @@ def test_c2_positions_stop_at_a_held_position_and_stay_there():
     assert np.array_equal(path.position(u), np.broadcast_to(p[1], (51, 3)))
     assert np.abs(path.position(u, 1)).max() == 0
     swings = qp.ToolPath(p, keys, "c2", holds="pass").position(u)
-    assert np.linalg.norm(swings - p[1], axis=1).max() > 1.0      # "pass" leaves the hold
+    assert np.linalg.norm(swings - p[1], axis=1).max() > 1.0  # "pass" leaves the hold
     # a robot export's rounding (1e-3 mm) is a hold with hold_length: the position stops at
     # both keys and stays within their distance in between, instead of swinging away
     p2 = p.copy()
@@ -169,15 +180,18 @@ def test_every_method_has_its_counterpart_and_any_kind_can_be_chosen():
     assert "position='c2'" in repr(qp.ToolPath(p, keys))
 
 
-@pytest.mark.parametrize("positions, kw, match", [
-    (np.zeros((3, 3)), {}, r"positions of shape \(4, 3\)"),
-    (np.zeros((4, 2)), {}, "positions"),
-    (np.full((4, 3), np.nan), {}, "positions"),
-    ("abc", {}, "positions"),
-    (np.zeros((4, 3)), {"position": "bezier"}, "position"),
-    (np.zeros((4, 3)), {"hold_length": -1.0}, "hold_length"),
-    (np.zeros((4, 3)), {"ends": "loose"}, "ends"),
-])
+@pytest.mark.parametrize(
+    "positions, kw, match",
+    [
+        (np.zeros((3, 3)), {}, r"positions of shape \(4, 3\)"),
+        (np.zeros((4, 2)), {}, "positions"),
+        (np.full((4, 3), np.nan), {}, "positions"),
+        ("abc", {}, "positions"),
+        (np.zeros((4, 3)), {"position": "bezier"}, "position"),
+        (np.zeros((4, 3)), {"hold_length": -1.0}, "hold_length"),
+        (np.zeros((4, 3)), {"ends": "loose"}, "ends"),
+    ],
+)
 def test_bad_tool_paths_are_refused(positions, kw, match):
     keys = random_keys(np.random.default_rng(0), 4)
     with pytest.raises(ValueError, match=match):
@@ -196,21 +210,24 @@ def test_bad_position_arguments_are_refused():
 
 # ------------------------------------------------------------------ the timing ----------
 
+
 def line_and_turn(length, angle, **kw):
     """A straight line of ``length`` and a turn by ``angle`` about z, both linear in u."""
     keys = np.array([[1.0, 0, 0, 0], rot((0, 0, 1), angle)])
     return qp.ToolPath([[0, 0, 0], [length, 0, 0]], keys, "slerp", **kw)
 
 
-@pytest.mark.parametrize("length, angle, W, A, V, Acc", [
-    (100.0, 1.0, 1.0, 2.0, 100.0, 1000.0),   # both velocities bind together
-    (500.0, 0.5, 1.0, 2.0, 100.0, 1000.0),   # the linear velocity binds
-    (50.0, 2.0, 0.5, 2.0, 250.0, 500.0),     # the angular velocity binds
-    (300.0, 0.2, 3.0, 0.5, 500.0, 400.0),    # the linear acceleration and the angular ...
-    (10.0, 3.0, 10.0, 1.0, 1000.0, 5000.0),  # a triangle: the angular acceleration alone
-])
-def test_a_line_with_a_turn_is_bang_bang_under_the_tighter_limits(length, angle, W, A, V,
-                                                                  Acc):
+@pytest.mark.parametrize(
+    "length, angle, W, A, V, Acc",
+    [
+        (100.0, 1.0, 1.0, 2.0, 100.0, 1000.0),  # both velocities bind together
+        (500.0, 0.5, 1.0, 2.0, 100.0, 1000.0),  # the linear velocity binds
+        (50.0, 2.0, 0.5, 2.0, 250.0, 500.0),  # the angular velocity binds
+        (300.0, 0.2, 3.0, 0.5, 500.0, 400.0),  # the linear acceleration and the angular ...
+        (10.0, 3.0, 10.0, 1.0, 1000.0, 5000.0),  # a triangle: the angular acceleration alone
+    ],
+)
+def test_a_line_with_a_turn_is_bang_bang_under_the_tighter_limits(length, angle, W, A, V, Acc):
     motion = qp.time_optimal(line_and_turn(length, angle), W, A, v_max=V, a_max=Acc)
     # in u in [0, 1] both move uniformly: u' <= min(V / L, W / phi), u'' <= min(Acc / L, A / phi)
     want = bang_bang(1.0, min(V / length, W / angle), min(Acc / length, A / angle))
@@ -223,8 +240,9 @@ def test_a_tool_path_that_does_not_turn_is_a_line():
     path = qp.ToolPath([[0, 0, 0], [30.0, 40, 0], [60, 80, 0]], keys, "slerp")
     motion = qp.time_optimal(path, 1.0, 1.0, v_max=20.0, a_max=10.0)
     assert motion.duration == pytest.approx(bang_bang(100.0, 20.0, 10.0), rel=EXACT)
-    assert np.array_equal(motion(np.linspace(0, motion.duration, 7)),
-                          np.tile([1.0, 0, 0, 0], (7, 1)))
+    assert np.array_equal(
+        motion(np.linspace(0, motion.duration, 7)), np.tile([1.0, 0, 0, 0], (7, 1))
+    )
 
 
 @pytest.mark.parametrize("method", ["squad", "c2", "log_bspline"])
@@ -237,32 +255,46 @@ def test_a_tool_that_stays_put_is_timed_as_its_orientation(method):
 
 
 def four_ratios(motion, W, A, V, Acc, n=100_001):
-    t = np.union1d(np.linspace(0.0, motion.duration, n),
-                   np.clip(motion.grid_times, 0.0, motion.duration))
-    norms = [np.linalg.norm(f(t, k), axis=1).max() / lim
-             for f, k, lim in ((motion, 1, W), (motion, 2, A), (motion.position, 1, V),
-                               (motion.position, 2, Acc))]
+    t = np.union1d(
+        np.linspace(0.0, motion.duration, n), np.clip(motion.grid_times, 0.0, motion.duration)
+    )
+    norms = [
+        np.linalg.norm(f(t, k), axis=1).max() / lim
+        for f, k, lim in (
+            (motion, 1, W),
+            (motion, 2, A),
+            (motion.position, 1, V),
+            (motion.position, 2, Acc),
+        )
+    ]
     return np.array(norms)
 
 
 @pytest.mark.slow
 @settings(max_examples=14, deadline=None)
-@given(seed=st.integers(0, 10_000), n=st.integers(2, 6), timed=st.booleans(),
-       method=st.sampled_from(["squad", "squad_timed", "spline", "c2", "log_bspline"]),
-       W=st.sampled_from([0.1, 1.0, 5.0]), A=st.sampled_from([0.5, 2.0, 20.0]),
-       V=st.sampled_from([10.0, 100.0, 2000.0]), Acc=st.sampled_from([50.0, 1000.0, 1e4]))
+@given(
+    seed=st.integers(0, 10_000),
+    n=st.integers(2, 6),
+    timed=st.booleans(),
+    method=st.sampled_from(["squad", "squad_timed", "spline", "c2", "log_bspline"]),
+    W=st.sampled_from([0.1, 1.0, 5.0]),
+    A=st.sampled_from([0.5, 2.0, 20.0]),
+    V=st.sampled_from([10.0, 100.0, 2000.0]),
+    Acc=st.sampled_from([50.0, 1000.0, 1e4]),
+)
 def test_a_tool_path_is_timed_to_the_converged_optimum_within_all_four_limits(
-        seed, n, timed, method, W, A, V, Acc):
+    seed, n, timed, method, W, A, V, Acc
+):
     rng = np.random.default_rng(seed)
     keys, p = random_keys(rng, n), seam_positions(n, rng)
     times = np.cumsum(np.r_[0, rng.uniform(0.3, 3.0, n - 1)]) if timed else None
     try:
         path = qp.ToolPath(p, keys, method, times)
-    except ValueError:                  # scipy's spline refuses some keys: named elsewhere
+    except ValueError:  # scipy's spline refuses some keys: named elsewhere
         return
     motion = qp.time_optimal(path, W, A, v_max=V, a_max=Acc)
     ref, _, t2 = reference_tool_duration(path, W, A, V, Acc)
-    spread = abs(t2 - ref)              # how far the reference itself is from converged
+    spread = abs(t2 - ref)  # how far the reference itself is from converged
     assert spread < 1e-4 * ref
     assert abs(motion.duration / ref - 1) <= EXACT + spread / ref
     assert motion.duration >= ref - 2 * spread - 1e-6 * ref
@@ -329,8 +361,9 @@ def test_the_limits_of_a_tool_path_are_checked():
         qp.time_optimal(path.orientation, 1.0, 2.0).position(0.0)
     keys = np.tile([1.0, 0, 0, 0], (3, 1))
     with pytest.raises(ValueError, match="tool path does not move"):
-        qp.time_optimal(qp.ToolPath(np.zeros((3, 3)), keys, "slerp"), 1.0, 1.0, v_max=1.0,
-                        a_max=1.0)
+        qp.time_optimal(
+            qp.ToolPath(np.zeros((3, 3)), keys, "slerp"), 1.0, 1.0, v_max=1.0, a_max=1.0
+        )
 
 
 @pytest.mark.parametrize("seed", range(6))
@@ -338,8 +371,12 @@ def test_slerp_with_straight_lines_stops_at_every_key_and_is_bang_bang_between(s
     rng = np.random.default_rng(seed)
     n = int(rng.integers(2, 7))
     keys, p = random_keys(rng, n), seam_positions(n, rng)
-    W, A, V, Acc = rng.choice([0.2, 1.0, 4.0]), rng.choice([0.5, 2.0, 10.0]), \
-        rng.choice([20.0, 200.0]), rng.choice([100.0, 2000.0])
+    W, A, V, Acc = (
+        rng.choice([0.2, 1.0, 4.0]),
+        rng.choice([0.5, 2.0, 10.0]),
+        rng.choice([20.0, 200.0]),
+        rng.choice([100.0, 2000.0]),
+    )
     path = qp.ToolPath(p, keys, "slerp", np.cumsum(np.r_[0, rng.uniform(0.1, 5, n - 1)]))
     motion = qp.time_optimal(path, W, A, v_max=V, a_max=Acc)
     want = 0.0
@@ -353,13 +390,15 @@ def test_slerp_with_straight_lines_stops_at_every_key_and_is_bang_bang_between(s
 
 
 def test_the_motion_says_which_limit_binds_where():
-    seam = qp.ToolPath(qp.examples.WELD_SEAM_POSITIONS,
-                       qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES), "c2",
-                       qp.examples.WELD_SEAM_TIMES)
+    seam = qp.ToolPath(
+        qp.examples.WELD_SEAM_POSITIONS,
+        qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES),
+        "c2",
+        qp.examples.WELD_SEAM_TIMES,
+    )
     motion = qp.time_optimal(seam, 1.0, 2.0, v_max=250.0, a_max=1000.0)
     t, sampled = motion.sampled_ratios(8)
-    names = ["angular velocity", "angular acceleration", "linear velocity",
-             "linear acceleration"]
+    names = ["angular velocity", "angular acceleration", "linear velocity", "linear acceleration"]
     assert list(sampled) == names
     at = motion.limit_ratios(np.linspace(0, motion.duration, 5001))
     for name in names:
@@ -385,11 +424,13 @@ def test_chord_distances_measure_how_far_the_tcp_leaves_the_polyline():
     # y = (h^3 - h^2) / 2, farthest from the chord y = 0 at h = 2/3, |y| = 2/27
     keys = np.tile([1.0, 0, 0, 0], (3, 1))
     path = qp.ToolPath([[0, 0, 0], [1.0, 0, 0], [2.0, 1, 0]], keys, "squad")
-    def y(h):                                     # the cubic's y on segment 0
+
+    def y(h):  # the cubic's y on segment 0
         return 0.5 * (h**3 - h**2)
 
-    assert path.position(np.array([1 / 3, 2 / 3]))[:, 1] == pytest.approx(y(np.array(
-        [1 / 3, 2 / 3])))
+    assert path.position(np.array([1 / 3, 2 / 3]))[:, 1] == pytest.approx(
+        y(np.array([1 / 3, 2 / 3]))
+    )
     assert path.chord_distances(3000)[0] == pytest.approx(abs(y(2 / 3)), rel=1e-6)
     with pytest.raises(ValueError, match="per_segment"):
         path.chord_distances(1)
@@ -451,5 +492,6 @@ def test_the_position_alone_keeps_the_tool_path_s_own_position_curve():
     assert x.position.duration == want
     shares = tool_timing.binding_shares(*x.both.sampled_ratios(8))
     spans = tool_timing.bound_intervals(*x.both.sampled_ratios(8))
-    assert shares == pytest.approx({k: sum(b - a for a, b in v) / x.both.duration
-                                    for k, v in spans.items()})
+    assert shares == pytest.approx(
+        {k: sum(b - a for a, b in v) / x.both.duration for k, v in spans.items()}
+    )

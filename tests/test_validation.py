@@ -11,16 +11,23 @@ Q = qp.from_axis_angle([1, 0, 0], 0.3)
 KEYS = qp.paper_key_poses()
 
 
-@pytest.mark.parametrize("call, match", [
-    (lambda: qp.slerp([1, 0, 0], Q, 0.5),
-     r"q0 with shape \(\.\.\., 4\), got array with shape \(3,\)"),
-    (lambda: qp.hopf(np.ones((2, 5))),
-     r"q with shape \(\.\.\., 4\), got array with shape \(2, 5\)"),
-    (lambda: qp.interpolate(KEYS[None], 0.5), r"keys with shape \(n, 4\)"),
-    (lambda: qp.from_axis_angle([1, 0], 0.1), r"axis with shape \(\.\.\., 3\)"),
-    (lambda: qp.rotate(Q, [1, 2]), r"v with shape \(\.\.\., 3\)"),
-    (lambda: qp.slerp("abc", Q, 0.5), r"q0 to be a numeric array"),
-])
+@pytest.mark.parametrize(
+    "call, match",
+    [
+        (
+            lambda: qp.slerp([1, 0, 0], Q, 0.5),
+            r"q0 with shape \(\.\.\., 4\), got array with shape \(3,\)",
+        ),
+        (
+            lambda: qp.hopf(np.ones((2, 5))),
+            r"q with shape \(\.\.\., 4\), got array with shape \(2, 5\)",
+        ),
+        (lambda: qp.interpolate(KEYS[None], 0.5), r"keys with shape \(n, 4\)"),
+        (lambda: qp.from_axis_angle([1, 0], 0.1), r"axis with shape \(\.\.\., 3\)"),
+        (lambda: qp.rotate(Q, [1, 2]), r"v with shape \(\.\.\., 3\)"),
+        (lambda: qp.slerp("abc", Q, 0.5), r"q0 to be a numeric array"),
+    ],
+)
 def test_wrong_shape_or_type(call, match):
     with pytest.raises(ValueError, match=match):
         call()
@@ -56,21 +63,25 @@ def test_zero_axis():
         qp.from_axis_angle([[1, 0, 0], [0, 0, 0]], 0.5)
 
 
-@pytest.mark.parametrize("call, match", [
-    (lambda: qp.slerp(Q, Q, 1.5), r"t = 1\.5 is outside \[0, 1\]"),
-    (lambda: qp.slerp(Q, Q, [0.2, -0.1]), r"t\[1\] = -0\.1 is outside \[0, 1\]"),
-    (lambda: qp.squad_segment(Q, Q, Q, Q, 2.0), r"h = 2\.0 is outside \[0, 1\]"),
-    (lambda: qp.interpolate(KEYS, 2.0001), r"u = 2\.0001 is outside \[0, 2\]"),
-    (lambda: qp.angular_velocity(KEYS, [0, -1e-9]), r"u\[1\] = -1e-09 is outside \[0, 2\]"),
-])
+@pytest.mark.parametrize(
+    "call, match",
+    [
+        (lambda: qp.slerp(Q, Q, 1.5), r"t = 1\.5 is outside \[0, 1\]"),
+        (lambda: qp.slerp(Q, Q, [0.2, -0.1]), r"t\[1\] = -0\.1 is outside \[0, 1\]"),
+        (lambda: qp.squad_segment(Q, Q, Q, Q, 2.0), r"h = 2\.0 is outside \[0, 1\]"),
+        (lambda: qp.interpolate(KEYS, 2.0001), r"u = 2\.0001 is outside \[0, 2\]"),
+        (lambda: qp.angular_velocity(KEYS, [0, -1e-9]), r"u\[1\] = -1e-09 is outside \[0, 2\]"),
+    ],
+)
 def test_parameter_out_of_range(call, match):
     with pytest.raises(ValueError, match=match):
         call()
 
 
-@pytest.mark.parametrize("fn", [qp.squad_controls,
-                                lambda k: qp.interpolate(k, 0.0),
-                                lambda k: qp.angular_velocity(k, 0.0)])
+@pytest.mark.parametrize(
+    "fn",
+    [qp.squad_controls, lambda k: qp.interpolate(k, 0.0), lambda k: qp.angular_velocity(k, 0.0)],
+)
 def test_fewer_than_two_keys(fn):
     with pytest.raises(ValueError, match="at least 2 key quaternions in keys, got 1"):
         fn(KEYS[:1])
@@ -81,8 +92,9 @@ def test_non_unit_norm_names_index_norm_and_remedy():
     keys[1] *= 1.001
     with pytest.raises(ValueError, match=r"keys\[1\] has norm 1\.001, not 1 .*normalize=True"):
         qp.squad_controls(keys)
-    np.testing.assert_allclose(qp.squad_controls(keys, normalize=True), qp.squad_controls(KEYS),
-                               atol=1e-15)
+    np.testing.assert_allclose(
+        qp.squad_controls(keys, normalize=True), qp.squad_controls(KEYS), atol=1e-15
+    )
     with pytest.raises(ValueError, match=r"q0 has norm 2, not 1"):
         qp.slerp(2 * Q, Q, 0.5)
     with pytest.raises(ValueError, match=r"q has norm"):
@@ -96,17 +108,27 @@ def test_unit_tolerance_is_documented_value():
         qp.hopf(Q * (1 + 2 * qp.UNIT_NORM_TOL))
 
 
-@pytest.mark.parametrize("call, match", [
-    (lambda: qp.interpolate(KEYS, 0.5, method="cubic"),
-     r"method to be one of \['c2', 'log_bspline', 'slerp', 'spline', 'squad', 'squad_timed'\], "
-     r"got 'cubic'"),
-    (lambda: qp.angular_velocity(KEYS, 0.5, frame="tool"), r"frame to be one of"),
-    (lambda: qp.angular_velocity(KEYS, 0.5, side="both"), r"side to be one of"),
-    (lambda: qp.interpolate(KEYS, 0.5, method="slerp", controls=KEYS),
-     r"Unknown option\(s\) controls for method 'slerp' \(its options: none\)"),
-    (lambda: qp.interpolate(KEYS, 0.5, controls=KEYS[:2]),
-     r"controls with the shape of keys \(3, 4\), got \(2, 4\)"),
-])
+@pytest.mark.parametrize(
+    "call, match",
+    [
+        (
+            lambda: qp.interpolate(KEYS, 0.5, method="cubic"),
+            r"method to be one of "
+            r"\['c2', 'log_bspline', 'slerp', 'spline', 'squad', 'squad_timed'\], "
+            r"got 'cubic'",
+        ),
+        (lambda: qp.angular_velocity(KEYS, 0.5, frame="tool"), r"frame to be one of"),
+        (lambda: qp.angular_velocity(KEYS, 0.5, side="both"), r"side to be one of"),
+        (
+            lambda: qp.interpolate(KEYS, 0.5, method="slerp", controls=KEYS),
+            r"Unknown option\(s\) controls for method 'slerp' \(its options: none\)",
+        ),
+        (
+            lambda: qp.interpolate(KEYS, 0.5, controls=KEYS[:2]),
+            r"controls with the shape of keys \(3, 4\), got \(2, 4\)",
+        ),
+    ],
+)
 def test_bad_options(call, match):
     with pytest.raises(ValueError, match=match):
         call()
@@ -128,13 +150,19 @@ def test_inputs_are_not_modified():
     np.testing.assert_array_equal(keys, before)
 
 
-@pytest.mark.parametrize("times, match", [
-    ([0, 1e-300, 2e-300], r"times span 2e-300 .* outside \[1e-50, 1e\+50\]: rates in that unit "
-                          r"would overflow"),
-    ([0, 1e300, 1.7e308], r"times span 1\.7e\+308 .* outside"),
-    ([0, 1e-13, 1], r"times\[1\] - times\[0\] = 1e-13 is shorter than 1e-12 of the whole span"),
-    ([0, 1, np.inf], r"times\[2\] contains NaN or inf"),
-])
+@pytest.mark.parametrize(
+    "times, match",
+    [
+        (
+            [0, 1e-300, 2e-300],
+            r"times span 2e-300 .* outside \[1e-50, 1e\+50\]: rates in that unit "
+            r"would overflow",
+        ),
+        ([0, 1e300, 1.7e308], r"times span 1\.7e\+308 .* outside"),
+        ([0, 1e-13, 1], r"times\[1\] - times\[0\] = 1e-13 is shorter than 1e-12 of the whole span"),
+        ([0, 1, np.inf], r"times\[2\] contains NaN or inf"),
+    ],
+)
 def test_times_that_would_overflow_the_rates_are_refused(times, match):
     # found by the pose-file fuzzing: such times reached scipy or numpy and crashed there
     for method in qp.METHODS:
@@ -142,38 +170,49 @@ def test_times_that_would_overflow_the_rates_are_refused(times, match):
             qp.Curve(KEYS, method, times=times)
 
 
-@pytest.mark.parametrize("bad, match", [
-    (None, r"Expected keys to be a numeric array, got None"),
-    ("abc", r"Expected keys to be a numeric array, got the string 'abc'"),
-    (np.array(KEYS, dtype=complex), r"Expected keys to be real, got complex values"),
-    ([[1, 0, 0, 0], [1, 0, 0]], r"Expected keys to be a numeric array"),
-    ([[1, 0, 0, "x"], [1, 0, 0, 0]], r"Expected keys to be a numeric array"),
-])
+@pytest.mark.parametrize(
+    "bad, match",
+    [
+        (None, r"Expected keys to be a numeric array, got None"),
+        ("abc", r"Expected keys to be a numeric array, got the string 'abc'"),
+        (np.array(KEYS, dtype=complex), r"Expected keys to be real, got complex values"),
+        ([[1, 0, 0, 0], [1, 0, 0]], r"Expected keys to be a numeric array"),
+        ([[1, 0, 0, "x"], [1, 0, 0, 0]], r"Expected keys to be a numeric array"),
+    ],
+)
 def test_keys_that_are_not_real_arrays_are_refused(bad, match):
     with pytest.raises(ValueError, match=match):
         qp.Curve(bad, "squad")
 
 
 def test_overflow_is_not_a_zero_or_non_unit_quaternion():
-    np.testing.assert_allclose(qp.from_axis_angle([1e155, 0, 0], 1.0),
-                               qp.from_axis_angle([1, 0, 0], 1.0), atol=1e-16)
+    np.testing.assert_allclose(
+        qp.from_axis_angle([1e155, 0, 0], 1.0), qp.from_axis_angle([1, 0, 0], 1.0), atol=1e-16
+    )
     np.testing.assert_allclose(qp.normalize([1e200, 0, 0, 0]), [1, 0, 0, 0])
     assert qp.norm([1e200, 0, 0, 0]) == 1e200
     with pytest.raises(ValueError, match=r"angle contains NaN or inf \(or a value too large"):
         qp.from_axis_angle([1, 0, 0], 1e400)
 
 
-@pytest.mark.parametrize("call, match", [
-    (lambda: qp.interpolate(KEYS, 0.5, method=["slerp"]),
-     r"method to be one of .* got \['slerp'\]"),
-    (lambda: qp.angular_velocity(KEYS, 0.5, frame=None), r"frame to be one of .* got None"),
-    (lambda: qp.slerp(np.ones((2, 4)) / 2, np.ones((3, 4)) / 2, 0.5),
-     r"q0 \(2, 4\), q1 \(3, 4\) and t \(\) do not broadcast together"),
-    (lambda: qp.squad_segment(KEYS[:2], KEYS, KEYS[0], KEYS[0], 0.5), r"do not broadcast"),
-    (lambda: qp.Curve(KEYS, "slerp", normalize=1), r"normalize to be True or False"),
-    (lambda: qp.knot_smoothness(KEYS, "squad", rtol="1e-6"), r"rtol to be a finite number"),
-    (lambda: qp.path_metrics(KEYS, "squad", per_segment=2.5), r"per_segment to be an integer"),
-])
+@pytest.mark.parametrize(
+    "call, match",
+    [
+        (
+            lambda: qp.interpolate(KEYS, 0.5, method=["slerp"]),
+            r"method to be one of .* got \['slerp'\]",
+        ),
+        (lambda: qp.angular_velocity(KEYS, 0.5, frame=None), r"frame to be one of .* got None"),
+        (
+            lambda: qp.slerp(np.ones((2, 4)) / 2, np.ones((3, 4)) / 2, 0.5),
+            r"q0 \(2, 4\), q1 \(3, 4\) and t \(\) do not broadcast together",
+        ),
+        (lambda: qp.squad_segment(KEYS[:2], KEYS, KEYS[0], KEYS[0], 0.5), r"do not broadcast"),
+        (lambda: qp.Curve(KEYS, "slerp", normalize=1), r"normalize to be True or False"),
+        (lambda: qp.knot_smoothness(KEYS, "squad", rtol="1e-6"), r"rtol to be a finite number"),
+        (lambda: qp.path_metrics(KEYS, "squad", per_segment=2.5), r"per_segment to be an integer"),
+    ],
+)
 def test_wrong_kinds_of_arguments_name_the_argument(call, match):
     with pytest.raises(ValueError, match=match):
         call()
@@ -188,8 +227,11 @@ def test_check_times_names_file_lines_when_given():
     gap = re.escape(f"{1.0000000000001 - 1.0:g}")
     with pytest.raises(ValueError, match=rf"^times\[2\] - times\[1\] = {gap} is shorter"):
         check_times([0.0, 1.0, 1.0000000000001], 3)
-    with pytest.raises(ValueError, match=rf"^line 9: time 1\.0000000000001 is {gap} after 1 on "
-                                         r"line 5, less than 1e-12 of the whole span 1: "):
+    with pytest.raises(
+        ValueError,
+        match=rf"^line 9: time 1\.0000000000001 is {gap} after 1 on "
+        r"line 5, less than 1e-12 of the whole span 1: ",
+    ):
         check_times([0.0, 1.0, 1.0000000000001], 3, lines=lines)
     with pytest.raises(ValueError, match=r"^line 5: time 0\.0 is not greater than 0\.0 on line 3"):
         check_times([0.0, 0.0, 1.0], 3, lines=lines)

@@ -8,11 +8,13 @@ import quatplan as qp
 
 
 def central_difference_omega(keys, u, method, frame, eps=1e-6, **kw):
-    dq = (qp.interpolate(keys, u + eps, method, **kw)
-          - qp.interpolate(keys, u - eps, method, **kw)) / (2 * eps)
+    dq = (
+        qp.interpolate(keys, u + eps, method, **kw) - qp.interpolate(keys, u - eps, method, **kw)
+    ) / (2 * eps)
     q = qp.interpolate(keys, u, method, **kw)
-    prod = (qp.multiply(dq, qp.conjugate(q)) if frame == "world"
-            else qp.multiply(qp.conjugate(q), dq))
+    prod = (
+        qp.multiply(dq, qp.conjugate(q)) if frame == "world" else qp.multiply(qp.conjugate(q), dq)
+    )
     return 2 * prod[..., 1:]
 
 
@@ -78,16 +80,18 @@ def test_one_sided_values_are_the_limits(paper_keys):
     for method in ("slerp", "squad"):
         left = qp.angular_velocity(paper_keys, 1.0, method, side="left")
         r = qp.angular_velocity(paper_keys, 1.0, method, side="right")
-        np.testing.assert_allclose(qp.angular_velocity(paper_keys, 1.0 - eps, method), left,
-                                   atol=1e-7)
-        np.testing.assert_allclose(qp.angular_velocity(paper_keys, 1.0 + eps, method), r,
-                                   atol=1e-7)
+        np.testing.assert_allclose(
+            qp.angular_velocity(paper_keys, 1.0 - eps, method), left, atol=1e-7
+        )
+        np.testing.assert_allclose(qp.angular_velocity(paper_keys, 1.0 + eps, method), r, atol=1e-7)
 
 
 def test_side_irrelevant_at_end_knots(paper_keys):
     for u in (0.0, 2.0):
-        np.testing.assert_array_equal(qp.angular_velocity(paper_keys, u, side="left"),
-                                      qp.angular_velocity(paper_keys, u, side="right"))
+        np.testing.assert_array_equal(
+            qp.angular_velocity(paper_keys, u, side="left"),
+            qp.angular_velocity(paper_keys, u, side="right"),
+        )
 
 
 def test_shape(paper_keys):

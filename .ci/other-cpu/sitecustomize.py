@@ -13,11 +13,34 @@ import os
 
 import numpy as _np
 
-_NAMES = ("sin", "cos", "tan", "arcsin", "arccos", "arctan", "arctan2", "sinh", "cosh", "tanh",
-          "arcsinh", "arccosh", "arctanh", "exp", "exp2", "expm1", "log", "log2", "log10",
-          "log1p", "power", "cbrt", "hypot")
-_MULT = _np.uint64((0x9E3779B97F4A7C15 * (1 + 2 * int(os.environ.get("QUATPLAN_CPU_SEED", "0"))))
-                   % 2**64)
+_NAMES = (
+    "sin",
+    "cos",
+    "tan",
+    "arcsin",
+    "arccos",
+    "arctan",
+    "arctan2",
+    "sinh",
+    "cosh",
+    "tanh",
+    "arcsinh",
+    "arccosh",
+    "arctanh",
+    "exp",
+    "exp2",
+    "expm1",
+    "log",
+    "log2",
+    "log10",
+    "log1p",
+    "power",
+    "cbrt",
+    "hypot",
+)
+_MULT = _np.uint64(
+    (0x9E3779B97F4A7C15 * (1 + 2 * int(os.environ.get("QUATPLAN_CPU_SEED", "0")))) % 2**64
+)
 
 
 def _perturb(r):

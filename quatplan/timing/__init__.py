@@ -21,5 +21,14 @@ from .motion import Motion
 from .path import KINK_ANGLE, Channel, PathGeometry
 from .solve import LIMIT_RANGE, time_optimal, uniform_scaling_duration
 
-__all__ = ["KINK_ANGLE", "LIMIT_RANGE", "AccelerationLimit", "Channel", "Motion",
-           "PathGeometry", "VelocityLimit", "time_optimal", "uniform_scaling_duration"]
+__all__ = [
+    "KINK_ANGLE",
+    "LIMIT_RANGE",
+    "AccelerationLimit",
+    "Channel",
+    "Motion",
+    "PathGeometry",
+    "VelocityLimit",
+    "time_optimal",
+    "uniform_scaling_duration",
+]

@@ -74,10 +74,11 @@ def _squares(w, limit, per_axis):
     if per_axis:
         w2 = w**2
         with np.errstate(divide="ignore"):
-            return np.where(w2 > 0, np.asarray(limit)**2 / np.where(w2 > 0, w2, 1),
-                            np.inf).min(axis=1)
+            return np.where(w2 > 0, np.asarray(limit) ** 2 / np.where(w2 > 0, w2, 1), np.inf).min(
+                axis=1
+            )
     w2 = _norm_sq(w)
-    return np.where(w2 > 0, float(limit)**2 / np.where(w2 > 0, w2, 1), np.inf)
+    return np.where(w2 > 0, float(limit) ** 2 / np.where(w2 > 0, w2, 1), np.inf)
 
 
 #: What a channel's rates are called in a limit's name.
@@ -109,8 +110,10 @@ class VelocityLimit:
 
     def xmax(self, geo) -> np.ndarray:
         """The largest ``x`` at every grid point (both one-sided rates): shape (m,)."""
-        return np.minimum(_squares(geo.w_right, self.limit, self.per_axis),
-                          _squares(geo.w_left, self.limit, self.per_axis))
+        return np.minimum(
+            _squares(geo.w_right, self.limit, self.per_axis),
+            _squares(geo.w_left, self.limit, self.per_axis),
+        )
 
     def rows(self, mid, lam, delta) -> LinearRows:
         """At the collocation points: :math:`(1 - \\lambda) x + \\lambda y \\le` the bound."""
@@ -119,8 +122,9 @@ class VelocityLimit:
             hi0 = np.where(np.isfinite(bound), bound / lam, np.inf)
         hi1 = -(1.0 - lam) / lam
         n = len(lam)
-        return LinearRows(lo0=np.full((1, n), -np.inf), lo1=np.zeros((1, n)),
-                          hi0=hi0[None], hi1=hi1[None])
+        return LinearRows(
+            lo0=np.full((1, n), -np.inf), lo1=np.zeros((1, n)), hi0=hi0[None], hi1=hi1[None]
+        )
 
     def u_bounds(self, w, a, x):
         """The path accelerations allowed at points of rates ``w``, ``a`` and squared speeds
@@ -160,16 +164,18 @@ class AccelerationLimit:
         move: :math:`A_k / |a_k|`). A sharp turn the collocation points on either side do not
         see (a near-cusp of log_bspline, curvature 3.3e9 at a grid point) is met at rest
         speed there, not at full speed."""
-        return np.minimum(self._xmax(geo.w_right, geo.a_right),
-                          self._xmax(geo.w_left, geo.a_left))
+        return np.minimum(self._xmax(geo.w_right, geo.a_right), self._xmax(geo.w_left, geo.a_left))
 
     def _xmax(self, w, a) -> np.ndarray:
         with np.errstate(divide="ignore", invalid="ignore"):
             if not self.per_axis:
                 A = float(self.limit)
                 nw = np.sqrt(_norm_sq(w))
-                turn = np.where(nw > 0, np.sqrt(_norm_sq(_cross(w, a))) / np.where(
-                    nw > 0, nw, 1), np.sqrt(_norm_sq(a)))
+                turn = np.where(
+                    nw > 0,
+                    np.sqrt(_norm_sq(_cross(w, a))) / np.where(nw > 0, nw, 1),
+                    np.sqrt(_norm_sq(a)),
+                )
                 return np.where(turn > 0, A / np.where(turn > 0, turn, 1), np.inf)
             A = np.asarray(self.limit, dtype=float)
             moving = w != 0
@@ -181,8 +187,9 @@ class AccelerationLimit:
             for k, m in ((0, 1), (0, 2), (1, 2)):
                 both = moving[:, k] & moving[:, m]
                 gap = np.abs(centre[:, k] - centre[:, m])
-                pair = np.where(both & (gap > 0), (half[:, k] + half[:, m]) / np.where(
-                    gap > 0, gap, 1), np.inf)
+                pair = np.where(
+                    both & (gap > 0), (half[:, k] + half[:, m]) / np.where(gap > 0, gap, 1), np.inf
+                )
                 bound = np.minimum(bound, pair)
             return bound
 
@@ -194,11 +201,16 @@ class AccelerationLimit:
         if not self.per_axis:
             A = float(self.limit)
             # P x Q = -(w x a) / 2 Delta, and P + Q = a: no cancellation
-            return NormRows(pp=_norm_sq(P), qq=_norm_sq(Q), pq=np.einsum("ij,ij->i", P, Q),
-                            aa=A * A, dd=_norm_sq(_cross(mid.w, mid.a)) / two[:, 0]**2,
-                            qa=np.einsum("ij,ij->i", Q, mid.a))
+            return NormRows(
+                pp=_norm_sq(P),
+                qq=_norm_sq(Q),
+                pq=np.einsum("ij,ij->i", P, Q),
+                aa=A * A,
+                dd=_norm_sq(_cross(mid.w, mid.a)) / two[:, 0] ** 2,
+                qa=np.einsum("ij,ij->i", Q, mid.a),
+            )
         A = np.asarray(self.limit, dtype=float)[:, None]
-        P, Q = P.T, Q.T                                      # (3, stages)
+        P, Q = P.T, Q.T  # (3, stages)
         moving = Q != 0
         Qs = np.where(moving, Q, 1.0)
         slope = -P / Qs
@@ -219,8 +231,10 @@ class AccelerationLimit:
             r = np.sqrt(np.maximum(e * A * A - d * x * x, 0.0))
             ok = e > 0
             es = np.where(ok, e, 1.0)
-            return (np.where(ok, (-b * x - r) / es, -np.inf),
-                    np.where(ok, (-b * x + r) / es, np.inf))
+            return (
+                np.where(ok, (-b * x - r) / es, -np.inf),
+                np.where(ok, (-b * x + r) / es, np.inf),
+            )
         A = np.asarray(self.limit, dtype=float)
         moving = w != 0
         ws = np.where(moving, w, 1.0)

@@ -65,8 +65,11 @@ class Grid:
         """A new grid with interval ``j`` cut into ``pieces[j]`` equal parts (1: as it is; a
         bool array: halved where True). Only the new points are evaluated."""
         pieces = np.asarray(pieces)
-        pieces = np.where(pieces.astype(bool), np.maximum(pieces.astype(int), 2), 1) \
-            if pieces.dtype == bool else np.maximum(pieces.astype(int), 1)
+        pieces = (
+            np.where(pieces.astype(bool), np.maximum(pieces.astype(int), 2), 1)
+            if pieces.dtype == bool
+            else np.maximum(pieces.astype(int), 1)
+        )
         pieces = np.where(self.room(), pieces, 1)
         j = np.flatnonzero(pieces > 1)
         if not j.size:
@@ -85,9 +88,9 @@ class Grid:
         split[j] = True
         inside = np.flatnonzero(split[_origin(s_all, self.s)])
         mids_s = 0.5 * (s_all[inside] + s_all[inside + 1])
-        speed_both, geo_both = self.path._local(np.concatenate([new_s, mids_s]),
-                                                np.concatenate([new_seg, seg_all[inside]]),
-                                                "right")
+        speed_both, geo_both = self.path._local(
+            np.concatenate([new_s, mids_s]), np.concatenate([new_seg, seg_all[inside]]), "right"
+        )
         p = len(new_s)
         speed_p, speed_m = speed_both[:p], speed_both[p:]
         geo_p = [(w[:p], a[:p]) for w, a in geo_both]
@@ -104,7 +107,8 @@ class Grid:
                 w_right=np.insert(g.w_right, at, w, axis=0),
                 a_right=np.insert(g.a_right, at, a, axis=0),
                 w_left=np.insert(g.w_left, at, w, axis=0),
-                a_left=np.insert(g.a_left, at, a, axis=0))
+                a_left=np.insert(g.a_left, at, a, axis=0),
+            )
         # collocation points: the new intervals' were evaluated, the others kept
         old = np.flatnonzero(~split)
         keep_new = np.setdiff1d(np.arange(len(new.s) - 1), inside)
@@ -137,9 +141,15 @@ def coarsened(grid: Grid, keep_points) -> Grid:
     new.path, new.names = grid.path, grid.names
     new.s, new.seg = grid.s[kept], grid.seg[kept]
     new.speed_r, new.speed_l = grid.speed_r[kept], grid.speed_l[kept]
-    new.points = {n: GridGeometry(w_right=g.w_right[kept], a_right=g.a_right[kept],
-                                  w_left=g.w_left[kept], a_left=g.a_left[kept])
-                  for n, g in grid.points.items()}
+    new.points = {
+        n: GridGeometry(
+            w_right=g.w_right[kept],
+            a_right=g.a_right[kept],
+            w_left=g.w_left[kept],
+            a_left=g.a_left[kept],
+        )
+        for n, g in grid.points.items()
+    }
     # intervals of the new grid: old interval i (start kept) alone, or merged with i + 1
     starts = np.flatnonzero(kept[:-1])
     merged = drop[starts + 1]
@@ -147,17 +157,23 @@ def coarsened(grid: Grid, keep_points) -> Grid:
     delta[merged] += grid.delta[starts[merged] + 1]
     lam = grid.lam[starts].copy()
     with np.errstate(divide="ignore", invalid="ignore"):
-        lam[merged] = np.where(delta[merged] > 0, grid.delta[starts[merged]] / np.where(
-            delta[merged] > 0, delta[merged], 1), 0.5)
+        lam[merged] = np.where(
+            delta[merged] > 0,
+            grid.delta[starts[merged]] / np.where(delta[merged] > 0, delta[merged], 1),
+            0.5,
+        )
     new.delta, new.lam = delta, np.clip(lam, 1e-6, 1.0 - 1e-6)
-    new.speed_m = np.where(merged, grid.speed_r[np.minimum(starts + 1, m - 1)],
-                           grid.speed_m[starts])
+    new.speed_m = np.where(
+        merged, grid.speed_r[np.minimum(starts + 1, m - 1)], grid.speed_m[starts]
+    )
     new.mids = {}
     for n, mid in grid.mids.items():
         g = grid.points[n]
         at = np.minimum(starts + 1, m - 1)
-        new.mids[n] = PointGeometry(w=np.where(merged[:, None], g.w_right[at], mid.w[starts]),
-                                    a=np.where(merged[:, None], g.a_right[at], mid.a[starts]))
+        new.mids[n] = PointGeometry(
+            w=np.where(merged[:, None], g.w_right[at], mid.w[starts]),
+            a=np.where(merged[:, None], g.a_right[at], mid.a[starts]),
+        )
     return new, starts, merged
 
 

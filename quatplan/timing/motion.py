@@ -39,10 +39,18 @@ def _cubic(r, x0, x1, m0, m1):
     (per unit of r)."""
     r2 = r * r
     r3 = r2 * r
-    x = (2 * r3 - 3 * r2 + 1) * x0 + (r3 - 2 * r2 + r) * m0 + (-2 * r3 + 3 * r2) * x1 \
+    x = (
+        (2 * r3 - 3 * r2 + 1) * x0
+        + (r3 - 2 * r2 + r) * m0
+        + (-2 * r3 + 3 * r2) * x1
         + (r3 - r2) * m1
-    dx = (6 * r2 - 6 * r) * x0 + (3 * r2 - 4 * r + 1) * m0 + (-6 * r2 + 6 * r) * x1 \
+    )
+    dx = (
+        (6 * r2 - 6 * r) * x0
+        + (3 * r2 - 4 * r + 1) * m0
+        + (-6 * r2 + 6 * r) * x1
         + (3 * r2 - 2 * r) * m1
+    )
     return x, dx
 
 
@@ -63,7 +71,7 @@ def _time_law(delta, x0, x1, m0, m1, kind):
     x, _ = _cubic(r, x0[:, None], x1[:, None], m0[:, None], m1[:, None])
     with np.errstate(divide="ignore", invalid="ignore"):
         g = np.where(x > 0, delta[:, None] * dr / np.sqrt(np.where(x > 0, x, 1.0)), 0.0)
-    c = g @ _INTEGRAL.T                       # (N, 9): coefficients of rho^1 .. rho^9
+    c = g @ _INTEGRAL.T  # (N, 9): coefficients of rho^1 .. rho^9
     return np.concatenate([np.zeros((len(delta), 1)), c], axis=1)
 
 
@@ -82,7 +90,7 @@ def _conditions():
     k = np.arange(6)
     rows = []
     for z in (0.0, 0.5, 1.0):
-        rows.append(z ** k)
+        rows.append(z**k)
         rows.append(np.where(k > 0, k * z ** np.maximum(k - 1, 0), 0.0))
     return np.linalg.inv(np.array(rows, float))
 
@@ -97,7 +105,7 @@ EXACT_SPEED = 0.5
 
 
 #: The slope of a quintic at 33 points of [0, 1] from its coefficients of z^1..z^5.
-_SLOPES = (np.arange(1, 6)[:, None] * np.linspace(0.0, 1.0, 33)[None, :] ** np.arange(5)[:, None])
+_SLOPES = np.arange(1, 6)[:, None] * np.linspace(0.0, 1.0, 33)[None, :] ** np.arange(5)[:, None]
 
 
 def _s_map(speed_a, speed_m, speed_b, lam, delta, ds):
@@ -198,7 +206,7 @@ class Motion:
         a0, a1 = np.asarray(a0, float), np.asarray(a1, float)
         x0, x1 = x[:-1], x[1:]
         d = self._delta
-        m0, m1 = 2.0 * a0 * d, 2.0 * a1 * d                 # slopes per unit of r
+        m0, m1 = 2.0 * a0 * d, 2.0 * a1 * d  # slopes per unit of r
         # (lo0 .. hi1: the path accelerations the limits allow at each end; where the motion
         # meets a sharp turn at its limit's speed, only one: what the slopes are kept within)
         # a cubic that would dip below 0 (or stop inside) keeps the constant acceleration
@@ -210,9 +218,9 @@ class Motion:
         # acceleration the limit allows at its ends is not what the interval does, as where
         # the path grazes a limit's own bound on the speed) are not ridden either
         secant = x1 - x0
-        bad |= np.abs(0.5 * (m0 + m1) - secant) > 0.25 * (np.abs(m0) + np.abs(m1)
-                                                          + np.abs(secant))
-        def per_r(u, free):           # a path acceleration as a slope per unit of r
+        bad |= np.abs(0.5 * (m0 + m1) - secant) > 0.25 * (np.abs(m0) + np.abs(m1) + np.abs(secant))
+
+        def per_r(u, free):  # a path acceleration as a slope per unit of r
             return np.where(np.isfinite(u), 2.0 * np.where(np.isfinite(u), u, 0.0) * d, free)
 
         c0 = np.clip(x1 - x0, per_r(lo0, -np.inf), per_r(hi0, np.inf))
@@ -227,8 +235,10 @@ class Motion:
         self._law = _time_law(d, x0, x1, m0, m1, self._kind)
         dt = np.where(d > 0, self._law.sum(axis=1), 0.0)
         if not np.all(np.isfinite(dt)):
-            raise ValueError("the motion would rest on both ends of a grid interval that moves "
-                             "(a grid too coarse between two stops)")
+            raise ValueError(
+                "the motion would rest on both ends of a grid interval that moves "
+                "(a grid too coarse between two stops)"
+            )
         self._dt = dt
         self._t = np.concatenate([[0.0], np.cumsum(dt)])
         self._smap = _s_map(*speeds, self._delta, np.diff(self.grid))
@@ -303,9 +313,11 @@ class Motion:
             flat = h1 <= 1e-12 * np.where(ds > 0, delta / ds, 1.0)
             # where H' = 0 (the speed of the path vanishes: a rest end), the limit of
             # sigma_dot / H' as both go to 0
-            s_dot = np.where(flat, np.sqrt(np.maximum(np.where(h2 != 0, sig_ddot / h2, 0.0),
-                                                      0.0)),
-                             sig_dot / np.where(flat, 1.0, h1))
+            s_dot = np.where(
+                flat,
+                np.sqrt(np.maximum(np.where(h2 != 0, sig_ddot / h2, 0.0), 0.0)),
+                sig_dot / np.where(flat, 1.0, h1),
+            )
             s_ddot = np.where(flat, 0.0, (sig_ddot - h2 * s_dot**2) / np.where(flat, 1.0, h1))
         s_dot = np.where(delta > 0, s_dot, 0.0)
         s_ddot = np.where(delta > 0, s_ddot, 0.0)
@@ -331,7 +343,7 @@ class Motion:
             pts = np.concatenate(parts, axis=1)
             sp = path.speed(pts.ravel(), np.repeat(seg, pts.shape[1])).reshape(pts.shape)
             arc = half * (sp[:, :nodes] @ _GAUSS_W)
-            total = 0.5 * (b - a) * (sp[:, nodes + 1:] @ _GAUSS_W) if with_total else None
+            total = 0.5 * (b - a) * (sp[:, nodes + 1 :] @ _GAUSS_W) if with_total else None
             return arc, sp[:, nodes], total
 
         s = np.clip(s, a, b)
@@ -342,8 +354,7 @@ class Motion:
             f = arc / total - r
             lo, hi = np.where(f < 0, s, lo), np.where(f > 0, s, hi)
             with np.errstate(divide="ignore", invalid="ignore"):
-                step = np.where(sp > 0, s - f * total / np.where(sp > 0, sp, 1.0),
-                                0.5 * (lo + hi))
+                step = np.where(sp > 0, s - f * total / np.where(sp > 0, sp, 1.0), 0.5 * (lo + hi))
             new = np.where((step > lo) & (step < hi), step, 0.5 * (lo + hi))
             new = np.where(r <= 0.0, a, np.where(r >= 1.0, b, new))
             moved = np.abs(new - s) > 1e-15 * np.maximum(np.abs(s), 1.0)
@@ -359,8 +370,7 @@ class Motion:
         """Arc length moved from the interval's start, and its first two time derivatives,
         on intervals ``i`` at ``tau`` seconds after each interval's start."""
         k = self.scale
-        d, x0, x1, m0, m1 = (v[i] for v in (self._delta, self._x0, self._x1, self._m0,
-                                            self._m1))
+        d, x0, x1, m0, m1 = (v[i] for v in (self._delta, self._x0, self._x1, self._m0, self._m1))
         T = self._dt[i]
         law = self._law[i]
         target = np.clip(tau / k, 0.0, T)
@@ -408,9 +418,13 @@ class Motion:
         seg = self._seg[i]
         s = np.clip(s, self._knots[seg], self._knots[seg + 1])
         geo = self._path.unit_rates(s, seg)
-        return [(geo[c][0] * sig_dot[:, None],
-                 geo[c][0] * sig_ddot[:, None] + geo[c][1] * (sig_dot**2)[:, None])
-                for c in channels]
+        return [
+            (
+                geo[c][0] * sig_dot[:, None],
+                geo[c][0] * sig_ddot[:, None] + geo[c][1] * (sig_dot**2)[:, None],
+            )
+            for c in channels
+        ]
 
     def path_parameter(self, t):
         r"""The curve's own parameter and its time derivatives at times ``t``.
@@ -452,8 +466,10 @@ class Motion:
         at a grid point, the acceleration of the interval that starts there. Shape
         ``t.shape + (3,)``. Only for the motion of a :class:`quatplan.ToolPath`."""
         if self.tool is None:
-            raise ValueError("this motion times a curve, which has no positions: time a "
-                             "quatplan.ToolPath for them")
+            raise ValueError(
+                "this motion times a curve, which has no positions: time a "
+                "quatplan.ToolPath for them"
+            )
         return self._evaluate(t, order, "position")
 
     def limit_ratios(self, t) -> dict:
@@ -463,8 +479,12 @@ class Motion:
         largest component over its limit), shape ``t.shape``. A limit binds where its ratio
         is 1 (to the motion's accuracy); at a grid point, the acceleration is the interval's
         that starts there."""
-        return {lim.name: lim.ratios(self._evaluate(
-            t, 1 if isinstance(lim, VelocityLimit) else 2, lim.channel)) for lim in self.limits}
+        return {
+            lim.name: lim.ratios(
+                self._evaluate(t, 1 if isinstance(lim, VelocityLimit) else 2, lim.channel)
+            )
+            for lim in self.limits
+        }
 
     def sampled_ratios(self, per_interval: int = 4):
         """:meth:`limit_ratios` on the samples of :meth:`sampled` (both one-sided values at
@@ -503,10 +523,9 @@ class Motion:
         last bits of the times: for drawing it."""
         names = [c.name for c in self._channels]
         if channel not in names:
-            raise ValueError(f"Expected channel to be one of {', '.join(names)}, got "
-                             f"{channel!r}")
+            raise ValueError(f"Expected channel to be one of {', '.join(names)}, got {channel!r}")
         i, tau = self.samples(per_interval)
-        (w, a), = self._both_rates(i, tau, [names.index(channel)])
+        ((w, a),) = self._both_rates(i, tau, [names.index(channel)])
         return self.grid_times[i] + tau, w, a
 
     def samples(self, per_interval: int = 4):
@@ -519,4 +538,3 @@ class Motion:
         i = np.repeat(moving, len(lam))
         tau = (np.tile(lam, len(moving)) * self._dt[i]) * self.scale
         return i, tau
-

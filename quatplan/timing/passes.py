@@ -35,12 +35,14 @@ def _columns(rows):
     norms, lines = [], []
     for r in rows:
         if isinstance(r, NormRows):
-            norms.append((r.pp.tolist(), r.qq.tolist(), r.pq.tolist(), r.aa, r.dd.tolist(),
-                          r.qa.tolist()))
+            norms.append(
+                (r.pp.tolist(), r.qq.tolist(), r.pq.tolist(), r.aa, r.dd.tolist(), r.qa.tolist())
+            )
         elif isinstance(r, LinearRows):
             for k in range(r.lo0.shape[0]):
-                lines.append((r.lo0[k].tolist(), r.lo1[k].tolist(), r.hi0[k].tolist(),
-                              r.hi1[k].tolist()))
+                lines.append(
+                    (r.lo0[k].tolist(), r.lo1[k].tolist(), r.hi0[k].tolist(), r.hi1[k].tolist())
+                )
         else:  # pragma: no cover - the limits build only these
             raise TypeError(f"unknown rows {type(r).__name__}")
     return norms, lines
@@ -99,8 +101,9 @@ def _static_bounds(rows, xmax_stage):
             dd = r.dd
             with np.errstate(divide="ignore", invalid="ignore"):
                 ext = np.where(dd > 0, np.sqrt(r.qq * r.aa / np.where(dd > 0, dd, 1)), np.inf)
-                flat = np.where((r.qq <= 0) & (r.pp > 0),
-                                np.sqrt(r.aa / np.where(r.pp > 0, r.pp, 1)), np.inf)
+                flat = np.where(
+                    (r.qq <= 0) & (r.pp > 0), np.sqrt(r.aa / np.where(r.pp > 0, r.pp, 1)), np.inf
+                )
             out[: len(ext)] = np.minimum(out[: len(ext)], np.minimum(ext, flat))
     return out
 
@@ -135,8 +138,9 @@ def controllable(delta, xmax, rows):
         # redo the pass from the highest bad stage, checking the stages found bad so far
         # (a fix there moves the stages below, which the next check looks at again)
         check |= bad
-        K = _controllable(delta, xmax, rows, checked=check.tolist(),
-                          start=int(np.flatnonzero(bad).max()), K=K)
+        K = _controllable(
+            delta, xmax, rows, checked=check.tolist(), start=int(np.flatnonzero(bad).max()), K=K
+        )
     return K
 
 
@@ -155,7 +159,7 @@ def _controllable(delta, xmax, rows, checked=None, start=None, K=None):
     for j in range(m - 2 if start is None else start, -1, -1):
         kn = K[j + 1]
         best = static[j]
-        if delta[j] <= 0.0:                 # a stretch that does not move: no time, no change
+        if delta[j] <= 0.0:  # a stretch that does not move: no time, no change
             K[j] = kn if kn < best else best
             continue
         for pp, qq, pq, aa, dd in nrm:
@@ -174,17 +178,18 @@ def _controllable(delta, xmax, rows, checked=None, start=None, K=None):
                     best = x
         for lo0, lo1 in low:
             sl = lo1[j]
-            if sl > 0.0 and lo0[j] > -_INF:   # lo0 + lo1 x <= kn bounds x from above
+            if sl > 0.0 and lo0[j] > -_INF:  # lo0 + lo1 x <= kn bounds x from above
                 x = (kn - lo0[j]) / sl
                 if x < best:
                     best = x
         if best <= 0.0:
             K[j] = 0.0
             continue
-        if best == _INF or (checked is not None and checked[j]
-                            and not _feasible(j, best, kn, norms, lines)):
+        if best == _INF or (
+            checked is not None and checked[j] and not _feasible(j, best, kn, norms, lines)
+        ):
             hi = best if best < _INF else 1.0
-            if best == _INF:                # no bound at all: grow until one binds
+            if best == _INF:  # no bound at all: grow until one binds
                 while _feasible(j, hi, kn, norms, lines) and hi < 1e300:
                     hi *= 4.0
             lo = 0.0

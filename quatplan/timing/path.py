@@ -52,7 +52,6 @@ STILL = 1e-12
 NUDGE = 1e-7
 
 
-
 @dataclass(frozen=True)
 class Channel:
     """One part of the pose that moves along the path: the orientation, or the position.
@@ -107,8 +106,10 @@ def channel_rates(channels, s, seg, knots, order):
 def channel_rates_both(channels, s, seg, knots):
     """Every channel's first and second derivatives at ``s`` on segments ``seg``: two lists
     of arrays (N, 3)."""
-    pairs = [c.both(s, seg) if c.both is not None else (c.rates(s, seg, 1), c.rates(s, seg, 2))
-             for c in channels]
+    pairs = [
+        c.both(s, seg) if c.both is not None else (c.rates(s, seg, 1), c.rates(s, seg, 2))
+        for c in channels
+    ]
     return [p[0] for p in pairs], [p[1] for p in pairs]
 
 
@@ -196,7 +197,7 @@ class PathGeometry:
         speed, v = self._speed_and_direction(s, seg)
         width = np.diff(knots)
         cusps = []
-        for _ in range(60):   # each pass halves the intervals that turn too much
+        for _ in range(60):  # each pass halves the intervals that turn too much
             same = seg[1:] == seg[:-1]
             # a sample where the speed vanishes (a rest end: its direction is rounding noise)
             # is not compared
@@ -274,15 +275,15 @@ class PathGeometry:
         nseg = len(knots) - 1
         still = self.segment_lengths <= STILL * max(self.length, 1e-300)
         self.still_segments = still
-        pairs = []          # (k, e): knots k .. e bound the still segments k .. e - 1
+        pairs = []  # (k, e): knots k .. e bound the still segments k .. e - 1
         k = 1
         while k < nseg:
             e = k
             while e < nseg and still[e]:
                 e += 1
-            if e >= nseg:          # still to the end: the last moving knot stops anyway
+            if e >= nseg:  # still to the end: the last moving knot stops anyway
                 break
-            if not still[k - 1]:   # (moving starts at e after a still start: no corner)
+            if not still[k - 1]:  # (moving starts at e after a still start: no corner)
                 pairs.append((k, e))
             k = e + 1
         stops = []
@@ -317,18 +318,20 @@ class PathGeometry:
         w_psi = self._dpsi / self.turning if self.turning > 1e-12 else 0.0 * self._dpsi
         mu = 0.5 * (w_sig + w_psi) if self.turning > 1e-12 else w_sig
         per_seg = np.bincount(seg_p, weights=mu, minlength=nseg)
-        counts = np.where(self.still_segments, 1,
-                          np.maximum(2, np.ceil(intervals * per_seg - 1e-9))).astype(int)
+        counts = np.where(
+            self.still_segments, 1, np.maximum(2, np.ceil(intervals * per_seg - 1e-9))
+        ).astype(int)
         out_s, out_seg = [], []
         for j in range(nseg):
             sj = self._s[self._seg == j]
-            inner = (seg_p == j) & (self._seg[1:] == j)      # the pilot intervals of segment j
+            inner = (seg_p == j) & (self._seg[1:] == j)  # the pilot intervals of segment j
             # inside the segment, a third of the points evenly in its own parameter too: where
             # the path barely turns per unit of it (a rest end), the map from arc length back to
             # the parameter needs them
             local = mu[inner] / max(mu[inner].sum(), 1e-300)
-            cum = np.concatenate([[0.0], np.cumsum(
-                (2.0 * local + np.diff(sj) / (sj[-1] - sj[0])) / 3.0)])
+            cum = np.concatenate(
+                [[0.0], np.cumsum((2.0 * local + np.diff(sj) / (sj[-1] - sj[0])) / 3.0)]
+            )
             if counts[j] == 1 or cum[-1] <= 0:
                 pts = np.array([knots[j]])
             else:
@@ -356,7 +359,7 @@ class PathGeometry:
         speed_r, right = self._local(s, seg, "right")
         speed_l = speed_r.copy()
         left = [(w.copy(), a.copy()) for w, a in right]
-        at = np.flatnonzero(np.isin(s, self.knots[1:]))     # interior knots and the end
+        at = np.flatnonzero(np.isin(s, self.knots[1:]))  # interior knots and the end
         if at.size:
             seg_l = np.searchsorted(self.knots, s[at], side="left") - 1
             sp, geo = self._local(s[at], seg_l, "left")
@@ -364,8 +367,10 @@ class PathGeometry:
             for (wl, al), (w, a) in zip(left, geo, strict=True):
                 wl[at], al[at] = w, a
         speed_l[0] = speed_r[0]
-        out = [GridGeometry(w_right=wr, a_right=ar, w_left=wl, a_left=al)
-               for (wr, ar), (wl, al) in zip(right, left, strict=True)]
+        out = [
+            GridGeometry(w_right=wr, a_right=ar, w_left=wl, a_left=al)
+            for (wr, ar), (wl, al) in zip(right, left, strict=True)
+        ]
         return speed_r, speed_l, out
 
     def midpoints(self, s, seg):
@@ -387,8 +392,11 @@ class PathGeometry:
         V1, V2 = _stack(self.channels, v1), _stack(self.channels, v2)
         sp = np.linalg.norm(V1, axis=-1)
         with np.errstate(divide="ignore", invalid="ignore"):
-            slope = np.where(sp > 0, np.einsum("ij,ij->i", V1, V2) / np.where(sp > 0, sp, 1),
-                             np.linalg.norm(V2, axis=-1))
+            slope = np.where(
+                sp > 0,
+                np.einsum("ij,ij->i", V1, V2) / np.where(sp > 0, sp, 1),
+                np.linalg.norm(V2, axis=-1),
+            )
         return sp, slope
 
     def unit_rates(self, s, seg, side="right"):
@@ -430,8 +438,9 @@ class PathGeometry:
         for w, a in zip(v1, v2, strict=True):
             w_sig = w / sp[:, None]
             a_sig = (a - w_sig * sig_ss[:, None]) / (sp**2)[:, None]
-            out.append((np.where(moving[:, None], w_sig, 0.0),
-                        np.where(curved[:, None], a_sig, 0.0)))
+            out.append(
+                (np.where(moving[:, None], w_sig, 0.0), np.where(curved[:, None], a_sig, 0.0))
+            )
         return speed, out
 
 

@@ -50,13 +50,15 @@ def check_curve(curve):
         raise ValueError(f"Expected curve to be callable as curve(u, order, ...), got {curve!r}")
     for attr in ("domain", "knots"):
         if not hasattr(curve, attr):
-            raise ValueError(f"Expected curve to have a '{attr}' attribute "
-                             "(the interface of quatplan.Curve)")
+            raise ValueError(
+                f"Expected curve to have a '{attr}' attribute (the interface of quatplan.Curve)"
+            )
     try:
         lo, hi = (float(v) for v in curve.domain)
     except (TypeError, ValueError):
-        raise ValueError(f"Expected curve.domain to be two numbers (lo, hi), got {curve.domain!r}"
-                         ) from None
+        raise ValueError(
+            f"Expected curve.domain to be two numbers (lo, hi), got {curve.domain!r}"
+        ) from None
     if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
         raise ValueError(f"Expected curve.domain with finite lo < hi, got {(lo, hi)!r}")
     knots = as_float_array(curve.knots, "curve.knots")
@@ -65,8 +67,10 @@ def check_curve(curve):
     if np.any(np.diff(knots) <= 0):
         raise ValueError("Expected curve.knots to be strictly increasing")
     if knots[0] != lo or knots[-1] != hi:
-        raise ValueError(f"Expected curve.knots to start at curve.domain[0] = {lo:g} and end at "
-                         f"curve.domain[1] = {hi:g}, got {knots[0]:g} .. {knots[-1]:g}")
+        raise ValueError(
+            f"Expected curve.knots to start at curve.domain[0] = {lo:g} and end at "
+            f"curve.domain[1] = {hi:g}, got {knots[0]:g} .. {knots[-1]:g}"
+        )
     return lo, hi, knots
 
 
@@ -75,19 +79,24 @@ def check_limit(value, name: str, per_axis: bool, unit: str = "rad/s or rad/s^2"
     arr = as_float_array(value, name)
     if per_axis:
         if arr.shape not in ((), (3,)):
-            raise ValueError(f"Expected {name} to be a number or 3 numbers (per axis), "
-                             f"got shape {arr.shape}")
+            raise ValueError(
+                f"Expected {name} to be a number or 3 numbers (per axis), got shape {arr.shape}"
+            )
         arr = np.broadcast_to(arr, (3,)).astype(float)
     elif arr.shape != ():
-        raise ValueError(f"Expected {name} to be a number (a limit on the norm; pass "
-                         f"per_axis=True for per-axis limits), got shape {arr.shape}")
+        raise ValueError(
+            f"Expected {name} to be a number (a limit on the norm; pass "
+            f"per_axis=True for per-axis limits), got shape {arr.shape}"
+        )
     if np.any(arr <= 0):
         raise ValueError(f"Expected {name} > 0, got {value!r}")
     if np.any(arr < LIMIT_RANGE[0]) or np.any(arr > LIMIT_RANGE[1]):
-        raise ValueError(f"Expected {name} between {LIMIT_RANGE[0]:g} and {LIMIT_RANGE[1]:g} "
-                         f"({unit}), got {value!r}: quatplan times paths within these limits, "
-                         "far beyond any arm's, where the squared speeds of the timing stay "
-                         "well inside double precision")
+        raise ValueError(
+            f"Expected {name} between {LIMIT_RANGE[0]:g} and {LIMIT_RANGE[1]:g} "
+            f"({unit}), got {value!r}: quatplan times paths within these limits, "
+            "far beyond any arm's, where the squared speeds of the timing stay "
+            "well inside double precision"
+        )
     return arr
 
 
@@ -101,11 +110,13 @@ def orientation_channel(curve, knots) -> Channel:
     unit of its parameter, checked for shape and finiteness. A :class:`quatplan.Curve` is asked
     on explicit segments (one call per evaluation); anything else through
     ``curve(s, order, frame="world", side=...)``."""
+
     def checked(out, s, order):
         out = np.asarray(out, dtype=float)
         if out.shape != s.shape + (3,):
-            raise ValueError(f"Expected curve(s, {order}) to return shape {s.shape + (3,)}, "
-                             f"got {out.shape}")
+            raise ValueError(
+                f"Expected curve(s, {order}) to return shape {s.shape + (3,)}, got {out.shape}"
+            )
         if not np.isfinite(out).all():
             raise ValueError(f"curve(s, {order}) returned NaN or inf")
         return out
@@ -201,8 +212,9 @@ def _within(curve, grid: Grid, limits, rtol, caps: Caps):
         # to 1e-6: halved until x changes by at most X_RATIO across every interval that does
         # not start or end at rest
         lo_x, hi_x = np.minimum(st.x[:-1], st.x[1:]), np.maximum(st.x[:-1], st.x[1:])
-        uneven = ((lo_x > 0) & (hi_x > X_RATIO * lo_x) & (st.delta > TINY_ARC * grid.path.length)
-                  & room)
+        uneven = (
+            (lo_x > 0) & (hi_x > X_RATIO * lo_x) & (st.delta > TINY_ARC * grid.path.length) & room
+        )
         # an interval across which the path turns sharply where its curvature is a good part
         # of an acceleration limit: the geometry inside it, interpolated from its ends and
         # its middle, is not what the check needs (SQUAD on 200 random keys: an interval that
@@ -213,16 +225,24 @@ def _within(curve, grid: Grid, limits, rtol, caps: Caps):
         # (a tool path) an interval inside which a channel's share of the speed bends where
         # it nears its velocity limit: halved until the bend is within a limit's tolerance
         bent = (st.bend > LIMIT_TOL) & room
-        if (worst <= 1.0 + LIMIT_TOL and not switching.any() and not uneven.any()
-                and not sharp.any() and not bent.any()):
+        if (
+            worst <= 1.0 + LIMIT_TOL
+            and not switching.any()
+            and not uneven.any()
+            and not sharp.any()
+            and not bent.any()
+        ):
             return st, motion, 1.0
         # cut each interval into as many parts as its error needs, at most 16 at a time:
         # an excess falls as the square of the interval's length where the motion rides a
         # limit, a switch's error as its length
         with np.errstate(divide="ignore", invalid="ignore"):
-            need = np.maximum(np.where(factor > 1.0 + 0.5 * LIMIT_TOL,
-                                       np.sqrt((factor - 1.0) / (0.5 * LIMIT_TOL)), 1.0),
-                              np.where(switching, motion._dt / allowed, 1.0))
+            need = np.maximum(
+                np.where(
+                    factor > 1.0 + 0.5 * LIMIT_TOL, np.sqrt((factor - 1.0) / (0.5 * LIMIT_TOL)), 1.0
+                ),
+                np.where(switching, motion._dt / allowed, 1.0),
+            )
         need = np.where(uneven, np.maximum(need, 2.0), need)
         need = np.where(sharp, np.maximum(need, turn / SHARP_TURN), need)
         need = np.where(bent, np.maximum(need, np.sqrt(st.bend / LIMIT_TOL)), need)
@@ -233,7 +253,7 @@ def _within(curve, grid: Grid, limits, rtol, caps: Caps):
             # before this; what is left is taken out by stretching
             break
         grid = st.grid_.split(pieces)
-        if grid is st.grid_ and not stuck.size:    # nothing left to cut, nor to slow
+        if grid is st.grid_ and not stuck.size:  # nothing left to cut, nor to slow
             break
     return st, motion, (worst if worst > 1.0 + LIMIT_TOL else 1.0)
 
@@ -250,8 +270,17 @@ def _stalled(history, rounds: int = 4) -> bool:
     return n1 < 1.01 * n0 and (w1 - 1.0) > 0.9 * (w0 - 1.0)
 
 
-def time_optimal(curve, omega_max, alpha_max, *, v_max=None, a_max=None, per_axis=False,
-                 grid=None, rtol: float = RTOL) -> Motion:
+def time_optimal(
+    curve,
+    omega_max,
+    alpha_max,
+    *,
+    v_max=None,
+    a_max=None,
+    per_axis=False,
+    grid=None,
+    rtol: float = RTOL,
+) -> Motion:
     r"""The fastest rest-to-rest traversal of a curve's path (or a tool path's) within angular
     velocity and acceleration limits (and linear ones, for a tool path).
 
@@ -335,24 +364,30 @@ def time_optimal(curve, omega_max, alpha_max, *, v_max=None, a_max=None, per_axi
     _check_flag(per_axis, "per_axis")
     W = check_limit(omega_max, "omega_max", per_axis)
     A = check_limit(alpha_max, "alpha_max", per_axis)
-    start = START_INTERVALS if grid is None else check_positive(grid, "grid", integer=True,
-                                                                  minimum=2)
+    start = (
+        START_INTERVALS if grid is None else check_positive(grid, "grid", integer=True, minimum=2)
+    )
     rtol = check_positive(rtol, "rtol")
 
     def pair(channel, vel, acc):
-        return [VelocityLimit(channel, vel if per_axis else float(vel), per_axis),
-                AccelerationLimit(channel, acc if per_axis else float(acc), per_axis)]
+        return [
+            VelocityLimit(channel, vel if per_axis else float(vel), per_axis),
+            AccelerationLimit(channel, acc if per_axis else float(acc), per_axis),
+        ]
 
     limits = pair("orientation", W, A)
     if not tool:
         if v_max is not None or a_max is not None:
-            raise ValueError("v_max and a_max limit a tool path's positions, and a Curve has "
-                             "none: time a quatplan.ToolPath(positions, keys, ...)")
-        return solve_path(curve, [orientation_channel(curve, knots)], knots, limits, start,
-                          rtol)
+            raise ValueError(
+                "v_max and a_max limit a tool path's positions, and a Curve has "
+                "none: time a quatplan.ToolPath(positions, keys, ...)"
+            )
+        return solve_path(curve, [orientation_channel(curve, knots)], knots, limits, start, rtol)
     if v_max is None or a_max is None:
-        raise ValueError("a ToolPath is timed within limits on its positions too: pass v_max "
-                         "and a_max (its length unit per second, and per second squared)")
+        raise ValueError(
+            "a ToolPath is timed within limits on its positions too: pass v_max "
+            "and a_max (its length unit per second, and per second squared)"
+        )
     unit = "length units/s or /s^2"
     V = check_limit(v_max, "v_max", per_axis, unit)
     Acc = check_limit(a_max, "a_max", per_axis, unit)
@@ -360,8 +395,10 @@ def time_optimal(curve, omega_max, alpha_max, *, v_max=None, a_max=None, per_axi
     # the position's length per radian of the metric: a unit of path length takes as long
     # at either velocity limit
     scale = float(np.min(V) / np.min(W))
-    channels = [orientation_channel(curve.orientation, knots),
-                position_channel(curve, knots, scale)]
+    channels = [
+        orientation_channel(curve.orientation, knots),
+        position_channel(curve, knots, scale),
+    ]
     return solve_path(curve, channels, knots, limits, start, rtol)
 
 
@@ -372,8 +409,10 @@ def solve_path(curve, channels, knots, limits, start: int, rtol: float) -> Motio
     path = PathGeometry(channels, knots)
     if path.length < STILL_ANGLE:
         what = "tool path does not move" if len(channels) > 1 else "curve does not turn"
-        raise ValueError(f"{what} (its path is {path.length:.3g} long in all, "
-                         f"less than {STILL_ANGLE:g}): there is nothing to time")
+        raise ValueError(
+            f"{what} (its path is {path.length:.3g} long in all, "
+            f"less than {STILL_ANGLE:g}): there is nothing to time"
+        )
     grid = Grid(path, *path.grid(int(start)))
     caps = Caps()
     while True:
@@ -385,17 +424,22 @@ def solve_path(curve, channels, knots, limits, start: int, rtol: float) -> Motio
         protect = np.zeros(len(st.s), bool)
         protect[st.stops] = True
         protect[np.isin(st.s, path.knots)] = True
-        protect[1:-1] |= protect[:-2] & protect[2:]     # a point between two stops stays
+        protect[1:-1] |= protect[:-2] & protect[2:]  # a point between two stops stays
         cgrid, starts, merged = coarsened(st.grid_, protect)
         coarse = Stages(cgrid, limits, caps)
         # plus what the intervals into a stop may still hold (up to their own duration)
-        change = (abs(duration - coarse.duration()) / duration
-                  + float(motion._dt[st.transition].sum()) / motion._t[-1])
-        if (change <= rtol or len(st.s) > max(MAX_INTERVALS, 100 * (len(knots) - 1))
-                or st.grid_.room().mean() < 0.5):
+        change = (
+            abs(duration - coarse.duration()) / duration
+            + float(motion._dt[st.transition].sum()) / motion._t[-1]
+        )
+        if (
+            change <= rtol
+            or len(st.s) > max(MAX_INTERVALS, 100 * (len(knots) - 1))
+            or st.grid_.room().mean() < 0.5
+        ):
             break
         grid = st.grid_.split(_where_to_halve(st, coarse, starts, merged, rtol))
-        if grid is st.grid_:                           # too short to cut anywhere it would
+        if grid is st.grid_:  # too short to cut anywhere it would
             break
     if stretch > 1.0:
         motion = motion.scaled(stretch)
@@ -413,12 +457,12 @@ def _where_to_halve(fine, coarse, starts, merged, rtol):
     error sat in a few sharp turns.) Returns the pieces per fine interval (1 or 2)."""
     n = len(fine.delta)
     pieces = np.ones(n, int)
-    if len(coarse.delta) != len(starts):           # the coarse grid was split: no pairing
+    if len(coarse.delta) != len(starts):  # the coarse grid was split: no pairing
         return np.full(n, 2)
     dt_f, dt_c = fine.interval_times(), coarse.interval_times()
     pair = dt_f[starts] + np.where(merged, dt_f[np.minimum(starts + 1, n - 1)], 0.0)
     local = np.abs(dt_c - pair)
-    order = np.argsort(local)                      # the smallest first: left as they are
+    order = np.argsort(local)  # the smallest first: left as they are
     left = np.cumsum(local[order]) <= 0.25 * rtol * dt_f.sum()
     chosen = order[~left]
     pieces[starts[chosen]] = 2
@@ -455,14 +499,17 @@ def uniform_scaling_duration(curve, omega_max, alpha_max, *, per_axis=False, sam
     _check_flag(per_axis, "per_axis")
     W = check_limit(omega_max, "omega_max", per_axis)
     A = check_limit(alpha_max, "alpha_max", per_axis)
-    if samples is not None and (isinstance(samples, bool) or not isinstance(
-            samples, (int, np.integer)) or samples < 2):
+    if samples is not None and (
+        isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2
+    ):
         raise ValueError(f"Expected samples to be an integer >= 2, got {samples!r}")
     n_int = max(4000, 200 * (len(knots) - 1)) if samples is None else samples - 1
     lengths = np.diff(knots)
     counts = np.maximum(2, np.ceil(n_int * lengths / (hi - lo) - 1e-9)).astype(int)
-    s = np.concatenate([np.linspace(knots[j], knots[j + 1], counts[j] + 1)[:-1]
-                        for j in range(len(knots) - 1)] + [knots[-1:]])
+    s = np.concatenate(
+        [np.linspace(knots[j], knots[j + 1], counts[j] + 1)[:-1] for j in range(len(knots) - 1)]
+        + [knots[-1:]]
+    )
     channel = orientation_channel(curve, knots)
     k = 0.0
     nseg = len(knots) - 1
@@ -472,6 +519,9 @@ def uniform_scaling_duration(curve, omega_max, alpha_max, *, per_axis=False, sam
         if per_axis:
             k = max(k, np.max(np.abs(w) / W), np.sqrt(np.max(np.abs(a) / A)))
         else:
-            k = max(k, np.linalg.norm(w, axis=-1).max() / W,
-                    np.sqrt(np.linalg.norm(a, axis=-1).max() / A))
+            k = max(
+                k,
+                np.linalg.norm(w, axis=-1).max() / W,
+                np.sqrt(np.linalg.norm(a, axis=-1).max() / A),
+            )
     return float(k * (hi - lo))

@@ -68,7 +68,7 @@ class Stages:
             rows.append(lim.rows(mid, self.lam, self.delta))
             (acc_rows if isinstance(lim, AccelerationLimit) else vel_rows).append(rows[-1])
         # and its ends no faster than the velocity limit slowed by g allows
-        xmax = xmax / np.maximum(np.append(slow, 1.0), np.insert(slow, 0, 1.0))**2
+        xmax = xmax / np.maximum(np.append(slow, 1.0), np.insert(slow, 0, 1.0)) ** 2
         xmax[self.stops] = 0.0
         self.rows, self.acc_rows, self.vel_rows, self.xmax = rows, acc_rows, vel_rows, xmax
         K = controllable(self.delta.tolist(), xmax.tolist(), rows)
@@ -92,7 +92,7 @@ class Stages:
         in a sixteenth of it) hid a velocity 0.19% over the limit."""
         bend = np.zeros(len(self.delta))
         if len(self.grid_.path.channels) < 2:
-            return bend          # one channel: |w_sigma| = 1 everywhere
+            return bend  # one channel: |w_sigma| = 1 everywhere
         xm = (1.0 - self.lam) * self.x[:-1] + self.lam * self.x[1:]
         for lim in limits:
             if not isinstance(lim, VelocityLimit):
@@ -101,8 +101,10 @@ class Stages:
             if lim.per_axis:
                 v0, vm, v1 = np.abs(g.w_right[:-1]), np.abs(mid.w), np.abs(g.w_left[1:])
             else:
-                v0, vm, v1 = (np.linalg.norm(v, axis=-1)[:, None]
-                              for v in (g.w_right[:-1], mid.w, g.w_left[1:]))
+                v0, vm, v1 = (
+                    np.linalg.norm(v, axis=-1)[:, None]
+                    for v in (g.w_right[:-1], mid.w, g.w_left[1:])
+                )
             line = (1.0 - self.lam)[:, None] * v0 + self.lam[:, None] * v1
             top = np.maximum(np.maximum(v0, vm), v1).max(axis=1)
             with np.errstate(divide="ignore", invalid="ignore"):
@@ -122,9 +124,11 @@ class Stages:
             if not isinstance(lim, AccelerationLimit):
                 continue
             g, mid = self.grid[lim.channel], self.mids[lim.channel]
-            big = ((_ratios(lim, g.a_right[:-1] * x0[:, None]) > 0.1)
-                   | (_ratios(lim, mid.a * xm[:, None]) > 0.1)
-                   | (_ratios(lim, g.a_left[1:] * x1[:, None]) > 0.1))
+            big = (
+                (_ratios(lim, g.a_right[:-1] * x0[:, None]) > 0.1)
+                | (_ratios(lim, mid.a * xm[:, None]) > 0.1)
+                | (_ratios(lim, g.a_left[1:] * x1[:, None]) > 0.1)
+            )
             t = _angle(g.w_right[:-1], mid.w) + _angle(mid.w, g.w_left[1:])
             turn = np.maximum(turn, np.where(big, t, 0.0))
         return turn
@@ -146,8 +150,9 @@ class Stages:
         ``(lo0, hi0, lo1, hi1)``: the path accelerations the limits allow at the two ends."""
         x0, x1 = self.x[:-1], self.x[1:]
         with np.errstate(divide="ignore", invalid="ignore"):
-            u = np.where(self.delta > 0, (x1 - x0) / (2.0 * np.where(self.delta > 0,
-                                                                        self.delta, 1)), 0.0)
+            u = np.where(
+                self.delta > 0, (x1 - x0) / (2.0 * np.where(self.delta > 0, self.delta, 1)), 0.0
+            )
         # riding an acceleration limit: the end speed is the highest (or lowest) the
         # acceleration limits allow at the collocation point (a velocity limit that binds is
         # a cruise, at the interval's own constant acceleration)
@@ -159,14 +164,19 @@ class Stages:
         # an interval that reaches one below the acceleration limits brakes inside it)
         _, v_hi = stage_bounds(self.vel_rows, x0)
         xm0, xm1 = self.xmax[:-1], self.xmax[1:]
-        riding = ((x1 >= np.minimum(v_hi, xm1) - tol) & (x0 >= xm0 - tol)
-                  & (xm0 > 0) & (xm1 > 0))
+        riding = (x1 >= np.minimum(v_hi, xm1) - tol) & (x0 >= xm0 - tol) & (xm0 > 0) & (xm1 > 0)
         # an interval into (or out of) a stop that rides no limit: the motion brakes inside
         # it, an error of the order of its duration (a switch between two limits elsewhere,
         # from riding an acceleration limit to cruising, say, is of the second order in the
         # interval's length, and the refinement's estimate covers it)
-        self.transition = (~up & ~down & ~riding & (np.abs(x1 - x0) > tol) & (self.delta > 0)
-                           & ((xm0 <= 0) | (xm1 <= 0)))
+        self.transition = (
+            ~up
+            & ~down
+            & ~riding
+            & (np.abs(x1 - x0) > tol)
+            & (self.delta > 0)
+            & ((xm0 <= 0) | (xm1 <= 0))
+        )
         lo0, hi0 = np.full(len(x0), -np.inf), np.full(len(x0), np.inf)
         lo1, hi1 = lo0.copy(), hi0.copy()
         for lim in limits:
@@ -183,15 +193,31 @@ class Stages:
         # at a point where the motion meets an acceleration limit's speed (a sharp turn
         # there) the path acceleration is pinned to one value: the motion keeps it there
         t0, t1 = self.touch[:-1], self.touch[1:]
-        return (np.where(moving, a0, 0.0), np.where(moving, a1, 0.0),
-                (np.where(t0, np.minimum(lo0, hi0), -np.inf), np.where(t0, hi0, np.inf),
-                 np.where(t1, np.minimum(lo1, hi1), -np.inf), np.where(t1, hi1, np.inf)))
+        return (
+            np.where(moving, a0, 0.0),
+            np.where(moving, a1, 0.0),
+            (
+                np.where(t0, np.minimum(lo0, hi0), -np.inf),
+                np.where(t0, hi0, np.inf),
+                np.where(t1, np.minimum(lo1, hi1), -np.inf),
+                np.where(t1, hi1, np.inf),
+            ),
+        )
 
     def motion(self, curve, path, limits) -> Motion:
         sigma = np.concatenate([[0.0], np.cumsum(self.delta)])
         speeds = (self.speed_r[:-1], self.grid_.speed_m, self.speed_l[1:], self.lam)
-        return Motion(curve, path, self.s, self.seg, sigma, self.x, self._ends(limits),
-                      speeds, self.s[self.stops[1:-1]])
+        return Motion(
+            curve,
+            path,
+            self.s,
+            self.seg,
+            sigma,
+            self.x,
+            self._ends(limits),
+            speeds,
+            self.s[self.stops[1:-1]],
+        )
 
     def excess(self, motion: Motion, limits) -> np.ndarray:
         """The time factor each interval of ``motion`` needs to be within every limit (1:
@@ -216,17 +242,20 @@ class Stages:
         # them (where a path turns below the rounding of its parameter throughout, as c2's
         # swing through a 3e-7 s interval at 84 s, 49,000 such intervals; the rest keep the
         # interpolated check)
-        own = np.flatnonzero(~self.grid_.room() & (self.delta > 0) & (
-            motion._exact | self.touch[:-1] | self.touch[1:]
-            | (self.turn > SHARP_TURN)))
+        own = np.flatnonzero(
+            ~self.grid_.room()
+            & (self.delta > 0)
+            & (motion._exact | self.touch[:-1] | self.touch[1:] | (self.turn > SHARP_TURN))
+        )
         if own.size > OWN_CHECKS:
             own = np.sort(own[np.argsort(self.delta[own])[-OWN_CHECKS:]])
         if own.size:
             ii = np.repeat(own, 33)
             tau = np.tile(np.linspace(0.0, 1.0, 33), own.size) * motion._dt[ii] * motion.scale
             names = [c.name for c in self.grid_.path.channels]
-            evaluated = dict(zip(names, motion._both_rates(ii, tau, range(len(names))),
-                                 strict=True))
+            evaluated = dict(
+                zip(names, motion._both_rates(ii, tau, range(len(names))), strict=True)
+            )
         # Lagrange weights of the nodes r = 0, lam_m, 1 at r
         m = self.lam[:, None]
         l0 = (r - m) * (r - 1.0) / m
@@ -241,8 +270,11 @@ class Stages:
             g, mid = self.grid[lim.channel], self.mids[lim.channel]
 
             def at(v0, vm, v1):
-                return (l0[..., None] * v0[:, None, :] + l1[..., None] * vm[:, None, :]
-                        + l2[..., None] * v1[:, None, :])
+                return (
+                    l0[..., None] * v0[:, None, :]
+                    + l1[..., None] * vm[:, None, :]
+                    + l2[..., None] * v1[:, None, :]
+                )
 
             w = at(g.w_right[:-1], mid.w, g.w_left[1:])
             a = at(g.a_right[:-1], mid.a, g.a_left[1:])
@@ -286,25 +318,30 @@ def _exact_geometry(stages, motion, r):
     # not at the ends themselves: where the speed vanishes the direction there is rounding
     # noise (the limits at a rest end are the stages' own); 1/16 of the interval inside
     z = np.where(r[rows] == 0.0, 1.0 / 16.0, np.where(r[rows] == 1.0, 15.0 / 16.0, r[rows]))
-    s = a[:, None] + z * (b - a)[:, None]                       # (n, k)
-    ends = np.concatenate([s, b[:, None]], axis=1)              # the interval's end: its total
-    half = 0.5 * (ends - a[:, None])                            # (n, k + 1)
-    nodes = (a[:, None] + half)[..., None] + half[..., None] * _GAUSS_X   # (n, k + 1, g)
+    s = a[:, None] + z * (b - a)[:, None]  # (n, k)
+    ends = np.concatenate([s, b[:, None]], axis=1)  # the interval's end: its total
+    half = 0.5 * (ends - a[:, None])  # (n, k + 1)
+    nodes = (a[:, None] + half)[..., None] + half[..., None] * _GAUSS_X  # (n, k + 1, g)
     path, seg = stages.grid_.path, stages.seg[rows]
     sp = path.speed(nodes.ravel(), np.repeat(seg, (k + 1) * g)).reshape(nodes.shape)
     arc = half * (sp @ _GAUSS_W)
     total = np.where(arc[:, -1] > 0, arc[:, -1], 1.0)
     r_arc = np.clip(arc[:, :-1] / total[:, None], 0.0, 1.0)
     flat_s, flat_seg, flat_z = s.ravel(), np.repeat(seg, k), z.ravel()
-    out = {c.name: (np.empty((flat_s.size, 3)), np.empty((flat_s.size, 3)))
-           for c in path.channels}
+    out = {c.name: (np.empty((flat_s.size, 3)), np.empty((flat_s.size, 3))) for c in path.channels}
     for side, mask in (("right", flat_z < 1.0), ("left", flat_z >= 1.0)):
         if mask.any():
             geo = path.unit_rates(flat_s[mask], flat_seg[mask], side)
             for c, (w, acc) in zip(path.channels, geo, strict=True):
                 out[c.name][0][mask], out[c.name][1][mask] = w, acc
-    return rows, r_arc, {name: (w.reshape(len(rows), k, 3), acc.reshape(len(rows), k, 3))
-                         for name, (w, acc) in out.items()}
+    return (
+        rows,
+        r_arc,
+        {
+            name: (w.reshape(len(rows), k, 3), acc.reshape(len(rows), k, 3))
+            for name, (w, acc) in out.items()
+        },
+    )
 
 
 def _ratios(lim, values) -> np.ndarray:
