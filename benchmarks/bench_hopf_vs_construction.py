@@ -17,6 +17,7 @@ import time
 import numpy as np
 
 import quatplan as qp
+from quatplan.app.paper import paper_key_poses
 
 
 def best(fn, repeat):
@@ -34,7 +35,7 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--out")
     args = ap.parse_args(argv)
-    keys = qp.paper_key_poses()
+    keys = paper_key_poses()
     q = qp.interpolate(keys, np.linspace(0, 2, args.n), "squad")
     s0 = np.array([1.0, 0.0, 0.0])
     rows = [

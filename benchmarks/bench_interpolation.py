@@ -69,7 +69,7 @@ import scipy
 from scipy.spatial.transform import Rotation, RotationSpline, Slerp
 
 import quatplan as qp
-from quatplan import peers
+from quatplan.app import peers
 
 try:
     import quaternion as npq  # registers np.slerp_vectorized and np.squad_vectorized

@@ -31,6 +31,7 @@ import numpy as np
 from bench_interpolation import best_time  # the same timer as the other benchmark
 
 import quatplan as qp
+from quatplan.app import examples
 
 OMEGA_MAX, ALPHA_MAX = 1.0, 2.0
 METHODS = list(qp.METHODS)
@@ -70,9 +71,9 @@ def toppra_call(keys, times, gridpoints):
 
 
 def families():
-    seam = qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES)
+    seam = qp.keys_from_axis_angles(examples.WELD_SEAM_POSES)
     return [
-        ("weld seam with its key times, 7 keys", seam, qp.examples.WELD_SEAM_TIMES),
+        ("weld seam with its key times, 7 keys", seam, examples.WELD_SEAM_TIMES),
         ("50 random keys", random_keys(50, 50), None),
         ("2,000 random keys", random_keys(2000, 2000), None),
     ]

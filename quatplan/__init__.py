@@ -27,7 +27,17 @@ of :data:`METHODS`; the functions (:func:`interpolate`, :func:`angular_velocity`
 :func:`knot_smoothness`, ...) build one curve and ask it.
 """
 
-from . import examples
+# The curve methods, in the order reports list them. Defining a Curve subclass registers it
+# under its name (Curve.__init_subclass__), so importing a method's module here is all that
+# makes it a method: a new method is one more line in this block (see CONTRIBUTING.md).
+# isort: off
+from ._slerp import SlerpCurve as SlerpCurve
+from ._squad import SquadCurve as SquadCurve, SquadTimedCurve as SquadTimedCurve
+from ._spline import SplineCurve as SplineCurve
+from ._c2 import C2Curve as C2Curve
+from ._log_bspline import LogBSplineCurve as LogBSplineCurve
+
+# isort: on
 from ._algebra import (
     HOLD_TOL,
     conjugate,
@@ -43,8 +53,8 @@ from ._algebra import (
     rotate,
     rotation_angle,
 )
-from ._c2 import C2Curve
 from ._curve import (
+    METHODS,
     Curve,
     angular_acceleration,
     angular_velocity,
@@ -53,19 +63,9 @@ from ._curve import (
 )
 from ._geometry import axis_tangent_angles, axis_velocities, body_axes, turning_angle
 from ._hopf import construction_curve, hopf, hopf_curve, hopf_fibre, hopf_velocity
-from ._log_bspline import LogBSplineCurve
-from ._registry import METHODS
-from ._slerp import SlerpCurve, slerp
+from ._slerp import slerp
 from ._spacing import centripetal_times
-from ._spline import SplineCurve
-from ._squad import (
-    SquadCurve,
-    SquadTimedCurve,
-    squad_controls,
-    squad_segment,
-    squad_timed_controls,
-)
-from ._validation import UNIT_NORM_TOL
+from ._squad import squad_controls, squad_segment, squad_timed_controls
 from .metrics import (
     MethodComparison,
     PathMetrics,
@@ -74,7 +74,6 @@ from .metrics import (
     path_metrics,
     sample_rates,
 )
-from .paper import is_paper_example, paper_key_poses
 from .poses_io import (
     POSE_FORMATS,
     Poses,
@@ -96,6 +95,7 @@ from .smoothness import (
 )
 from .timing import Motion, time_optimal, uniform_scaling_duration
 from .toolpath import ToolPath
+from .validation import UNIT_NORM_TOL
 
 __version__ = "0.2.0"
 
@@ -132,7 +132,6 @@ __all__ = [
     "compare_methods",
     "conjugate",
     "construction_curve",
-    "examples",
     "exp",
     "from_axis_angle",
     "format_from_keys",
@@ -146,7 +145,6 @@ __all__ = [
     "hopf_velocity",
     "interpolate",
     "inverse",
-    "is_paper_example",
     "keys_from_axis_angles",
     "keys_from_format",
     "knot_smoothness",
@@ -154,7 +152,6 @@ __all__ = [
     "multiply",
     "norm",
     "normalize",
-    "paper_key_poses",
     "path_metrics",
     "read_poses",
     "rotate",

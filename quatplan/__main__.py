@@ -1,8 +1,8 @@
-"""``python -m quatplan``: see :mod:`quatplan.cli`."""
+"""``python -m quatplan``: see :mod:`quatplan.app.cli`."""
 
 import sys
 
-from .cli import main
+from .app.cli import main
 
 if __name__ == "__main__":
     sys.exit(main())

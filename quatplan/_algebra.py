@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._validation import (
+from .validation import (
     ZERO_NORM_TOL,
     as_float_array,
     check_keys,

@@ -19,7 +19,7 @@ Construction (quatplan's own; every step is exact or a linear solve):
    quintic Hermite polynomial in ``h`` that matches, at both ends, the rotation
    (:math:`\varphi(0) = 0`, :math:`\varphi(1) = r_i`), the angular velocity and the angular
    acceleration of step 1, converted to :math:`\varphi'` and :math:`\varphi''` through the SO(3)
-   right Jacobian (:mod:`quatplan._so3`).
+   right Jacobian (:mod:`quatplan.so3`).
 
 So the curve passes through every key exactly, and its angular velocity and acceleration at a
 key are the same values from both sides: it is C2 on SO(3) by construction, at any key times.
@@ -39,9 +39,9 @@ import numpy as np
 
 from ._algebra import HOLD_TOL, _conjugate, _multiply, _rotate, _rotation_angle
 from ._curve import ChartCurve
-from ._so3 import jr_dot, jr_inv, quaternion_to_rotvec, rotvec_to_quaternion
 from ._spline import slope_system, tridiagonal_solve
-from ._validation import check_choice, check_positive
+from .so3 import jr_dot, jr_inv, quaternion_to_rotvec, rotvec_to_quaternion
+from .validation import check_choice, check_positive
 
 ENDS = ("rest", "natural")
 HOLDS = ("stop", "pass")

@@ -25,11 +25,20 @@ frame (the two are related by :math:`R(q)` because :math:`\omega\times\omega = 0
 
 from __future__ import annotations
 
+from types import MappingProxyType
+
 import numpy as np
 
 from ._algebra import _hemisphere_consistent, _multiply, _rotate
-from ._so3 import body_rates, rotvec_to_quaternion
-from ._validation import check_bool, check_choice, check_keys, check_parameter, check_times
+from .so3 import body_rates, rotvec_to_quaternion
+from .validation import (
+    check_bool,
+    check_choice,
+    check_keys,
+    check_parameter,
+    check_positive,
+    check_times,
+)
 
 #: Samples processed per block by the evaluators: large enough to amortise numpy's per-call
 #: overhead, small enough that the temporaries stay in cache and peak memory stays close to
@@ -58,10 +67,16 @@ def blocks(n: int, size: int | None = None):
         yield slice(start, min(start + size, n))
 
 
+_REGISTRY: dict[str, type[Curve]] = {}
+#: Every curve method by name, mapped to its :class:`Curve` subclass, in the order the methods
+#: were registered (the built-in ones in the order reports list them: see
+#: ``quatplan/__init__.py``). A subclass registers itself when it is defined
+#: (:meth:`Curve.__init_subclass__`); this mapping is a read-only view of the registry.
+METHODS = MappingProxyType(_REGISTRY)
+
+
 def method_class(method):
     """The registered class of ``method``; an unknown name is refused with the list."""
-    from ._registry import METHODS
-
     check_choice(method, "method", METHODS)
     return METHODS[method]
 
@@ -101,7 +116,8 @@ class Curve:
     Examples
     --------
     >>> import numpy as np, quatplan as qp
-    >>> curve = qp.Curve(qp.paper_key_poses(), "squad")
+    >>> keys = qp.keys_from_axis_angles([([1, 0, 0], 45), ([0, 0, 1], 60), ([1, 2, 3], 15)])
+    >>> curve = qp.Curve(keys, "squad")
     >>> type(curve).__name__, curve.domain
     ('SquadCurve', (0.0, 2.0))
     >>> curve([0.5, 1.5]).round(3)
@@ -116,6 +132,25 @@ class Curve:
     #: Whether ``order=2`` is in closed form (else a one-sided finite difference in ``h``).
     analytic_acceleration = False
 
+    def __init_subclass__(cls, **kwargs):
+        """Register a subclass that names its own ``method`` (one that inherits its parent's
+        name, or names none, as an abstract base does, is not registered)."""
+        super().__init_subclass__(**kwargs)
+        name = cls.__dict__.get("method")
+        if not name:
+            return
+        if not isinstance(name, str) or not name.isidentifier():
+            raise TypeError(
+                f"{cls.__qualname__}.method must be a name like 'my_method', got {name!r}"
+            )
+        other = _REGISTRY.get(name)
+        if other is not None and other.__qualname__ != cls.__qualname__:
+            raise TypeError(
+                f"method {name!r} is already registered by {other.__module__}."
+                f"{other.__qualname__}; {cls.__module__}.{cls.__qualname__} needs another name"
+            )
+        _REGISTRY[name] = cls
+
     def __new__(cls, keys=None, method=None, times=None, **kwargs):
         if cls is Curve:
             cls = method_class("squad" if method is None else method)
@@ -125,7 +160,7 @@ class Curve:
         self, keys, method=None, times=None, *, shortest_path=True, normalize=False, **options
     ):
         if method is not None:
-            check_choice(method, "method", _registered())
+            check_choice(method, "method", METHODS)
             if method != self.method:
                 raise ValueError(
                     f"{type(self).__name__} is method {self.method!r}, "
@@ -281,8 +316,6 @@ class Curve:
             The ends of a segment are its one-sided values, so a jump at a knot shows as two
             different values, not as a steep line (the layout of the paper's Fig. 3).
         """
-        from ._validation import check_positive
-
         per = check_positive(per_segment, "per_segment", integer=True, minimum=2)
         if order not in ORDERS:
             raise ValueError(f"Expected order to be 0, 1 or 2, got {order!r}")
@@ -304,12 +337,6 @@ class Curve:
             f"{type(self).__name__}(method={self.method!r}, {self.n_keys} keys, "
             f"{self.param} in [{lo:g}, {hi:g}])"
         )
-
-
-def _registered():
-    from ._registry import METHODS
-
-    return METHODS
 
 
 # ---- the functional face: thin users of one Curve --------------------------------------------
@@ -366,7 +393,7 @@ def interpolate(keys, u, method: str | None = None, *, times=None, **options) ->
     Examples
     --------
     >>> import numpy as np, quatplan as qp
-    >>> keys = qp.paper_key_poses()
+    >>> keys = qp.keys_from_axis_angles([([1, 0, 0], 45), ([0, 0, 1], 60), ([1, 2, 3], 15)])
     >>> qp.interpolate(keys, [0.5, 1.5], method="squad").round(3)
     array([[ 0.931,  0.177, -0.005,  0.321],
            [ 0.931, -0.011,  0.032,  0.363]])
@@ -413,7 +440,7 @@ def angular_velocity(
     Examples
     --------
     >>> import quatplan as qp
-    >>> keys = qp.paper_key_poses()
+    >>> keys = qp.keys_from_axis_angles([([1, 0, 0], 45), ([0, 0, 1], 60), ([1, 2, 3], 15)])
     >>> jump = (qp.angular_velocity(keys, 1.0, "slerp", side="right")
     ...         - qp.angular_velocity(keys, 1.0, "slerp", side="left"))
     >>> round(float((jump ** 2).sum() ** 0.5), 3)
@@ -476,7 +503,7 @@ def angular_velocity_segments(
 class ChartCurve(Curve):
     r"""A curve :math:`q = K\,\exp(\varphi/2)` in the rotation-vector chart of a base
     quaternion ``K`` per sample (or of the identity), with :math:`\varphi` and its first two
-    derivatives in closed form: the rates are :func:`quatplan._so3.body_rates` of them, rotated
+    derivatives in closed form: the rates are :func:`quatplan.so3.body_rates` of them, rotated
     to the world by ``q`` where asked. A subclass defines :meth:`_chart`."""
 
     analytic_acceleration = True

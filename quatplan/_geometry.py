@@ -12,7 +12,7 @@ import numpy as np
 
 from ._algebra import _cross, _rotate
 from ._curve import as_curve
-from ._validation import as_float_array, check_quaternion
+from .validation import as_float_array, check_quaternion
 
 
 def vector_angle(a: np.ndarray, b: np.ndarray, scale=None) -> np.ndarray:

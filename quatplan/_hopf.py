@@ -22,7 +22,8 @@ import numpy as np
 
 from ._algebra import _conjugate, _multiply
 from ._curve import as_curve
-from ._validation import as_float_array, check_quaternion
+from ._geometry import axis_velocities
+from .validation import as_float_array, check_quaternion
 
 
 def _hopf(q: np.ndarray) -> np.ndarray:
@@ -168,6 +169,4 @@ def hopf_velocity(
     -------
     dp : ndarray, shape u.shape + (3,)
     """
-    from ._geometry import axis_velocities
-
     return _relabel(axis_velocities(keys, u, method, side, times=times, **options)[..., 1, :])

@@ -17,7 +17,7 @@ both have zero curvature of the :math:`\mathbb{R}^3` curve at its ends:
 - ``ends="repeated"``: the end control points of the uniform cubic B-spline repeated,
   :math:`d_0 = d_1` and :math:`d_{n+1} = d_n`, which is what the paper's *worked example*
   computed (its Table 2 prints :math:`d_0 = d_1` and :math:`d_5 = d_4`; its Tables 4-5 are
-  reproduced by this curve and by no natural spline: notebook 10, :mod:`quatplan.c2paper`).
+  reproduced by this curve and by no natural spline: notebook 10, :mod:`quatplan.app.c2paper`).
   For unit knots it is :math:`\ddot p = 2\dot p` at the first key and
   :math:`\ddot p = -2\dot p` at the last: :math:`\ddot p \parallel \dot p`, so the curvature
   :math:`|\dot p\times\ddot p|/|\dot p|^3` is zero there too, but :math:`\ddot p \ne 0`. With
@@ -60,9 +60,9 @@ from ._algebra import (
     _log_vec,
 )
 from ._curve import ChartCurve
-from ._so3 import rotvec_to_quaternion
 from ._spline import cubic_pieces, slope_system, tridiagonal_solve
-from ._validation import check_choice
+from .so3 import rotvec_to_quaternion
+from .validation import check_choice
 
 #: |w| of a step's relative rotation below which the step is a half turn (a tie: both signs of
 #: the next key are as short a way).

@@ -20,7 +20,7 @@ import numpy as np
 
 from ._algebra import _conjugate, _log_vec, _multiply, _rotate
 from ._curve import Curve, blocks
-from ._validation import check_bool, check_parameter, check_quaternion
+from .validation import check_bool, check_parameter, check_quaternion
 
 #: Samples per block on the sorted fast path of :meth:`SlerpCurve._evaluate`.
 BLOCK_SORTED = 1 << 14

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._algebra import HOLD_TOL, _rotation_angle
-from ._validation import check_keys, check_parameter, check_positive
+from .validation import check_choice, check_keys, check_parameter, check_positive
 
 #: No interval of :func:`centripetal_times` is shorter than this share of the whole duration
 #: (far above the 1e-12 at which :class:`quatplan.Curve` takes two times for one).
@@ -99,8 +99,6 @@ def spaced_times(keys, times, spacing: str):
     The note is '' for ``keys`` (and for ``uniform`` without times), else a phrase for the
     header beginning with ", ".
     """
-    from ._validation import check_choice
-
     check_choice(spacing, "spacing", ("keys", *SPACINGS))
     if spacing == "keys" or (spacing == "uniform" and times is None):
         return times, ""

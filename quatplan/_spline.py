@@ -23,7 +23,7 @@ rate and acceleration are continuous. What scipy leaves unsaid, stated here:
 
 quatplan evaluates scipy's coefficients itself, segment by segment (so a value at a knot is the
 one-sided value of the segment asked for: scipy's own evaluation at a knot always takes the
-right-hand segment), with the closed-form rates of :mod:`quatplan._so3`. At construction it
+right-hand segment), with the closed-form rates of :mod:`quatplan.so3`. At construction it
 checks what ``knot_smoothness`` would otherwise take on trust: the coefficients are finite, the
 curve passes through every key, and the rate and acceleration are continuous at every interior
 knot. Where one fails, the curve is refused with a ``ValueError`` naming ``times``.
@@ -35,7 +35,8 @@ import numpy as np
 
 from ._algebra import _cross, _multiply, _rotation_angle
 from ._curve import ChartCurve
-from ._so3 import rotvec_to_quaternion
+from .smoothness import knot_jumps, knots_clearly_c2
+from .so3 import rotvec_to_quaternion
 
 #: The smoothness tolerance of the check (that of :func:`quatplan.knot_smoothness`): a converged
 #: scipy spline is continuous to ~1e-9 relative (its solver tolerance), a failed one by O(1).
@@ -304,8 +305,6 @@ class SplineCurve(ChartCurve):
             return
         # C2 by the verdict knot_smoothness gives (its own computation of it), so a spline
         # that is accepted is one that knot_smoothness calls C2
-        from .smoothness import knot_jumps, knots_clearly_c2
-
         if knots_clearly_c2(self, SPLINE_CHECK_RTOL):  # the knots' rates say so already
             return
         _, _, _, _, wj, aj, wjr, ajr, c1, c2 = knot_jumps(self, SPLINE_CHECK_RTOL)

@@ -47,8 +47,8 @@ from ._algebra import (
 )
 from ._curve import Curve
 from ._slerp import _antipodal, _Arcs, _slerp
-from ._so3 import body_rates, jr, jr_dot, jr_inv
-from ._validation import check_keys, check_parameter, check_quaternion, check_times
+from .so3 import body_rates, jr, jr_dot, jr_inv
+from .validation import check_keys, check_parameter, check_quaternion, check_times
 
 
 def _squad_controls(keys: np.ndarray) -> np.ndarray:
@@ -144,7 +144,8 @@ def squad_controls(keys, shortest_path: bool = True, normalize: bool = False) ->
     Examples
     --------
     >>> import quatplan as qp
-    >>> qp.squad_controls(qp.paper_key_poses())[1].round(4)
+    >>> keys = qp.keys_from_axis_angles([([1, 0, 0], 45), ([0, 0, 1], 60), ([1, 2, 3], 15)])
+    >>> qp.squad_controls(keys)[1].round(4)
     array([ 0.7252, -0.1104, -0.0178,  0.6794])
     """
     k = check_keys(keys, "keys", normalize=normalize)

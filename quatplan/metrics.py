@@ -9,9 +9,11 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._curve import as_curve, blocks
-from ._validation import check_choice, check_positive
+from ._algebra import _multiply, _rotation_angle
+from ._curve import METHODS, as_curve, blocks
 from .smoothness import SmoothnessReport, knot_smoothness
+from .timing import time_optimal, uniform_scaling_duration
+from .validation import check_choice, check_positive, check_quaternion
 
 
 @dataclass(frozen=True)
@@ -182,8 +184,6 @@ def build_curves(keys, methods, *, times=None, method_options=None, **options):
     >>> list(curves), list(refused)
     (['slerp', 'c2'], ['log_bspline'])
     """
-    from ._registry import METHODS
-
     methods, method_options = _check_methods(methods, method_options)
     if not methods:
         raise ValueError("Expected methods to name at least one method, got none")
@@ -299,8 +299,6 @@ def time_path(
     omega_max, the uniform scaling of the curve's own parameter over ``uniform_samples``,
     default the function's own). ``metrics``: the curve's :func:`path_metrics`, if already
     computed (else at 201 samples per segment)."""
-    from .timing import time_optimal, uniform_scaling_duration
-
     motion = time_optimal(curve, omega_max, alpha_max, per_axis=per_axis, grid=grid)
     t = np.union1d(
         np.linspace(0.0, motion.duration, samples), np.clip(motion.grid_times, 0.0, motion.duration)
@@ -388,9 +386,6 @@ def frame_dependence(
     rotation : array-like, shape (4,)
         The unit quaternion ``R``.
     """
-    from ._algebra import _multiply, _rotation_angle
-    from ._validation import check_choice, check_quaternion
-
     check_choice(frame, "frame", ("world", "body"))
     r = check_quaternion(rotation, "rotation")
     if r.shape != (4,):

@@ -94,7 +94,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-from ._validation import UNIT_NORM_TOL, ZERO_NORM_TOL, as_float_array, check_quaternion
+from .validation import UNIT_NORM_TOL, ZERO_NORM_TOL, as_float_array, check_quaternion
 
 #: Files larger than this (bytes) are refused before reading.
 MAX_FILE_BYTES = 200_000_000

@@ -38,7 +38,7 @@ from ._algebra import HOLD_TOL, _cross, _rotate, _rotation_angle
 from ._curve import as_curve
 from ._geometry import vector_angle
 from ._hopf import _relabel
-from ._validation import angle_unit_scale, check_positive
+from .validation import angle_unit_scale, check_positive
 
 #: Default relative tolerance for calling a knot C1 or C2 smooth.
 SMOOTH_RTOL = 1e-6
@@ -422,7 +422,8 @@ def knot_smoothness(
     Examples
     --------
     >>> import quatplan as qp
-    >>> rep = qp.knot_smoothness(qp.paper_key_poses(), "slerp")
+    >>> keys = qp.keys_from_axis_angles([([1, 0, 0], 45), ([0, 0, 1], 60), ([1, 2, 3], 15)])
+    >>> rep = qp.knot_smoothness(keys, "slerp")
     >>> rep.c1, round(rep[0].omega_jump, 3), rep.verdict
     (False, 2.038, 'kinks (not C1) at knot(s) 1')
     """

@@ -48,7 +48,7 @@ import numpy as np
 from ._c2 import _knot_rates, hermite_quintics, quintic_values
 from ._curve import Curve, blocks
 from ._spline import slope_system
-from ._validation import as_float_array, check_choice, check_positive
+from .validation import as_float_array, check_choice, check_positive
 
 #: The position curve of each method (:data:`POSITION_KINDS` names them all).
 COUNTERPARTS = {

@@ -12,6 +12,8 @@ from hypothesis import strategies as st
 from hypothesis.configuration import set_hypothesis_home_dir
 from hypothesis.extra import numpy as hnp
 
+from quatplan.app.paper import paper_key_poses
+
 # The test session keeps compiled bytecode (__pycache__, ignored by git) even where the
 # environment sets PYTHONDONTWRITEBYTECODE, as this project's machine does: otherwise every
 # process (pytest and each xdist worker) compiles the package and re-rewrites the asserts of
@@ -76,9 +78,8 @@ def rng():
 
 @pytest.fixture
 def paper_keys():
-    import quatplan as qp
 
-    return qp.paper_key_poses()
+    return paper_key_poses()
 
 
 # A unit quaternion drawn by hypothesis: a 4-vector away from zero, normalised.
@@ -124,10 +125,10 @@ LONGEST_FIRST = (
 
 def _tolerant_compare(compare):
     """nbval's ``compare_outputs``, with PNGs and plotly figures compared as pictures
-    (:mod:`quatplan.sameness`): where a cell's picture is the same as the committed one to
+    (:mod:`quatplan.app.sameness`): where a cell's picture is the same as the committed one to
     another CPU's last bits, the committed one stands in for it; everything else (text, HTML,
     LaTeX, and any picture that changed more) is compared strictly by nbval."""
-    from quatplan.sameness import TOLERANT, same_data
+    from quatplan.app.sameness import TOLERANT, same_data
 
     def compare_outputs(self, test, ref, skip_compare=None):
         test = copy.deepcopy(test)
@@ -154,7 +155,7 @@ def pytest_collection_modifyitems(config, items):
 
     nbval compares PNG outputs too. By default it skips them, because matplotlib's bytes can
     differ between machines; here the notebooks' PNGs are compared as pictures, with the
-    tolerance of :mod:`quatplan.sameness` for another CPU's last bits (plotly figures too): a
+    tolerance of :mod:`quatplan.app.sameness` for another CPU's last bits (plotly figures too): a
     run that would change a figure shown in a notebook fails. (nbval does not see the
     notebooks' metadata or the 120-dpi files in figures/: CI checks those by running the report
     and comparing. This file applies when pytest collects tests/, as the README's test command
@@ -178,7 +179,7 @@ def pytest_collection_modifyitems(config, items):
 def built_report(tmp_path_factory):
     """The report exported from the committed notebooks, without executing them again (nbval
     executes each notebook once per session and compares its outputs strictly)."""
-    from quatplan.html_report import build_report
+    from quatplan.app.html_report import build_report
 
     out = tmp_path_factory.mktemp("report") / "report"
     lines = []

@@ -14,14 +14,16 @@ import numpy as np
 import pytest
 
 import quatplan as qp
+from quatplan.app import examples
+from quatplan.app.paper import paper_key_poses
 
 BENCH = Path(__file__).resolve().parents[1] / "benchmarks"
 sys.path.insert(0, str(BENCH))
 bench = importlib.import_module("bench_interpolation")
-from quatplan import peers  # noqa: E402
+from quatplan.app import peers  # noqa: E402
 
-SEAM = (qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES), qp.examples.WELD_SEAM_TIMES)
-EXAMPLES = {"paper": (qp.paper_key_poses(), None), "seam": SEAM}
+SEAM = (qp.keys_from_axis_angles(examples.WELD_SEAM_POSES), examples.WELD_SEAM_TIMES)
+EXAMPLES = {"paper": (paper_key_poses(), None), "seam": SEAM}
 
 
 @pytest.mark.slow
@@ -164,4 +166,4 @@ def test_peer_inputs_are_refused_by_name():
     with pytest.raises(ValueError, match="keys"):
         peers.scipy_rotation_spline(np.ones((3, 3)))
     with pytest.raises(ValueError, match="times"):
-        peers.scipy_rotation_spline(qp.paper_key_poses(), [0.0, 2.0, 1.0])
+        peers.scipy_rotation_spline(paper_key_poses(), [0.0, 2.0, 1.0])

@@ -11,7 +11,7 @@ import pytest
 from conftest import ROOT
 
 import quatplan as qp
-from quatplan import cli, html_page
+from quatplan.app import cli, html_page
 
 pytestmark = pytest.mark.slow
 
@@ -248,7 +248,7 @@ def test_claims_links_land_on_their_sections(built_report, browser):
     the heading it names."""
     import re
 
-    from quatplan.claims import CLAIMS
+    from quatplan.app.claims import CLAIMS
 
     out, _ = built_report
     index = (out / "index.html").read_text(encoding="utf-8")

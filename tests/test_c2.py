@@ -5,9 +5,10 @@ import pytest
 from conftest import assert_same_rotation, random_unit_quaternions
 
 import quatplan as qp
+from quatplan.app import examples
 
-SEAM = qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES)
-TIMES = np.array(qp.examples.WELD_SEAM_TIMES)
+SEAM = qp.keys_from_axis_angles(examples.WELD_SEAM_POSES)
+TIMES = np.array(examples.WELD_SEAM_TIMES)
 
 
 def one_sided(curve, order):

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import quatplan as qp
-from quatplan import c2paper
+from quatplan.app import c2paper
 
 KEYS = c2paper.key_poses()
 

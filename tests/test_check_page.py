@@ -1,4 +1,4 @@
-"""quatplan.check_page: the analysis behind ``python -m quatplan check``, its text, page and
+"""quatplan.app.check_page: the analysis behind ``python -m quatplan check``, its text, page and
 sampled trajectory."""
 
 import html
@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 
 import quatplan as qp
-from quatplan import check_page as cp
-from quatplan import counterexamples, html_page
+from quatplan.app import check_page as cp
+from quatplan.app import counterexamples, examples, html_page
 from quatplan.metrics import compare_timings
 
-SEAM = qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES)
+SEAM = qp.keys_from_axis_angles(examples.WELD_SEAM_POSES)
 SEAM_TIMES = np.array([0.0, 1.0, 1.6, 3.6, 5.6, 6.2, 7.2])
 HELD = np.concatenate((SEAM[:4], SEAM[3:]))  # the fourth pose held: keys 3 and 4
 FIGURE = 'class="qp-figure"'

@@ -6,9 +6,9 @@ import nbformat
 import numpy as np
 from conftest import ROOT
 
-from quatplan import paper
-from quatplan.claims import CLAIMS, VERDICTS, Claim
-from quatplan.html_report import markdown_heading_text
+from quatplan.app import paper
+from quatplan.app.claims import CLAIMS, VERDICTS, Claim
+from quatplan.app.html_report import markdown_heading_text
 
 
 def headings(notebook):
@@ -182,8 +182,8 @@ def test_every_number_a_row_quotes_is_in_its_evidence():
 
 
 def test_each_papers_rows_stand_together_and_the_index_heads_each_paper():
-    from quatplan.claims import PAPERS
-    from quatplan.html_report import index_html
+    from quatplan.app.claims import PAPERS
+    from quatplan.app.html_report import index_html
 
     order = [c.paper for c in CLAIMS]
     assert set(order) == set(PAPERS) and order == sorted(order, key=list(PAPERS).index)

@@ -5,7 +5,7 @@ import sys
 
 import pytest
 
-from quatplan import cli
+from quatplan.app import cli
 
 
 def test_example_prints_every_table():
@@ -42,7 +42,7 @@ def test_unknown_command_exits_2(capsys):
 def test_report_finds_its_project_from_any_folder(tmp_path, monkeypatch):
     from conftest import ROOT
 
-    from quatplan.cli import project_root
+    from quatplan.app.cli import project_root
 
     monkeypatch.chdir(tmp_path)  # no notebooks/ here: this checkout
     assert project_root() == ROOT

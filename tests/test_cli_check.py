@@ -10,7 +10,7 @@ import pytest
 from conftest import ROOT
 
 import quatplan as qp
-from quatplan import cli
+from quatplan.app import cli, examples
 from quatplan.poses_io import read_poses
 
 EXAMPLE = ROOT / "examples" / "weld-seam.csv"
@@ -522,11 +522,11 @@ def test_poses_above_the_bound_are_refused_at_their_line(tmp_path, capsys, monke
     """Issue 15: the reader allowed 1,000,000 poses (about 12 GB for all methods). The bound
     is --max-poses (default MAX_CHECK_POSES), the pose after it refused at its line, before
     any analysis; the message states the bound and the option."""
-    from quatplan.check_page import MAX_CHECK_POSES
+    from quatplan.app.check_page import MAX_CHECK_POSES
 
     n = MAX_CHECK_POSES + 1
     p = write(tmp_path, "w,x,y,z\n" + "1,0,0,0\n0,1,0,0\n" * ((n + 1) // 2))
-    import quatplan.check_page as cp
+    import quatplan.app.check_page as cp
 
     def never(*args, **kwargs):
         raise AssertionError("analysed above the bound")
@@ -558,7 +558,7 @@ def test_poses_above_the_bound_are_refused_at_their_line(tmp_path, capsys, monke
 def test_samples_above_the_bound_are_refused_before_any_work(tmp_path, capsys, monkeypatch):
     """With key times the rows are counted before the analysis; with limits (the duration is
     the timing's) before anything is written. The message states the bound and the option."""
-    import quatplan.check_page as cp
+    import quatplan.app.check_page as cp
 
     p = write(tmp_path, "w,x,y,z,time\n1,0,0,0,0\n0.6,0.8,0,0,10\n")
     real = cp.analyse_poses
@@ -615,7 +615,7 @@ def test_times_are_named_by_their_file_lines(tmp_path, capsys, monkeypatch):
     """Issue 15: keys 1e-13 s apart were "times[1] - times[0] = 1e-13 ..." (0-based indices,
     no file line, though the README promises it). A comment and a blank line put the poses on
     lines 3, 5 and 6; the refusal comes before any analysis, also for report --poses."""
-    import quatplan.check_page as cp
+    import quatplan.app.check_page as cp
 
     monkeypatch.setattr(cp, "analyse_poses", lambda *a, **k: pytest.fail("analysed"))
     p = write(
@@ -748,7 +748,7 @@ def test_many_poses_are_bounded(tmp_path, n, megabytes, page_mb):
     p = many_poses(tmp_path / "many.csv", n)
     out = tmp_path / "many.html"
     code = (
-        "import resource, sys; from quatplan import cli; "
+        "import resource, sys; from quatplan.app import cli; "
         f"rc = cli.main(['check', {str(p)!r}, '--out', {str(out)!r}]); "
         "print('maxrss', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss); sys.exit(rc)"
     )
@@ -851,8 +851,8 @@ TOOL_LIMITS = ["--omega-max", "1", "--alpha-max", "2", "--v-max", "250", "--a-ma
 def test_the_tool_example_is_the_weld_seam_with_its_positions():
     poses = qp.read_poses(TOOL_EXAMPLE)
     assert poses.format == "kuka" and poses.length_unit == "mm"
-    assert qp.examples.is_weld_seam(poses.keys, poses.times)
-    assert np.array_equal(poses.positions, qp.examples.WELD_SEAM_POSITIONS)
+    assert examples.is_weld_seam(poses.keys, poses.times)
+    assert np.array_equal(poses.positions, examples.WELD_SEAM_POSITIONS)
 
 
 def test_check_times_the_tool_path_and_writes_its_samples(tmp_path, capsys):
@@ -879,10 +879,10 @@ def test_check_times_the_tool_path_and_writes_its_samples(tmp_path, capsys):
     )
     text = capsys.readouterr().out
     seam = qp.ToolPath(
-        qp.examples.WELD_SEAM_POSITIONS,
-        qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES),
+        examples.WELD_SEAM_POSITIONS,
+        qp.keys_from_axis_angles(examples.WELD_SEAM_POSES),
         "c2",
-        qp.examples.WELD_SEAM_TIMES,
+        examples.WELD_SEAM_TIMES,
     )
     want = tool_timing.time_tool(seam, 1.0, 2.0, 250.0, 1000.0)
     tool_part = text[text.index("The tool path, positions and orientations") :]

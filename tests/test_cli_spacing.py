@@ -5,11 +5,11 @@ import numpy as np
 import pytest
 
 import quatplan as qp
-from quatplan import cli
 from quatplan._spacing import spaced_times
+from quatplan.app import cli, examples
 
 # the first five keys of the weld seam, with a 10 ms first interval (issue 15's times)
-KEYS = qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES)[:5]
+KEYS = qp.keys_from_axis_angles(examples.WELD_SEAM_POSES)[:5]
 BAD_TIMES = [0.0, 0.01, 1.0, 2.0, 3.0]
 EXPONENT = {"uniform": 0.0, "chord": 1.0, "centripetal": 0.5}
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from conftest import ROOT
 
-from quatplan import cli
+from quatplan.app import cli
 
 KEYS = "axis_x,axis_y,axis_z,angle_deg,time\n1,0,0,45,0\n0,0,1,60,1\n1,2,3,15,2.5\n"
 

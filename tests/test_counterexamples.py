@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import quatplan as qp
-from quatplan import counterexamples as cx
+from quatplan.app import counterexamples as cx
 
 Q0 = qp.from_axis_angle([1, 1, 0], 0.7)
 

@@ -5,8 +5,10 @@ import pytest
 from conftest import assert_same_rotation
 
 import quatplan as qp
+from quatplan.app import examples
+from quatplan.app.paper import paper_key_poses
 
-KEYS = qp.paper_key_poses()
+KEYS = paper_key_poses()
 
 
 def test_registry_lists_every_method_once_and_curve_dispatches():
@@ -113,7 +115,7 @@ def test_one_sided_values_and_segment_samples():
 @pytest.mark.parametrize("method", list(qp.METHODS))
 def test_many_samples_are_evaluated_in_blocks(method):
     # 100,001 samples cross several blocks of 32768; the result is the same as one by one
-    keys = qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES)
+    keys = qp.keys_from_axis_angles(examples.WELD_SEAM_POSES)
     curve = qp.Curve(keys, method)
     u = np.linspace(0, 6, 100_001)
     q = curve(u)
@@ -125,8 +127,8 @@ def test_many_samples_are_evaluated_in_blocks(method):
 @pytest.mark.parametrize("method", list(qp.METHODS))
 @pytest.mark.parametrize("frame", ["world", "body"])
 def test_rates_on_segments_are_the_velocity_and_acceleration_on_segments(method, frame):
-    keys = qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES)
-    curve = qp.Curve(keys, method, times=qp.examples.WELD_SEAM_TIMES)
+    keys = qp.keys_from_axis_angles(examples.WELD_SEAM_POSES)
+    curve = qp.Curve(keys, method, times=examples.WELD_SEAM_TIMES)
     i = np.repeat(np.arange(len(keys) - 1), 9)
     h = np.tile(np.linspace(0.0, 1.0, 9), len(keys) - 1)  # both one-sided ends of each
     w, a = curve.rates_on_segments(i, h, frame)

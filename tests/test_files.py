@@ -1,10 +1,11 @@
-"""quatplan._files: a file is replaced whole or not at all, also with several writers at once."""
+"""quatplan.app._files: a file is replaced whole or not at all, also with several writers at
+once."""
 
 import threading
 
 import pytest
 
-from quatplan._files import atomic_file, is_temporary, temporary_name
+from quatplan.app._files import atomic_file, is_temporary, temporary_name
 
 
 def test_text_and_bytes(tmp_path):

@@ -8,7 +8,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import quatplan as qp
-from quatplan import symbolic
+from quatplan.app import symbolic
 
 
 @given(unit_quaternions)

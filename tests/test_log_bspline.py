@@ -6,13 +6,13 @@ from conftest import assert_same_rotation, random_unit_quaternions
 from scipy.interpolate import CubicSpline
 
 import quatplan as qp
-from quatplan import c2paper
+from quatplan.app import c2paper, examples
 
-SEAM = qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES)
+SEAM = qp.keys_from_axis_angles(examples.WELD_SEAM_POSES)
 
 
 def test_is_the_natural_cubic_spline_of_the_logs_exponentiated():
-    times = np.array(qp.examples.WELD_SEAM_TIMES)
+    times = np.array(examples.WELD_SEAM_TIMES)
     curve = qp.Curve(SEAM, "log_bspline", times=times)
     t = np.linspace(times[0], times[-1], 301)
     logs = np.array([qp.log(k)[1:] for k in curve.keys])
@@ -122,7 +122,7 @@ def test_ends_refuses_other_values_by_name(bad):
 def test_repeated_interpolates_the_keys_and_is_c2(rng):
     for keys, times in (
         (SEAM, None),
-        (SEAM, np.array(qp.examples.WELD_SEAM_TIMES)),
+        (SEAM, np.array(examples.WELD_SEAM_TIMES)),
         (qp.hemisphere_consistent(random_unit_quaternions(rng, 6)), None),
     ):
         curve = qp.Curve(keys, "log_bspline", times=times, ends="repeated")

@@ -1,6 +1,7 @@
 """nbval compares the notebooks' PNG outputs (tests/conftest.py), as pictures: a notebook whose
 stored PNG differs from the one its cell draws by a visible patch fails; its copies with the
-right PNG, or with one pixel one level off (another CPU's last bits, quatplan.sameness), pass."""
+right PNG, or with one pixel one level off (another CPU's last bits, quatplan.app.sameness),
+pass."""
 
 import base64
 import io

@@ -41,6 +41,7 @@ from _warm_kernel import ENGINE, WarmKernel
 from nbconvert.preprocessors import CoalesceStreamsPreprocessor
 
 import quatplan as qp
+from quatplan.app.paper import paper_key_poses
 
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = ROOT / "notebooks"
@@ -102,7 +103,7 @@ CASES = {
         "TIMES": [0.0, 1.0, 1.001, 2.001, 3.0],
     },
     # to 10 decimals, as a reader would paste them (and as examples/formats/kuka.csv gives them)
-    "paper's keys as quaternions": {"KEYS": np.round(qp.paper_key_poses(), 10).tolist()},
+    "paper's keys as quaternions": {"KEYS": np.round(paper_key_poses(), 10).tolist()},
     # a half turn about x and back (either way round is as short: at that tie the log spline
     # takes the sign of the key that has a logarithm), then a full turn about z in 120 deg
     # steps, which reaches -1: the log-quaternion B-spline refuses the keys, the others compare
@@ -233,7 +234,7 @@ def _finite(v) -> int:
 def plotly_is_empty(fig) -> bool:
     """A plotly figure is empty when it draws no curve: no trace drawn with lines, or one that
     holds fewer than two finite points (a sphere surface alone, curves of NaN). A curve that
-    stays at one point is drawn as a marker named so (quatplan.plotting.sphere_figure): one
+    stays at one point is drawn as a marker named so (quatplan.app.plotting.sphere_figure): one
     finite point."""
     traces = fig.get("data", [])
     curves = [t for t in traces if "lines" in t.get("mode", "")]

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 import quatplan as qp
-from quatplan import paper
+from quatplan.app import paper
+from quatplan.app.paper import paper_key_poses
 
 HALF = paper.PRINT_HALF_ULP + 1e-12  # a correctly rounded 3-decimal value is within this
 
@@ -32,7 +33,7 @@ def test_printed_keys_are_off_unit_norm_by_rounding():
     with pytest.raises(ValueError, match=r"keys\[0\] has norm 1\.00023"):
         qp.interpolate(paper.PRINTED_KEYS, 0.5)
     q = qp.interpolate(paper.PRINTED_KEYS, 0.5, normalize=True)
-    np.testing.assert_allclose(q, qp.interpolate(qp.paper_key_poses(), 0.5), atol=1e-3)
+    np.testing.assert_allclose(q, qp.interpolate(paper_key_poses(), 0.5), atol=1e-3)
 
 
 def test_auxiliary_s1_s3_reproduce(results):
@@ -57,7 +58,7 @@ def test_no_simple_slip_reproduces_the_printed_s2():
     close = [s for _, s, d in rows if d < 0.011]
     assert all(-0.0185 < s[2] < -0.017 for s in close)  # y stays near -0.018, not -0.008
     eq9 = dict((n, s) for n, s, _ in rows)["eq. (9) as printed"]
-    np.testing.assert_allclose(eq9, qp.squad_controls(qp.paper_key_poses())[1], atol=1e-15)
+    np.testing.assert_allclose(eq9, qp.squad_controls(paper_key_poses())[1], atol=1e-15)
 
 
 def test_printed_s2_breaks_squad_c1_continuity(paper_keys):
@@ -159,7 +160,7 @@ def test_keys_from_axis_angles_validates_input():
         qp.keys_from_axis_angles([((1, 0, 0), [1, 2])])
     with pytest.raises(ValueError, match="sequence of \\(axis, angle\\) pairs"):
         qp.keys_from_axis_angles("abc")
-    np.testing.assert_array_equal(qp.keys_from_axis_angles(paper.PAPER_POSES), qp.paper_key_poses())
+    np.testing.assert_array_equal(qp.keys_from_axis_angles(paper.PAPER_POSES), paper_key_poses())
 
 
 def test_the_least_squares_s2_behind_table2_is_near_the_printed_one():
@@ -168,9 +169,9 @@ def test_the_least_squares_s2_behind_table2_is_near_the_printed_one():
     np.testing.assert_allclose(np.linalg.norm(fit.s2), 1.0, atol=1e-12)
     assert fit.cells == 32 and fit.distance_to_printed < 0.002 and fit.distance_to_eq9 > 0.01
     assert abs(fit.s2[2] - paper.PRINTED_CONTROLS[1, 2]) < 0.002  # y: the printed side
-    assert abs(fit.s2[2] - qp.squad_controls(qp.paper_key_poses())[1, 2]) > 0.01
+    assert abs(fit.s2[2] - qp.squad_controls(paper_key_poses())[1, 2]) > 0.01
     # it is a minimum: perturbing S2 along any tangent direction only increases the misfit
-    keys = qp.paper_key_poses()
+    keys = paper_key_poses()
     rows = [(s, r) for s in (0, 1) for r in (1, 2, 3, 4)]
     printed = np.stack([paper.PRINTED_TABLE2_Q[s, r] for s, r in rows])
 
@@ -194,8 +195,8 @@ def test_the_least_squares_s2_behind_table2_is_near_the_printed_one():
     [
         (paper.PAPER_POSES, None, None, True),
         (list(paper.PAPER_POSES), [0, 1, 2], paper.PAPER_T, True),
-        (qp.paper_key_poses(), None, None, True),
-        (-qp.paper_key_poses(), None, None, True),  # the same poses, other signs
+        (paper_key_poses(), None, None, True),
+        (-paper_key_poses(), None, None, True),  # the same poses, other signs
         (paper.PAPER_POSES[:2], None, None, False),
         (paper.PAPER_POSES + paper.PAPER_POSES[:1], None, None, False),
         ([((1, 0, 0), 45), ((0, 0, 1), 60), ((1, 2, 3), 15.1)], None, None, False),

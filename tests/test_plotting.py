@@ -10,7 +10,8 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
 import quatplan as qp  # noqa: E402
-from quatplan import plotting  # noqa: E402
+from quatplan.app import plotting  # noqa: E402
+from quatplan.app.paper import paper_key_poses
 
 
 @pytest.fixture
@@ -273,7 +274,7 @@ def test_compact_png():
 
     from PIL import Image
 
-    fig = plotting.angular_velocity_axes(qp.angular_velocity_segments(qp.paper_key_poses(), 11))
+    fig = plotting.angular_velocity_axes(qp.angular_velocity_segments(paper_key_poses(), 11))
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=60)
     plt.close(fig)

@@ -15,6 +15,7 @@ from scipy.spatial.transform import Rotation
 
 import quatplan as qp
 from quatplan import poses_io
+from quatplan.app.paper import paper_key_poses
 
 FORMATS_DIR = ROOT / "examples" / "formats"
 ALL_FORMATS = ("quaternion", "abb", "axis-angle", "rotvec", "kuka", "fanuc", "staubli", "rpy")
@@ -239,7 +240,7 @@ def test_example_file_of_each_format_gives_the_paper_keys(fmt):
     ambiguous = fmt in ("rotvec", "staubli")  # rx,ry,rz: the file must name its format
     poses = qp.read_poses(path, format=fmt if ambiguous else None)
     assert poses.format == fmt and len(poses) == 3
-    assert_same_rotation(poses.keys, qp.paper_key_poses(), atol=1e-9)
+    assert_same_rotation(poses.keys, paper_key_poses(), atol=1e-9)
     if ambiguous:
         with pytest.raises(qp.PosesError, match=r"fits 2 formats: rotvec .* and staubli"):
             qp.read_poses(path)

@@ -14,10 +14,10 @@ import pytest
 from conftest import ROOT
 from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook
 
-from quatplan import cli, html_page
-from quatplan._files import is_temporary
-from quatplan.claims import CLAIMS
-from quatplan.html_report import (
+from quatplan.app import cli, html_page
+from quatplan.app._files import is_temporary
+from quatplan.app.claims import CLAIMS
+from quatplan.app.html_report import (
     ReportError,
     build_report,
     compact_images,
@@ -301,7 +301,7 @@ def test_plotly_outputs_become_divs_in_page_order():
 
 @pytest.mark.slow
 def test_streams_are_merged_so_committed_notebooks_do_not_churn(tmp_path):
-    from quatplan.html_report import execute_notebook
+    from quatplan.app.html_report import execute_notebook
 
     nb = new_notebook(
         cells=[
@@ -471,7 +471,7 @@ def test_notebooks_run_at_the_same_time(tmp_path):
 
 @pytest.mark.slow
 def test_export_failure_leaves_nothing_behind(tmp_path, monkeypatch):
-    from quatplan import html_report
+    from quatplan.app import html_report
 
     root = make_project(tmp_path, "print('fine')")
     before = snapshot(root)

@@ -5,8 +5,9 @@ import pytest
 import sympy as sp
 
 import quatplan as qp
-from quatplan import paper, symbolic
-from quatplan import tables as report
+from quatplan.app import paper, symbolic
+from quatplan.app import tables as report
+from quatplan.app.paper import paper_key_poses
 
 # Hopf images of quaternions printed to 3 decimals: the inputs' rounding propagates to at most
 # 2 * sum|q_i| * 0.0005 <= 0.0020, plus the output's own 0.0005.
@@ -154,7 +155,7 @@ def test_sample_rates_and_figure(paper_keys):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from quatplan import plotting
+    from quatplan.app import plotting
     from quatplan.metrics import sample_rates
 
     rates = sample_rates(paper_keys, ["slerp", "spline"], per_segment=11, times=[0, 1, 3])
@@ -185,35 +186,35 @@ def test_build_curves_keeps_the_methods_that_build_and_names_the_rest():
 
 def test_build_curves_passes_options_to_one_method():
     curves, refused = qp.build_curves(
-        qp.paper_key_poses(), ["c2", "slerp"], method_options={"c2": {"ends": "natural"}}
+        paper_key_poses(), ["c2", "slerp"], method_options={"c2": {"ends": "natural"}}
     )
     assert refused == {} and curves["c2"].ends == "natural"
     with pytest.raises(ValueError, match="not compared: squad"):
-        qp.build_curves(qp.paper_key_poses(), ["c2"], method_options={"squad": {}})
+        qp.build_curves(paper_key_poses(), ["c2"], method_options={"squad": {}})
 
 
 def test_build_curves_refuses_what_no_method_could_take():
     with pytest.raises(ValueError, match="method to be one of"):
-        qp.build_curves(qp.paper_key_poses(), ["slerp", "bezier"])
+        qp.build_curves(paper_key_poses(), ["slerp", "bezier"])
     with pytest.raises(ValueError, match="norm 2"):
         qp.build_curves([[1.0, 0, 0, 0], [0, 2.0, 0, 0]], ["slerp", "c2"])
     with pytest.raises(ValueError, match="list of method names"):
-        qp.build_curves(qp.paper_key_poses(), "slerp")
+        qp.build_curves(paper_key_poses(), "slerp")
     with pytest.raises(ValueError, match="at least one"):
-        qp.build_curves(qp.paper_key_poses(), [])
+        qp.build_curves(paper_key_poses(), [])
 
 
 @pytest.mark.slow
 def test_timing_table_shows_every_magnitude_in_its_column():
     from dataclasses import replace
 
+    from quatplan.app.tables import _cell, accuracy_text
     from quatplan.metrics import compare_timings
-    from quatplan.tables import _cell, accuracy_text
 
     assert _cell(3.1372, 9, 3) == "    3.137" and _cell(0.0, 7, 3) == "  0.000"
     assert _cell(1.9e-5, 9, 3).strip() == "1.9e-05"  # not 0.000
     assert _cell(123.277, 7, 4).strip() == "123"  # 123.2770 would not fit in 7
-    x = compare_timings(qp.paper_key_poses(), ["c2"], 1.0, 2.0)["c2"]
+    x = compare_timings(paper_key_poses(), ["c2"], 1.0, 2.0)["c2"]
     rows = {
         "small": replace(x, duration=1.9e-5, lower_bound=1.7e-9, uniform_duration=2.7e-9),
         "large": replace(
@@ -255,7 +256,7 @@ def test_timing_table_shows_every_magnitude_in_its_column():
 def test_fastest_ranks_only_beyond_the_accuracies():
     from types import SimpleNamespace as T
 
-    from quatplan.tables import fastest
+    from quatplan.app.tables import fastest
 
     assert fastest({}) == (None, [])
     rows = {
@@ -269,7 +270,7 @@ def test_fastest_ranks_only_beyond_the_accuracies():
 
 
 def test_format_rows_groups_columns_and_flags_beyond_rounding():
-    from quatplan import c2paper
+    from quatplan.app import c2paper
 
     printed = c2paper.PRINTED_TABLE5[:, 2:]
     ours = printed.copy()

@@ -13,9 +13,9 @@ import pytest
 from conftest import ROOT
 from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook, new_output
 
-from quatplan import cli
-from quatplan._files import is_temporary
-from quatplan.html_report import PosesRun, ReportError, build_report, notebook_paths
+from quatplan.app import cli
+from quatplan.app._files import is_temporary
+from quatplan.app.html_report import PosesRun, ReportError, build_report, notebook_paths
 
 
 def committed_files():
@@ -209,7 +209,7 @@ def test_an_unwritable_output_folder_is_refused_before_any_work(tmp_path, capsys
     PermissionError traceback (FileNotFoundError for /proc). Now the folder is tried first (a
     folder created and removed where it would go; root too cannot do that in /sys or /proc):
     exit 2, one line naming --out, the path and why; nothing read, run or written."""
-    import quatplan.html_report as hr
+    import quatplan.app.html_report as hr
     import quatplan.poses_io as pio
 
     def never(*args, **kwargs):
@@ -237,7 +237,7 @@ def test_an_unwritable_output_folder_is_refused_before_any_work(tmp_path, capsys
 
 
 def test_poses_above_the_bound_are_refused(tmp_path, capsys):
-    from quatplan.check_page import MAX_CHECK_POSES
+    from quatplan.app.check_page import MAX_CHECK_POSES
 
     poses = tmp_path / "six.csv"
     poses.write_text("w,x,y,z\n" + "1,0,0,0\n0,1,0,0\n" * 3)

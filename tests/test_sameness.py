@@ -1,4 +1,4 @@
-"""The report's tolerance for another CPU (quatplan.sameness): last bits pass, a real change of
+"""The report's tolerance for another CPU (quatplan.app.sameness): last bits pass, a real change of
 one curve or one label fails."""
 
 import base64
@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from nbformat.v4 import new_code_cell, new_notebook, new_output
 
-from quatplan import plotting, sameness
+from quatplan.app import plotting, sameness
 
 matplotlib.use("Agg")
 
@@ -56,7 +56,7 @@ def test_last_bits_are_the_same_picture(reference):
 
 
 def flipped(seed, share=0.03):
-    """CURVES with ``share`` of the values a grid step away (quatplan.plotting.on_grid): what
+    """CURVES with ``share`` of the values a grid step away (quatplan.app.plotting.on_grid): what
     another CPU gives where a value's rounding error is larger than usual (a finite difference
     of a rate, an iterative solver) and its grid point flips."""
     rng = np.random.default_rng(seed)
@@ -182,7 +182,7 @@ def test_keep_committed_puts_back_the_same_pictures_only(reference):
 
 
 def test_write_back_keeps_committed_bytes_of_the_same_picture(tmp_path, reference):
-    from quatplan.html_report import _write_back
+    from quatplan.app.html_report import _write_back
 
     same = figure_png(flipped(10))
     changed = figure_png([(u, 1.01 * y) for u, y in CURVES])

@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 import quatplan as qp
-from quatplan import check_page as cp
+from quatplan.app import check_page as cp
 from quatplan.poses_io import POSE_FORMATS
 
 AMBIGUOUS = ("rotvec", "staubli")  # rx,ry,rz: read back with format=

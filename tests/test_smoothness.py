@@ -5,6 +5,8 @@ import pytest
 from conftest import random_unit_quaternions
 
 import quatplan as qp
+from quatplan.app import examples
+from quatplan.app.paper import paper_key_poses
 
 
 def test_paper_example_slerp_kinks_squad_is_c1(paper_keys):
@@ -150,8 +152,8 @@ def test_a_swing_between_keys_that_barely_move_is_found_for_every_method_but_sle
 
 def test_no_swing_where_the_keys_are_far_apart_or_a_hold():
     for keys, times in (
-        (qp.paper_key_poses(), None),
-        (qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES), qp.examples.WELD_SEAM_TIMES),
+        (paper_key_poses(), None),
+        (qp.keys_from_axis_angles(examples.WELD_SEAM_POSES), examples.WELD_SEAM_TIMES),
     ):
         for method in qp.METHODS:
             assert qp.segment_swings(keys, method, times=times) == []

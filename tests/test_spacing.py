@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 import quatplan as qp
+from quatplan.app import examples
 
 # turns of 10, 40 and 90 degrees about z: hand-computable intervals
 ANGLES_DEG = [0.0, 10.0, 50.0, 140.0]
@@ -110,7 +111,7 @@ def test_two_keys():
 
 def test_times_shape_a_path_close_to_slerps():
     # the first five keys of the weld seam, with a 10 ms first interval, and centripetal
-    keys = qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES)[:5]
+    keys = qp.keys_from_axis_angles(examples.WELD_SEAM_POSES)[:5]
     slerp = qp.path_metrics(keys, "slerp").path_length
     bad = qp.path_metrics(keys, "c2", times=[0, 0.01, 1, 2, 3]).path_length
     good = qp.path_metrics(keys, "c2", times=qp.centripetal_times(keys, 3.0)).path_length

@@ -6,6 +6,7 @@ from conftest import assert_same_rotation, random_unit_quaternions
 from scipy.spatial.transform import Rotation, RotationSpline
 
 import quatplan as qp
+from quatplan.app import examples
 
 
 def scipy_spline(keys, times, max_iter):
@@ -47,7 +48,7 @@ def test_own_solver_gives_scipys_coefficients_to_the_last_bit(n):
 
 def test_one_sided_values_at_knots_come_from_each_segment():
     # scipy evaluates a knot on the right-hand segment only; quatplan evaluates each side
-    keys = qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES)
+    keys = qp.keys_from_axis_angles(examples.WELD_SEAM_POSES)
     curve = qp.Curve(keys, "spline")
     eps = 1e-7
     left = curve(3.0, 2, side="left")
@@ -87,7 +88,7 @@ def test_scipy_default_iterations_are_often_too_few():
 def test_refused_with_a_message_naming_times_when_scipy_fails(monkeypatch):
     import quatplan._spline as sp
 
-    keys = qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES)
+    keys = qp.keys_from_axis_angles(examples.WELD_SEAM_POSES)
     monkeypatch.setattr(sp, "SPLINE_MAX_ITER", 1)  # an unconverged solve, on purpose
     with pytest.raises(
         ValueError,

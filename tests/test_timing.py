@@ -19,6 +19,8 @@ from scipy import integrate
 from scipy.spatial.transform import Rotation
 
 import quatplan as qp
+from quatplan.app import examples
+from quatplan.app.paper import paper_key_poses
 from quatplan.metrics import compare_timings
 from quatplan.timing import LIMIT_RANGE
 
@@ -58,8 +60,8 @@ def random_keys(rng, n, big=2.5):
     return np.array(q)
 
 
-SEAM = qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES)
-SEAM_TIMES = qp.examples.WELD_SEAM_TIMES
+SEAM = qp.keys_from_axis_angles(examples.WELD_SEAM_POSES)
+SEAM_TIMES = examples.WELD_SEAM_TIMES
 #: KUKA A, B, C rows 0,0,0 / 10,0,0 / 0,0,20 / 0,30,0 / 40,0,0 at 0, 1e-7, 1, 2, 3 s
 KUKA = qp.from_scipy(
     Rotation.from_euler(
@@ -216,7 +218,7 @@ def test_200_poses_with_intervals_from_1e3_to_1e3_s(method):
 
 def test_uneven_key_times_of_squad_give_its_path_s_duration():
     # the parameter grid gave 3.1165 s by default and 3.6765 s with grid=400 (optimum 3.0988)
-    curve = qp.Curve(qp.paper_key_poses(), "squad", times=[0, 0.01, 10])
+    curve = qp.Curve(paper_key_poses(), "squad", times=[0, 0.01, 10])
     motion = qp.time_optimal(curve, 1.0, 2.0)
     assert motion.duration == pytest.approx(3.0988, abs=2e-4)
     assert len(motion.stops) == 0
@@ -360,7 +362,7 @@ def test_the_path_parameter_and_its_derivatives():
 @pytest.mark.parametrize("per_axis", [False, True])
 @pytest.mark.parametrize("method", METHODS)
 def test_within_the_limits_when_sampled_densely(method, per_axis):
-    for keys, times in ((qp.paper_key_poses(), None), (SEAM, SEAM_TIMES)):
+    for keys, times in ((paper_key_poses(), None), (SEAM, SEAM_TIMES)):
         curve = qp.Curve(keys, method, times=times)
         W = np.array([1.0, 0.7, 1.3]) if per_axis else 1.0
         A = np.array([2.0, 2.5, 1.5]) if per_axis else 2.0
@@ -503,7 +505,7 @@ def test_per_axis_limits_hold_at_a_rest_end():
 @pytest.mark.slow
 def test_limits_far_beyond_any_arm_are_timed_and_beyond_those_refused():
     lo, hi = LIMIT_RANGE
-    curve = qp.Curve(qp.paper_key_poses(), "c2")
+    curve = qp.Curve(paper_key_poses(), "c2")
     for W, A in ((hi, hi), (lo, lo), (hi, lo), (lo, hi), (0.01, 100.0), (100.0, 0.01)):
         with warnings.catch_warnings():
             warnings.simplefilter("error")  # no overflow or division warning
@@ -568,7 +570,7 @@ def test_uniform_scaling_duration_of_a_slerp():
     ],
 )
 def test_bad_limits(name, value):
-    curve = qp.Curve(qp.paper_key_poses(), "squad")
+    curve = qp.Curve(paper_key_poses(), "squad")
     kw = dict(omega_max=1.0, alpha_max=2.0)
     kw[name] = value
     with pytest.raises(ValueError, match=name):
@@ -587,7 +589,7 @@ def test_bad_limits(name, value):
     ],
 )
 def test_bad_per_axis_limits(name, value):
-    curve = qp.Curve(qp.paper_key_poses(), "squad")
+    curve = qp.Curve(paper_key_poses(), "squad")
     kw = dict(omega_max=1.0, alpha_max=2.0)
     kw[name] = value
     with pytest.raises(ValueError, match=name):
@@ -657,19 +659,19 @@ def test_a_curve_that_does_not_turn_is_refused():
     ],
 )
 def test_bad_options(kw, match):
-    curve = qp.Curve(qp.paper_key_poses(), "squad")
+    curve = qp.Curve(paper_key_poses(), "squad")
     with pytest.raises(ValueError, match=match):
         qp.time_optimal(curve, 1.0, 2.0, **kw)
 
 
 def test_bad_samples():
     with pytest.raises(ValueError, match="samples"):
-        qp.uniform_scaling_duration(qp.Curve(qp.paper_key_poses(), "squad"), 1.0, 2.0, samples=1)
+        qp.uniform_scaling_duration(qp.Curve(paper_key_poses(), "squad"), 1.0, 2.0, samples=1)
 
 
 @pytest.fixture(scope="module")
 def paper_squad():
-    return qp.time_optimal(qp.Curve(qp.paper_key_poses(), "squad"), 1.0, 2.0)
+    return qp.time_optimal(qp.Curve(paper_key_poses(), "squad"), 1.0, 2.0)
 
 
 @pytest.mark.parametrize("t", [-0.1, np.nan, [0.0, 1e9]])

@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 from test_timing import EXACT, METHODS, SEAM, SEAM_TIMES, WITHIN, bang_bang, random_keys, ratios
 
 import quatplan as qp
+from quatplan.app.paper import paper_key_poses
 
 # ------------------------------------------------- against an independent solver ---------
 
@@ -60,7 +61,7 @@ def test_the_duration_is_the_converged_optimum(seed, n, timed, W, A, method):
 @pytest.mark.parametrize("case", ["paper", "seam", "seam times", "hold", "two keys"])
 def test_every_method_on_the_report_s_families(method, case):
     keys, times = {
-        "paper": (qp.paper_key_poses(), None),
+        "paper": (paper_key_poses(), None),
         "seam": (SEAM, None),
         "seam times": (SEAM, SEAM_TIMES),
         "hold": (np.concatenate([SEAM[:4], SEAM[3:]]), None),
@@ -77,7 +78,7 @@ def test_every_method_on_the_report_s_families(method, case):
 def test_the_paper_s_keys_rank_as_the_converged_optima_do():
     # the default grid ranked c2 slowest of the five smooth paths (3.109 s); converged it is
     # the fastest (3.0965 s) and SQUAD's is 3.0988 s
-    out = {m: qp.time_optimal(qp.Curve(qp.paper_key_poses(), m), 1.0, 2.0) for m in METHODS}
+    out = {m: qp.time_optimal(qp.Curve(paper_key_poses(), m), 1.0, 2.0) for m in METHODS}
     assert out["c2"].duration == pytest.approx(3.0965, abs=2e-4)
     assert out["squad"].duration == pytest.approx(3.0988, abs=2e-4)
     smooth = [m for m in METHODS if m != "slerp"]
@@ -158,7 +159,7 @@ def toppra_duration(path, W, A, n):
 @pytest.mark.slow
 @pytest.mark.parametrize("method", ["squad", "c2", "log_bspline"])
 def test_per_axis_limits_agree_with_toppra(method):
-    curve = qp.Curve(qp.paper_key_poses(), method)
+    curve = qp.Curve(paper_key_poses(), method)
     W, A = np.array([1.0, 0.8, 1.2]), np.array([2.0, 1.5, 2.5])
     motion = qp.time_optimal(curve, W, A, per_axis=True)
     coarse, fine = toppra_duration(curve, W, A, 2000), toppra_duration(curve, W, A, 4000)

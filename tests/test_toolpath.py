@@ -10,6 +10,7 @@ from scipy.interpolate import CubicSpline
 from test_timing import EXACT, WITHIN, bang_bang, random_keys, rot
 
 import quatplan as qp
+from quatplan.app import examples
 from quatplan.toolpath import COUNTERPARTS, POSITION_KINDS
 
 KINDS = POSITION_KINDS
@@ -391,10 +392,10 @@ def test_slerp_with_straight_lines_stops_at_every_key_and_is_bang_bang_between(s
 
 def test_the_motion_says_which_limit_binds_where():
     seam = qp.ToolPath(
-        qp.examples.WELD_SEAM_POSITIONS,
-        qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES),
+        examples.WELD_SEAM_POSITIONS,
+        qp.keys_from_axis_angles(examples.WELD_SEAM_POSES),
         "c2",
-        qp.examples.WELD_SEAM_TIMES,
+        examples.WELD_SEAM_TIMES,
     )
     motion = qp.time_optimal(seam, 1.0, 2.0, v_max=250.0, a_max=1000.0)
     t, sampled = motion.sampled_ratios(8)

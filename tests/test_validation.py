@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 
 import quatplan as qp
+from quatplan.app.paper import paper_key_poses
 
 Q = qp.from_axis_angle([1, 0, 0], 0.3)
-KEYS = qp.paper_key_poses()
+KEYS = paper_key_poses()
 
 
 @pytest.mark.parametrize(
@@ -221,7 +222,7 @@ def test_wrong_kinds_of_arguments_name_the_argument(call, match):
 def test_check_times_names_file_lines_when_given():
     """Issue 15: with the file's lines (1-based, comments and blanks counted) the messages
     name them, not the array's 0-based indices."""
-    from quatplan._validation import check_times
+    from quatplan.validation import check_times
 
     lines = np.array([3, 5, 9])
     gap = re.escape(f"{1.0000000000001 - 1.0:g}")

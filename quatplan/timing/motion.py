@@ -25,6 +25,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..toolpath import ToolPath
+from ..validation import check_parameter
 from .constraints import VelocityLimit
 
 #: Nodes (Chebyshev, on [0, 1]) at which each interval's dt/drho is interpolated; and the
@@ -279,8 +280,6 @@ class Motion:
     # ---- evaluation --------------------------------------------------------------------------
 
     def _check_t(self, t):
-        from .._validation import check_parameter
-
         return check_parameter(t, "t", 0.0, self.duration)
 
     def _interval(self, t):

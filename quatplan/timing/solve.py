@@ -21,8 +21,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._validation import as_float_array, check_positive
+from .._curve import Curve
 from ..toolpath import ToolPath
+from ..validation import as_float_array, check_positive
 from .constraints import AccelerationLimit, VelocityLimit
 from .grid import Grid, coarsened
 from .motion import Motion
@@ -120,8 +121,6 @@ def orientation_channel(curve, knots) -> Channel:
         if not np.isfinite(out).all():
             raise ValueError(f"curve(s, {order}) returned NaN or inf")
         return out
-
-    from .._curve import Curve
 
     if isinstance(curve, Curve):
         width = np.diff(knots)

@@ -6,7 +6,7 @@ leaves the committed notebooks and figures untouched. Only when every notebook h
 anything written: the executed notebooks back to ``notebooks/``, the figures they wrote to
 ``figures/`` (which then holds exactly those), and under the output folder (``build/report``
 by default) one HTML page per notebook, a copy of each notebook to download, and an index whose
-front table is :data:`quatplan.claims.CLAIMS`.
+front table is :data:`quatplan.app.claims.CLAIMS`.
 
 What the build does to the notebooks it writes back, beyond executing them:
 
@@ -15,9 +15,9 @@ What the build does to the notebooks it writes back, beyond executing them:
   smaller for the report's line plots, with no visible change). The package's figures come out
   of the kernel that way already, so nbval compares them byte for byte (tests/conftest.py).
 
-The pages load everything from the report's ``static/`` folder (:mod:`quatplan.html_page`):
+The pages load everything from the report's ``static/`` folder (:mod:`quatplan.app.html_page`):
 plotly.js once, MathJax, the styles (JupyterLab's, pruned to the rules the pages can use). A
-figure that a notebook shows with :func:`quatplan.plotting.show_figure` carries plotly's JSON;
+figure that a notebook shows with :func:`quatplan.app.plotting.show_figure` carries plotly's JSON;
 the page gets a ``<div>`` and a script that draws it with the shared plotly.js (its PNG is left
 out of the page). Other images are files in ``<notebook>_files/``. Opening a page makes no
 network request.
@@ -287,7 +287,7 @@ def _check_executed(path: Path, nb) -> None:
 
 def compact_images(nb) -> int:
     """Store PNG outputs as 256-colour palette PNGs where that is smaller
-    (:func:`quatplan.plotting.compact_png`); return how many. The package's own figures come
+    (:func:`quatplan.app.plotting.compact_png`); return how many. The package's own figures come
     out of the kernel compact already, so that nbval can compare them byte for byte. Any other
     PNG (a figure shown with ``plt.show()``) is compacted here, so the committed bytes differ
     from a run's and nbval fails on it: the report's notebooks show figures through
@@ -328,7 +328,7 @@ def plotly_to_html(nb) -> int:
     """Replace each output's plotly JSON (and its PNG) by HTML that draws it; return how many.
 
     The figures' ``<div>`` ids are ``figure-1``, ``figure-2``, ... in page order. The page
-    must load plotly.js (:func:`quatplan.html_page.head` with ``plotly=True``).
+    must load plotly.js (:func:`quatplan.app.html_page.head` with ``plotly=True``).
     """
     from .plotting import figure_html
 
@@ -537,7 +537,7 @@ class PosesRun:
         return self.positions is None and "KEYS" in known and "POSITIONS" in known
 
     def _facts(self) -> str:
-        from .poses_io import POSE_FORMATS
+        from ..poses_io import POSE_FORMATS
 
         n = len(self.keys)
         times = (
@@ -662,7 +662,7 @@ def index_html(entries, claims=CLAIMS, poses: PosesRun | None = None) -> str:
         One per page, in reading order, with keys ``page`` (file name), ``notebook`` (stem),
         ``title``, ``summary`` (markdown), ``download`` (file name) and ``headings``
         (:func:`page_headings` of the page).
-    claims : sequence of :class:`quatplan.claims.Claim`
+    claims : sequence of :class:`quatplan.app.claims.Claim`
         Claims whose notebook is not among ``entries`` are left out.
     poses : PosesRun, optional
         The report is on a reader's poses (``report --poses``): the index says whose, which
@@ -823,7 +823,7 @@ def _write_back(root: Path, paths, notebooks, made: Path) -> None:
     """Write the executed notebooks to ``paths`` and the figures in ``made`` to
     ``root/figures`` (which then holds exactly those), each file replaced whole: tests and
     readers may be reading them meanwhile. A figure or a notebook's picture that shows the same
-    as the committed one (:mod:`quatplan.sameness`: another CPU's last bits) keeps its
+    as the committed one (:mod:`quatplan.app.sameness`: another CPU's last bits) keeps its
     committed bytes, so that a build on any CPU leaves an unchanged report as it was."""
     from .sameness import keep_committed, same_png
 

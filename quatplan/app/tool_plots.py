@@ -2,15 +2,15 @@
 and angular rates against time, and which limit binds where (notebook 11, the check page).
 
 They only draw what :class:`quatplan.ToolPath` and :class:`quatplan.Motion` compute; values are
-put on :func:`quatplan.plotting.on_grid` first, so the pictures are the same on any CPU.
+put on :func:`quatplan.app.plotting.on_grid` first, so the pictures are the same on any CPU.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from ..tool_timing import bound_intervals
 from .plotting import COLOURS, _exactly, on_grid, settle_limits
-from .tool_timing import bound_intervals
 
 #: The colour of each limit, the same in every figure.
 LIMIT_COLOURS = {

@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._algebra import _exp_vec, _multiply, from_axis_angle
-from ._validation import as_float_array, check_quaternion
+from .._algebra import _exp_vec, _multiply, from_axis_angle
+from ..validation import as_float_array, check_quaternion
 
 _EY = np.array([0.0, 1.0, 0.0])
 
@@ -88,7 +88,7 @@ def short_and_long_way(q0, q1, t):
     -------
     short, long : ndarray, shape t.shape + (4,)
     """
-    from ._slerp import slerp
+    from .._slerp import slerp
 
     q0 = check_quaternion(q0, "q0")
     q1 = check_quaternion(q1, "q1")

@@ -4,7 +4,7 @@ Y. Pu, Y. Shi, X. Lin, Y. Hu, Z. Li, "C2-Continuous Orientation Planning for Rob
 with B-Spline Curve Based on Logarithmic Quaternion", *Mathematical Problems in Engineering*
 2020, article 2543824, doi:10.1155/2020/2543824 (open access). quatplan's ``log_bspline`` is
 its construction; notebook 10 checks it against this example, number by number, as notebook 03
-checks the Hopf paper (whose printed numbers are in :mod:`quatplan.paper`).
+checks the Hopf paper (whose printed numbers are in :mod:`quatplan.app.paper`).
 
 What is here, and where it comes from
 -------------------------------------
@@ -47,9 +47,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._algebra import _log_vec, keys_from_axis_angles
-from ._so3 import rotvec_to_quaternion
-from ._validation import as_float_array, check_choice
+from .._algebra import _log_vec, keys_from_axis_angles
+from ..so3 import rotvec_to_quaternion
+from ..validation import as_float_array, check_choice
 
 CITATION = (
     'Y. Pu, Y. Shi, X. Lin, Y. Hu, Z. Li, "C2-Continuous Orientation Planning for Robot '
@@ -68,7 +68,7 @@ SOURCES = {
 #: The columns of Tables 3-5.
 COLUMNS = ("SN", "u", "x", "y", "z", "theta", "a", "b", "c", "q0", "q1", "q2", "q3")
 
-#: The groups of the columns x..q3 of Tables 3-5, for :func:`quatplan.tables.format_rows`.
+#: The groups of the columns x..q3 of Tables 3-5, for :func:`quatplan.app.tables.format_rows`.
 ROW_GROUPS = (
     ("point", "x y z"),
     ("angle", "theta"),
@@ -290,7 +290,7 @@ def key_poses() -> np.ndarray:
 def logarithm_points(keys) -> np.ndarray:
     r"""The paper's logarithm points of unit quaternions: rotation vectors
     :math:`\theta\,\mathbf{a} = 2\ln q`, shape (n, 3)."""
-    from ._validation import check_keys
+    from ..validation import check_keys
 
     return 2.0 * _log_vec(check_keys(keys, "keys"))
 

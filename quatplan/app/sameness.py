@@ -3,8 +3,8 @@
 numpy computes sines, exponentials and the like with the widest SIMD the CPU has, and the last
 bits of the results differ between CPUs (AVX-512 against AVX2 or the x86-64 baseline). The
 package keeps those bits out of its pictures where it can: plotted values are snapped to a grid
-far below a pixel (:func:`quatplan.plotting.on_grid`), and PNGs are compacted to a fixed
-palette, so a pixel drawn differently changes only itself (:func:`quatplan.plotting.
+far below a pixel (:func:`quatplan.app.plotting.on_grid`), and PNGs are compacted to a fixed
+palette, so a pixel drawn differently changes only itself (:func:`quatplan.app.plotting.
 compact_png`). What can remain is a rare pixel whose antialiasing lands on the other side of a
 level, or a sample on the other side of a jump.
 
@@ -18,7 +18,7 @@ nothing a reader could see:
   a label changes hundreds of pixels or a connected patch, and fails (``tests/test_sameness.py``
   shows each).
 - :func:`same_plotly`: the same figure JSON, except that numbers may differ by
-  :data:`PLOTLY_STEPS` steps of :func:`~quatplan.plotting.on_grid`'s grid of their array.
+  :data:`PLOTLY_STEPS` steps of :func:`~quatplan.app.plotting.on_grid`'s grid of their array.
 
 ``python -m quatplan report`` keeps the committed bytes of every figure and notebook output
 that is the same picture as the one it has drawn (:func:`keep_committed`), so that a build on
@@ -46,6 +46,9 @@ STRONG_PIXELS = 16
 SPECK = 3
 #: Numbers of a plotly figure may differ by this many steps of their array's grid.
 PLOTLY_STEPS = 2
+#: Plotted values are snapped to a grid of ``2**-GRID_BITS`` of their scale
+#: (:func:`quatplan.app.plotting.on_grid`); a picture compares within that grid.
+GRID_BITS = 20
 PLOTLY_MIME = "application/vnd.plotly.v1+json"
 
 
@@ -124,8 +127,6 @@ def _typed_array(v):
 
 
 def _grid_step(arrays) -> float:
-    from .plotting import GRID_BITS
-
     top = max((float(np.abs(a[np.isfinite(a)]).max(initial=0.0)) for a in arrays), default=0.0)
     if top == 0.0:
         return 0.0
@@ -166,7 +167,7 @@ def _same_json(a, b) -> bool:
 def same_plotly(a: dict, b: dict) -> bool:
     """Whether two plotly figure JSONs (``application/vnd.plotly.v1+json``) are the same
     figure: the same structure and text, numbers within :data:`PLOTLY_STEPS` steps of their
-    array's grid (:func:`quatplan.plotting.on_grid`)."""
+    array's grid (:func:`quatplan.app.plotting.on_grid`)."""
     return a == b or _same_json(a, b)
 
 

@@ -28,14 +28,16 @@ the keys hemisphere-consistent first (``quatplan.hemisphere_consistent``), as qu
 Examples
 --------
 >>> import numpy as np, quatplan as qp
->>> from quatplan.peers import interpolatepy_squad_c2, interpolatepy_log_quaternion
->>> keys = qp.paper_key_poses()                                   # 3 keys at u = 0, 1, 2
+>>> from quatplan.app import examples
+>>> from quatplan.app.paper import paper_key_poses
+>>> from quatplan.app.peers import interpolatepy_squad_c2, interpolatepy_log_quaternion
+>>> keys = paper_key_poses()                                   # 3 keys at u = 0, 1, 2
 >>> u = np.linspace(0.0, 2.0, 201)
 >>> q = interpolatepy_squad_c2(keys).quaternions(u)               # (201, 4) w, x, y, z
 >>> w = interpolatepy_squad_c2(keys).angular_velocity(u)         # (201, 3) world frame
->>> seam = qp.keys_from_axis_angles(qp.examples.WELD_SEAM_POSES)
+>>> seam = qp.keys_from_axis_angles(examples.WELD_SEAM_POSES)
 >>> t = np.linspace(0.0, 7.2, 721)
->>> q = interpolatepy_log_quaternion(seam, qp.examples.WELD_SEAM_TIMES).quaternions(t)
+>>> q = interpolatepy_log_quaternion(seam, examples.WELD_SEAM_TIMES).quaternions(t)
 """
 
 from __future__ import annotations

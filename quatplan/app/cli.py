@@ -17,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import METHODS
 from . import paper
-from ._registry import METHODS
 from .tables import format_segment_table, format_vectors
 
 METHOD_CHOICES = (*METHODS, "all")
@@ -101,7 +101,7 @@ def project_root(root=None) -> Path:
     if root is not None:
         return Path(root).resolve()
     here = Path.cwd()
-    checkout = Path(__file__).resolve().parent.parent
+    checkout = Path(__file__).resolve().parents[2]
     for candidate in (here, checkout):
         if (candidate / "notebooks").is_dir():
             return candidate.resolve()
@@ -140,7 +140,7 @@ def run_report(args) -> int:
     if problem:
         return _error("report", problem)
     if args.poses is not None:
-        from .poses_io import PosesError, read_poses
+        from ..poses_io import PosesError, read_poses
 
         try:
             read = read_poses(
@@ -226,8 +226,8 @@ def _check_error(message: str) -> int:
 
 def _poses_message(exc) -> str:
     """A reader's refusal as the command says it: the bound on poses names ``--max-poses``."""
+    from ..poses_io import TooManyPosesError
     from .check_page import MAX_CHECK_POSES
-    from .poses_io import TooManyPosesError
 
     if not isinstance(exc, TooManyPosesError):
         return str(exc)
@@ -242,7 +242,7 @@ def _poses_message(exc) -> str:
 def _times_problem(poses) -> str | None:
     """Why the key times of ``poses`` (read from a file) cannot be used, named by the file's
     lines; None if they can (or there are none). Checked before any work."""
-    from ._validation import check_times
+    from ..validation import check_times
 
     if poses.times is None:
         return None
@@ -256,8 +256,8 @@ def _times_problem(poses) -> str | None:
 def _limits_problem(args) -> str | None:
     """Why --omega-max or --alpha-max is out of the range quatplan times within, named as
     typed (in --angle-unit); None if neither is."""
-    from ._validation import ANGLE_UNITS
-    from .timing.solve import LIMIT_RANGE
+    from ..timing.solve import LIMIT_RANGE
+    from ..validation import ANGLE_UNITS
 
     f = ANGLE_UNITS[args.angle_unit]
     low, high = LIMIT_RANGE
@@ -277,7 +277,7 @@ def _limits_problem(args) -> str | None:
 def _limits_in_radians(args):
     """(omega_max, alpha_max) in rad/s and rad/s^2 from the options as typed in
     --angle-unit, or None without them: the one place the command converts."""
-    from ._validation import ANGLE_UNITS
+    from ..validation import ANGLE_UNITS
 
     if args.omega_max is None:
         return None
@@ -319,7 +319,8 @@ def _output_problem(
 
 
 def run_check(args) -> int:
-    from ._spacing import spaced_times
+    from .._spacing import spaced_times
+    from ..poses_io import PosesError, read_poses
     from .check_page import (
         RATES,
         analyse_poses,
@@ -331,7 +332,6 @@ def run_check(args) -> int:
         write_atomically,
         write_samples,
     )
-    from .poses_io import PosesError, read_poses
 
     # the options that go together, before anything is read
     if (args.omega_max is None) != (args.alpha_max is None):
@@ -564,7 +564,7 @@ def _positions_words(poses) -> str:
 def _samples_words(name: str) -> str:
     """The units of a pose format's samples, and how to read them back where the header is
     another format's too."""
-    from .poses_io import POSE_FORMATS
+    from ..poses_io import POSE_FORMATS
 
     again = f"; read it back with --format {name}" if name in ("rotvec", "staubli") else ""
     return f"format {name}: {POSE_FORMATS[name]}{again}"
@@ -641,7 +641,7 @@ def main(argv=None) -> int:
         default=3,
         help="notebooks executed at the same time (default: 3)",
     )
-    from .poses_io import POSE_FORMATS as _POSE_FORMATS
+    from ..poses_io import POSE_FORMATS as _POSE_FORMATS
 
     rep.add_argument(
         "--poses",
@@ -678,7 +678,7 @@ def main(argv=None) -> int:
         help=f"--poses: read at most N poses (default: {MAX_CHECK_POSES:,}; about "
         "25 MB of memory per 1,000 poses); more are refused",
     )
-    from .poses_io import POSE_FORMATS
+    from ..poses_io import POSE_FORMATS
 
     chk = sub.add_parser(
         "check",

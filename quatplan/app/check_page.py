@@ -40,9 +40,9 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from .. import METHODS
+from ..validation import ANGLE_UNITS
 from ._files import atomic_file
-from ._registry import METHODS
-from ._validation import ANGLE_UNITS
 from .tables import UNIFORM_NOTE, _cell, accuracy_text
 
 #: A path longer than this times SLERP's (the shortest path through the keys) is warned about.
@@ -114,7 +114,7 @@ class MethodCheck:
         With limits: the time-optimal motion and its facts.
     timing_error : str or None
         The message when the path could not be timed.
-    tool : quatplan.check_tool.ToolCheck or None
+    tool : quatplan.app.check_tool.ToolCheck or None
         With linear limits: the tool path (positions and orientations) timed within all four.
     tool_error : str or None
         The message when the tool path could not be timed.
@@ -171,7 +171,7 @@ class CheckAnalysis:
         (``check --angle-unit``); every rate and limit here stays in radians.
     linear_limits : (float, float) or None
         ``(v_max, a_max)`` (``length_unit`` per second, per second squared) when the tool
-        paths were timed (:mod:`quatplan.check_tool`).
+        paths were timed (:mod:`quatplan.app.check_tool`).
     """
 
     keys: np.ndarray
@@ -223,8 +223,8 @@ def _listed(items, limit: int = LISTED) -> str:
 
 def _drawing(curve) -> dict:
     """Decimated samples to draw: the Hopf image, the body axes, speed and acceleration."""
-    from ._geometry import body_axes
-    from ._hopf import hopf
+    from .._geometry import body_axes
+    from .._hopf import hopf
 
     lo, hi = curve.domain
     nseg = curve.n_keys - 1
@@ -259,8 +259,8 @@ def kink_kinds(report):
     a speed jump only the magnitude jumps (the path turns on smoothly), so a motion timed along
     the path passes it. The same criterion as :func:`quatplan.time_optimal`'s stops.
     """
-    from ._geometry import vector_angle
-    from .timing import KINK_ANGLE
+    from .._geometry import vector_angle
+    from ..timing import KINK_ANGLE
 
     bad = [k for k in report if not k.c1]
     if not bad:
@@ -292,7 +292,7 @@ def _warnings(
     centripetal_length: float | None = None,
     angle_unit: str = "rad",
 ) -> list:
-    from ._validation import angle_unit_scale
+    from ..validation import angle_unit_scale
 
     f, r = angle_unit_scale(angle_unit), angle_unit
     rep, met = check.smoothness, check.metrics
@@ -407,9 +407,9 @@ def _spacing_hint(method: str, slerp_length: float, centripetal_length) -> str:
 def _centripetal_length(curve, per: int):
     """The path length of ``curve``'s method on the keys' centripetal times over the same span
     (:func:`quatplan._spacing.spaced_times`), or None where the method refuses them."""
-    from ._curve import Curve
-    from ._spacing import spaced_times
-    from .metrics import path_metrics
+    from .._curve import Curve
+    from .._spacing import spaced_times
+    from ..metrics import path_metrics
 
     times, _ = spaced_times(curve.keys, curve.times, "centripetal")
     try:
@@ -421,7 +421,7 @@ def _centripetal_length(curve, per: int):
 def _timed(check: MethodCheck, omega_max: float, alpha_max: float, angle_unit: str = "rad") -> None:
     """Time the method's path (as :func:`quatplan.metrics.compare_timings` does, with the
     sample counts bounded); sets ``check.timing``, or ``timing_error``."""
-    from .metrics import time_path
+    from ..metrics import time_path
 
     curve, met = check.curve, check.metrics
     try:
@@ -453,8 +453,8 @@ def _timed(check: MethodCheck, omega_max: float, alpha_max: float, angle_unit: s
 
 def _checked_positions(positions, length_unit, n):
     """(positions (n, 3) read-only float64, unit), or (None, None); ValueError otherwise."""
-    from ._validation import as_float_array
-    from .poses_io import LENGTH_UNITS
+    from ..poses_io import LENGTH_UNITS
+    from ..validation import as_float_array
 
     if positions is None:
         if length_unit is not None:
@@ -526,7 +526,8 @@ def analyse_poses(
     v_max, a_max : float, optional
         Limits on the TCP's linear velocity and acceleration (``length_unit`` per second, per
         second squared), both or neither, with positions and the angular limits: each
-        method's tool path is then timed within all four (:func:`quatplan.check_tool.time_tools`).
+        method's tool path is then timed within all four
+        (:func:`quatplan.app.check_tool.time_tools`).
 
     Returns
     -------
@@ -540,10 +541,10 @@ def analyse_poses(
         For bad keys, times, methods or limits: problems of the input itself, shared by every
         method.
     """
-    from ._algebra import _rotation_angle
-    from ._curve import Curve
-    from .metrics import path_metrics
-    from .smoothness import knot_smoothness, segment_swings
+    from .._algebra import _rotation_angle
+    from .._curve import Curve
+    from ..metrics import path_metrics
+    from ..smoothness import knot_smoothness, segment_swings
 
     methods = list(METHODS) if methods is None else list(methods)
     if not methods:
@@ -559,14 +560,14 @@ def analyse_poses(
         raise ValueError(
             "v_max and a_max time a tool path: they need positions and omega_max, alpha_max"
         )
-    from ._spacing import SPACINGS
-    from ._validation import angle_unit_scale, check_choice
+    from .._spacing import SPACINGS
+    from ..validation import angle_unit_scale, check_choice
 
     check_choice(spacing, "spacing", ("keys", *SPACINGS))
     f = angle_unit_scale(angle_unit)
     limits = None
     if omega_max is not None:
-        from .timing.solve import check_limit
+        from ..timing.solve import check_limit
 
         limits = (
             float(check_limit(omega_max, "omega_max", False)),
@@ -891,7 +892,7 @@ def _table(head, rows, bad=None) -> str:
 
 
 def _knot_rows(report, lines, indices, angle_unit="rad"):
-    from .smoothness import _shown
+    from ..smoothness import _shown
 
     f = ANGLE_UNITS[angle_unit]
     rows, bad = [], []
@@ -1153,7 +1154,7 @@ class _Figures:
 
 
 def _inline_head(page: str) -> str:
-    """The page of :func:`quatplan.html_page.page` made standalone: its style, and plotly.js,
+    """The page of :func:`quatplan.app.html_page.page` made standalone: its style, and plotly.js,
     inlined; MathJax (the page has no maths) and the report's navigation bars removed."""
     from . import html_page
 
@@ -1176,7 +1177,7 @@ def _inline_head(page: str) -> str:
     for old, new in swaps:
         if replaced.count(old) != 1:
             raise RuntimeError(
-                "quatplan.html_page.page() changed: the check page cannot "
+                "quatplan.app.html_page.page() changed: the check page cannot "
                 f"inline its head ({old[:60]!r} not found once)"
             )
         replaced = replaced.replace(old, new)
@@ -1204,12 +1205,12 @@ def build_check_page(
     Returns
     -------
     str
-        One HTML document: the shared page shell (:func:`quatplan.html_page.page`) with its
+        One HTML document: the shared page shell (:func:`quatplan.app.html_page.page`) with its
         style and plotly.js inlined; no request to any other file.
     """
+    from .._geometry import body_axes
+    from .._hopf import hopf
     from . import html_page
-    from ._geometry import body_axes
-    from ._hopf import hopf
     from .plotting import rates_figure
 
     figs = _Figures()
@@ -1480,7 +1481,7 @@ _UPPER_CASE = ("kuka", "fanuc")
 
 def sample_formats() -> tuple:
     """What ``check --samples-format`` takes: every pose format, then :data:`RATES`."""
-    from .poses_io import POSE_FORMATS
+    from ..poses_io import POSE_FORMATS
 
     return (*POSE_FORMATS, RATES)
 
@@ -1511,7 +1512,7 @@ def sample_columns(
     length_unit : {"mm", "m"}, optional
         The unit of the positions, named in the :data:`RATES` header.
     """
-    from .poses_io import _FORMATS, POSITION_COLUMNS
+    from ..poses_io import _FORMATS, POSITION_COLUMNS
 
     if format == RATES:
         rates = tuple(c.replace("_rad_", f"_{angle_unit}_") for c in SAMPLE_COLUMNS)
@@ -1598,7 +1599,7 @@ def sample_values(q, format: str, positions=None, rates=None, angle_unit: str = 
     quaternion, ``rates`` = (angular velocity, acceleration (rad), linear velocity,
     acceleration) with the angular ones in ``angle_unit``, then the positions and the linear
     rates."""
-    from .poses_io import format_from_keys
+    from ..poses_io import format_from_keys
 
     if format == RATES:
         scale = ANGLE_UNITS[angle_unit]
@@ -1638,7 +1639,7 @@ def write_samples(
     refused with a ``ValueError``. The header is ``sample_columns(format, source.position is
     not None, angle_unit, analysis.length_unit)``.
     """
-    from ._validation import angle_unit_scale, check_choice, check_positive
+    from ..validation import angle_unit_scale, check_choice, check_positive
 
     base = time_base(analysis, method)
     rate = check_positive(rate, "rate")

@@ -51,8 +51,8 @@ def keys(poses=None, keys=None, normalize: bool = False):
     """
     import numpy as np
 
-    from ._algebra import keys_from_axis_angles
-    from ._validation import check_keys
+    from .._algebra import keys_from_axis_angles
+    from ..validation import check_keys
 
     if keys is not None:
         return check_keys(np.asarray(keys, dtype=float), "KEYS", normalize=normalize)
@@ -66,7 +66,7 @@ def is_weld_seam(poses, times=None) -> bool:
     (and ``times``, when given, :data:`WELD_SEAM_TIMES`): claims about the seam apply then."""
     import numpy as np
 
-    from ._algebra import keys_from_axis_angles
+    from .._algebra import keys_from_axis_angles
 
     try:
         arr = np.asarray(poses, dtype=object)

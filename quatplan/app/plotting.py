@@ -13,9 +13,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ..validation import as_float_array
 from ._files import atomic_file
-from ._validation import as_float_array
-from .sameness import PLOTLY_MIME
+from .sameness import GRID_BITS, PLOTLY_MIME
 
 #: Colours of the report, one per curve, in order (colour-blind safe, Okabe-Ito).
 COLOURS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000")
@@ -29,10 +29,6 @@ INLINE_DPI = 80
 FIGURE_DPI = 120
 
 
-#: Plotted values are snapped to a grid of ``2**-GRID_BITS`` of their scale (:func:`on_grid`).
-GRID_BITS = 20
-
-
 def on_grid(values) -> np.ndarray:
     """Values as they are drawn: rounded to a grid of ``2**-GRID_BITS`` (about 1e-6) of their
     scale, so that the last bits of a computation do not reach a picture.
@@ -43,7 +39,7 @@ def on_grid(values) -> np.ndarray:
     zero coordinate as 1e-16 in one run and 0 in another. On the grid, values that agree to
     about 1e-10 of their scale are the same numbers: the axis limits, the plotly JSON and
     nearly every pixel come out the same on any CPU (what is left, the report compares within
-    a tolerance: :mod:`quatplan.sameness`). The grid is 1e-6 of the scale, far below a pixel.
+    a tolerance: :mod:`quatplan.app.sameness`). The grid is 1e-6 of the scale, far below a pixel.
 
     The scale is the power of two at or above 1.37 times the largest magnitude (exact:
     ``np.frexp``; the factor keeps round values such as 1 and 0.5 away from a change of
@@ -980,7 +976,7 @@ def compact_png(png: bytes) -> bytes:
     colour of a fixed palette (:func:`palette_indices`), without dithering, which keeps lines
     and text crisp, and keeps every pixel's colour its own: two drawings that differ in a few
     pixels (another CPU's last bits) give PNGs that differ in those pixels only, so that
-    :mod:`quatplan.sameness` can tell them apart from a real change. A palette PNG is
+    :mod:`quatplan.app.sameness` can tell them apart from a real change. A palette PNG is
     returned as it is, so compacting twice changes nothing. The PNGs the notebooks show go
     through this in the kernel (the report build applies it to any other).
     """
@@ -1156,7 +1152,7 @@ def timed_rates_figure(
     import plotly.graph_objects as go
     from plotly.subplots import make_subplots
 
-    from ._validation import angle_unit_scale
+    from ..validation import angle_unit_scale
 
     f = angle_unit_scale(angle_unit)
     rows = _timed_rows(timings, samples)

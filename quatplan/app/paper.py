@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._algebra import (
+from .._algebra import (
     _conjugate,
     _exp_vec,
     _log_vec,
@@ -19,10 +19,10 @@ from ._algebra import (
     keys_from_axis_angles,
     normalize,
 )
-from ._curve import interpolate
-from ._hopf import hopf
-from ._squad import squad_controls
-from ._validation import as_float_array, check_keys, check_parameter
+from .._curve import interpolate
+from .._hopf import hopf
+from .._squad import squad_controls
+from ..validation import as_float_array, check_keys, check_parameter
 
 #: The three key poses as the paper states them: (axis in the fixed frame, angle in degrees).
 PAPER_POSES = (

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._algebra import _cross
+from ._algebra import _cross, _log_vec
 
 #: Below this angle the Jacobian coefficients use their Taylor series.
 SERIES_ANGLE = 0.5
@@ -202,6 +202,4 @@ def rotvec_to_quaternion(phi: np.ndarray) -> np.ndarray:
 
 def quaternion_to_rotvec(q: np.ndarray) -> np.ndarray:
     """Rotation vector ``2 log(q)`` of unit ``q``: angle ``2 atan2(|v|, w)`` in [0, 2 pi]."""
-    from ._algebra import _log_vec
-
     return 2.0 * _log_vec(q)

@@ -237,7 +237,7 @@ def format_method_comparison(results: dict, per: str | None = None, angle_unit: 
     angle_unit : {"rad", "deg"}
         The angle of the rates' units (the path length stays in rad, the hold in deg).
     """
-    from ._validation import angle_unit_scale
+    from ..validation import angle_unit_scale
 
     f = angle_unit_scale(angle_unit)
     r = angle_unit
@@ -316,7 +316,7 @@ def format_timings(timings: dict, angle_unit: str = "rad") -> str:
     angle_unit : {"rad", "deg"}
         The angle of the peaks' units (the path length stays in rad).
     """
-    from ._validation import angle_unit_scale
+    from ..validation import angle_unit_scale
 
     f = angle_unit_scale(angle_unit)
     head = (

@@ -16,9 +16,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._validation import ANGLE_UNITS
+from ..tool_timing import binding_shares
+from ..validation import ANGLE_UNITS
 from .tables import accuracy_text
-from .tool_timing import binding_shares
 
 #: The names of the four limits, in the order the text and the page give them.
 LIMIT_NAMES = ("angular velocity", "angular acceleration", "linear velocity", "linear acceleration")
@@ -58,7 +58,7 @@ class ToolCheck:
 def tool_path(analysis, check):
     """The method's :class:`quatplan.ToolPath` through the analysis' key positions (the curve's
     keys, times and, for ``c2``, its hold tolerance)."""
-    from .toolpath import ToolPath
+    from ..toolpath import ToolPath
 
     curve = check.curve
     return ToolPath(
@@ -74,7 +74,7 @@ def time_tools(analysis, v_max: float, a_max: float, progress=None) -> None:
     """Time every usable method's tool path within the analysis' angular limits and ``v_max``,
     ``a_max`` (its length unit per second, per second squared): sets ``check.tool`` (a
     :class:`ToolCheck`), or ``check.tool_error`` with a warning."""
-    from .timing import time_optimal
+    from ..timing import time_optimal
 
     W, A = analysis.limits
     for m, check in analysis.usable.items():
