@@ -382,11 +382,18 @@ def knot_jumps(curve, rtol: float = SMOOTH_RTOL, peaks=None):
     # segment elsewhere does not change its verdict)
     seg_w = peaks[0]
     seg_a = np.maximum(peaks[1], peaks[0] / np.asarray(curve.dt, float))
-    wjr = _relative(wj, _reference(wl, wr, np.maximum(seg_w[left], seg_w[right])))
-    ajr = _relative(aj, _reference(al, ar, np.maximum(seg_a[left], seg_a[right])))
     dt_local = np.minimum(curve.dt[:-1], curve.dt[1:])
-    c1 = (wjr <= rtol) | (wj <= ROUNDING_OMEGA / dt_local)
-    c2 = c1 & ((ajr <= rtol) | (aj <= ROUNDING_ALPHA / dt_local**2))
+    # a jump at the level of rounding has no size relative to anything: where the motion is
+    # held on both sides, its rates are rounding too, and their ratio (0.4 to 1.4 on a curve
+    # through five equal keys) would be noise shown as a kink
+    w_rounding = wj <= ROUNDING_OMEGA / dt_local
+    a_rounding = aj <= ROUNDING_ALPHA / dt_local**2
+    scale_w = np.maximum(seg_w[left], seg_w[right])
+    scale_a = np.maximum(seg_a[left], seg_a[right])
+    wjr = np.where(w_rounding, 0.0, _relative(wj, _reference(wl, wr, scale_w)))
+    ajr = np.where(a_rounding, 0.0, _relative(aj, _reference(al, ar, scale_a)))
+    c1 = (wjr <= rtol) | w_rounding
+    c2 = c1 & ((ajr <= rtol) | a_rounding)
     return wl, wr, al, ar, wj, aj, wjr, ajr, c1, c2
 
 

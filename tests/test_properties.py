@@ -159,6 +159,16 @@ def test_the_sign_of_a_key_does_not_matter(case, seed):
         np.testing.assert_allclose(a(u, 1), b(u, 1), atol=1e-7 * (1 + np.abs(a(u, 1)).max()))
 
 
+def _central(curve, i, h, e, order):
+    """d/dt of ``curve.on_segments(i, h, order)`` by the fourth-order central difference with
+    step ``e`` in ``h`` (error O(e^4))."""
+
+    def at(k):
+        return curve.on_segments(i, h + k * e, order)
+
+    return (8.0 * (at(1) - at(-1)) - (at(2) - at(-2))) / (12.0 * e * curve.dt[i])[:, None]
+
+
 @pytest.mark.slow
 @PROFILE
 @given(key_families())
@@ -170,17 +180,17 @@ def test_rates_are_derivatives(case):
             continue
         i, h, u = samples(curve, per=7)
         w = curve(u, 1)
-        # a step that turns the curve by at most ~1e-6 rad, so the difference stays accurate
-        # on fast segments (uneven times can make a C2 curve turn hundreds of rad/s)
-        e = 1e-6 / (1.0 + np.linalg.norm(w, axis=1) * curve.dt[i])
-        up, um = curve.on_segments(i, h + e, 0), curve.on_segments(i, h - e, 0)
+        # a step that turns the curve by at most ~1e-3 rad, in a fourth-order central
+        # difference: accurate on fast segments (uneven times can make a C2 curve turn
+        # thousands of rad in one segment, where the values themselves carry 1e-11 of
+        # rounding: a second-order difference over 1e-6 rad then errs by 1e-5)
+        e = 1e-3 / (1.0 + np.linalg.norm(w, axis=1) * curve.dt[i])
         q = curve.on_segments(i, h, 0)
-        dq = (up - um) / (2 * e * curve.dt[i])[:, None]
+        dq = _central(curve, i, h, e, 0)
         fd = 2 * qp.multiply(dq, qp.conjugate(q))[:, 1:]
         scale = 1.0 + np.abs(w).max()
         np.testing.assert_allclose(w, fd, atol=1e-6 * scale, err_msg=f"{method}, {family}")
-        wp, wm = curve.on_segments(i, h + e, 1), curve.on_segments(i, h - e, 1)
-        fda = (wp - wm) / (2 * e * curve.dt[i])[:, None]
+        fda = _central(curve, i, h, e, 1)
         if not curve.analytic_acceleration:  # one-sided differences inside the segment
             e = 1e-4
             h = np.clip(h, 2e-4, 1 - 2e-4)
