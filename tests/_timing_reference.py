@@ -131,11 +131,24 @@ def _direction(curve, knots, k, side):
     return w / np.linalg.norm(w)
 
 
-def reference_duration(curve, W, A, n=20000):
-    """The time-optimal duration (s) under norm limits W, A: ``(extrapolated, on n, on 2n)``."""
+def reference_duration(curve, W, A, n=20000, rtol=1e-5, max_n=640_000):
+    """The time-optimal duration (s) under norm limits W, A: ``(extrapolated, spread)``.
+
+    The grid is doubled from ``n`` and each pair of grids extrapolated (the error is first
+    order in the step) until two successive extrapolations differ by less than ``rtol``, or
+    the grid reaches ``max_n``; ``spread`` is their difference, the reference's own
+    uncertainty. (A fixed pair, 20,000 and 40,000 points, was 7e-4 short of converged on a
+    squad_timed path under W = 0.1, A = 0.01: its acceleration phases are long, and the
+    first-order error of its grids large.)"""
     t1 = _profile(curve, W, A, n)
-    t2 = _profile(curve, W, A, 2 * n)
-    return 2.0 * t2 - t1, t1, t2
+    previous = None
+    while True:
+        n *= 2
+        t2 = _profile(curve, W, A, n)
+        ext = 2.0 * t2 - t1
+        if previous is not None and (abs(ext - previous) < rtol * ext or n >= max_n):
+            return ext, abs(ext - previous)
+        previous, t1 = ext, t2
 
 
 # ------------------------------------------------------------------ a tool path ---------------

@@ -48,8 +48,7 @@ def test_the_duration_is_the_converged_optimum(seed, n, timed, W, A, method):
             0.0,
         )
     else:
-        ref, t1, t2 = reference_duration(curve, W, A, 20000)
-        spread = abs(t2 - ref)  # how far the reference itself is from converged
+        ref, spread = reference_duration(curve, W, A)  # spread: its own uncertainty
     assert spread < 1e-4 * ref
     assert abs(motion.duration / ref - 1) <= EXACT
     assert motion.duration >= ref - 2 * spread - 1e-6 * ref  # never faster
@@ -69,7 +68,8 @@ def test_every_method_on_the_report_s_families(method, case):
     }[case]
     curve = qp.Curve(keys, method, times=times)
     motion = qp.time_optimal(curve, 1.0, 2.0)
-    ref, _, t2 = reference_duration(curve, 1.0, 2.0, 20000)
+    ref, spread = reference_duration(curve, 1.0, 2.0)
+    assert spread < 1e-4 * ref
     assert abs(motion.duration / ref - 1) <= EXACT, (motion.duration, ref)
     rw, ra = ratios(motion, 1.0, 2.0)
     assert rw <= 1 + WITHIN and ra <= 1 + WITHIN
