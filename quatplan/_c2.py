@@ -180,6 +180,7 @@ class C2Curve(ChartCurve):
     """
 
     method = "c2"
+    continuity = "C2"
     options = ("ends", "holds", "hold_tol")
     analytic_acceleration = True
 

@@ -131,6 +131,11 @@ class Curve:
     options: tuple = ()
     #: Whether ``order=2`` is in closed form (else a one-sided finite difference in ``h``).
     analytic_acceleration = False
+    #: The continuity the method guarantees at every interior knot at any key times: "C0",
+    #: "C1" or "C2" (:func:`quatplan.testing.check_method` checks it on every family).
+    continuity = "C0"
+    #: The continuity without key times (one unit of ``u`` per segment), where it is more.
+    continuity_without_times: str | None = None
 
     def __init_subclass__(cls, **kwargs):
         """Register a subclass that names its own ``method`` (one that inherits its parent's

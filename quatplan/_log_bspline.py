@@ -136,6 +136,7 @@ class LogBSplineCurve(ChartCurve):
     """
 
     method = "log_bspline"
+    continuity = "C2"
     options = ("ends",)
     analytic_acceleration = True
 

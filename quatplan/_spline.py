@@ -256,6 +256,7 @@ class SplineCurve(ChartCurve):
     """
 
     method = "spline"
+    continuity = "C2"
     analytic_acceleration = True
 
     def _setup(self):

@@ -311,6 +311,7 @@ class SquadCurve(Curve):
     """
 
     method = "squad"
+    continuity_without_times = "C1"
     options = ("controls",)
     analytic_acceleration = True
 
@@ -378,6 +379,7 @@ class SquadTimedCurve(SquadCurve):
     """
 
     method = "squad_timed"
+    continuity = "C1"
     options = ()
 
     def _setup(self):

@@ -59,6 +59,9 @@ COUNTERPARTS = {
     "c2": "c2",
     "log_bspline": "natural",
 }
+#: The position curve of a method that has no counterpart above (a method added to the
+#: registry): a curve as smooth as its orientation guarantees (its ``continuity``).
+BY_CONTINUITY = {"C0": "linear", "C1": "catmull_rom_timed", "C2": "natural"}
 POSITION_KINDS = (
     "linear",
     "catmull_rom",
@@ -227,10 +230,7 @@ class ToolPath:
         if o.method == "log_bspline":
             return o.ends
         if o.method not in COUNTERPARTS:
-            raise ValueError(
-                f"method {o.method!r} has no position counterpart: pass position="
-                f"one of {', '.join(POSITION_KINDS)}"
-            )
+            return BY_CONTINUITY[o.continuity]
         return COUNTERPARTS[o.method]
 
     def with_orientation_held(self) -> ToolPath:

@@ -8,9 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from hypothesis import settings
-from hypothesis import strategies as st
 from hypothesis.configuration import set_hypothesis_home_dir
-from hypothesis.extra import numpy as hnp
 
 from quatplan.app.paper import paper_key_poses
 
@@ -28,47 +26,20 @@ os.environ.pop("PYTHONDONTWRITEBYTECODE", None)
 # leave the work tree as they found it.
 set_hypothesis_home_dir(Path(__file__).resolve().parent.parent / "build" / "hypothesis")
 settings.register_profile(
-    "quatplan", derandomize=True, deadline=None, max_examples=60, print_blob=True, database=None
+    "full", derandomize=True, deadline=None, max_examples=60, print_blob=True, database=None
 )
-settings.load_profile("quatplan")
+# The inner loop (-m "not slow") runs the properties too, on a few examples each
+settings.register_profile("fast", settings.get_profile("full"), max_examples=4)
+settings.load_profile("full")
 
 
-def assert_same_rotation(a, b, atol=1e-12, err_msg=""):
-    """Assert quaternions a and b are the same rotation: equal up to the sign (q ~ -q)."""
-    a = np.asarray(a, float)
-    b = np.asarray(b, float)
-    dot = np.einsum("...i,...i->...", a, b)
-    sign = np.where(dot < 0, -1.0, 1.0)[..., None]
-    np.testing.assert_allclose(a, sign * b, atol=atol, rtol=0, err_msg=err_msg)
-
-
-def random_unit_quaternions(rng, n):
-    q = rng.normal(size=(n, 4))
-    return q / np.linalg.norm(q, axis=1, keepdims=True)
-
-
-def diverse_keys(rng):
-    """Random orientations, near-identity, 180-degree turns, and rotations at and near the
-    gimbal lock of every Euler format (middle angle +-90 deg, and 1e-7 deg off it)."""
-    import quatplan as qp
-    from quatplan.poses_io import _EULER
-
-    sets = [
-        random_unit_quaternions(rng, 200),
-        qp.keys_from_format(
-            np.column_stack(
-                [rng.normal(size=(20, 3)), rng.choice([1e-9, 1e-5, 179.9999, 180.0], 20)]
-            ),
-            "axis-angle",
-        ),
-    ]
-    for fmt, (_, deg) in _EULER.items():
-        mid = 90.0 if deg else np.pi / 2
-        tiny = 1e-7 if deg else np.radians(1e-7)
-        angles = rng.uniform(-1, 1, size=(24, 3)) * (180.0 if deg else np.pi)
-        angles[:, 1] = np.repeat([mid, -mid, mid - tiny, -mid + tiny, mid + tiny, 0.0], 4)
-        sets.append(qp.keys_from_format(angles, fmt))
-    return np.concatenate(sets)
+def pytest_configure(config):
+    """The "fast" hypothesis profile for the inner loop (a mark expression that leaves out the
+    slow tests), the "full" one otherwise; ``--hypothesis-profile NAME`` chooses explicitly."""
+    if config.getoption("hypothesis_profile", None):
+        return  # hypothesis's own plugin loads it
+    inner = "not slow" in (config.getoption("markexpr", "") or "")
+    settings.load_profile("fast" if inner else "full")
 
 
 @pytest.fixture
@@ -82,18 +53,11 @@ def paper_keys():
     return paper_key_poses()
 
 
-# A unit quaternion drawn by hypothesis: a 4-vector away from zero, normalised.
-_raw4 = hnp.arrays(np.float64, 4, elements=st.floats(-1, 1, allow_nan=False, width=64))
-unit_quaternions = _raw4.filter(lambda v: np.linalg.norm(v) > 0.1).map(
-    lambda v: v / np.linalg.norm(v)
-)
-
-
 # ---- the built report, shared by the report and browser tests (built once per session) -----
 import shutil  # noqa: E402
-from pathlib import Path  # noqa: E402
 
-ROOT = Path(__file__).resolve().parent.parent
+from support import ROOT  # noqa: E402
+
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 CHROMIUM_ARGS = [
     "--no-sandbox",

@@ -1,11 +1,12 @@
 """Quaternion algebra, eqs. (1)-(7)."""
 
 import numpy as np
-from conftest import assert_same_rotation, random_unit_quaternions, unit_quaternions
 from hypothesis import given
 from scipy.spatial.transform import Rotation
+from support import unit_quaternions
 
 import quatplan as qp
+from quatplan.testing import assert_same_rotation, random_unit_quaternions
 
 
 def to_scipy(q):

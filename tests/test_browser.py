@@ -8,7 +8,7 @@ page may make a network request or miss a file. Screenshots go to build/screensh
 import shutil
 
 import pytest
-from conftest import ROOT
+from support import ROOT
 
 import quatplan as qp
 from quatplan.app import cli, html_page

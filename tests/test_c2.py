@@ -2,10 +2,10 @@
 
 import numpy as np
 import pytest
-from conftest import assert_same_rotation, random_unit_quaternions
 
 import quatplan as qp
 from quatplan.app import examples
+from quatplan.testing import assert_same_rotation, random_unit_quaternions
 
 SEAM = qp.keys_from_axis_angles(examples.WELD_SEAM_POSES)
 TIMES = np.array(examples.WELD_SEAM_TIMES)

@@ -4,7 +4,7 @@ import re
 
 import nbformat
 import numpy as np
-from conftest import ROOT
+from support import ROOT
 
 from quatplan.app import paper
 from quatplan.app.claims import CLAIMS, VERDICTS, Claim

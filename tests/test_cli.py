@@ -40,7 +40,7 @@ def test_unknown_command_exits_2(capsys):
 
 
 def test_report_finds_its_project_from_any_folder(tmp_path, monkeypatch):
-    from conftest import ROOT
+    from support import ROOT
 
     from quatplan.app.cli import project_root
 

@@ -1,18 +1,25 @@
 """quatplan.Curve: one object per method, its registry, and the functions that use it."""
 
+import re
+
 import numpy as np
 import pytest
-from conftest import assert_same_rotation
 
 import quatplan as qp
 from quatplan.app import examples
 from quatplan.app.paper import paper_key_poses
+from quatplan.testing import assert_same_rotation, methods_defined_here
 
 KEYS = paper_key_poses()
 
 
+#: quatplan's own methods, in the order reports list them (quatplan/__init__.py imports them
+#: in this order; a method added after them comes after them)
+BUILT_IN = ["slerp", "squad", "squad_timed", "spline", "c2", "log_bspline"]
+
+
 def test_registry_lists_every_method_once_and_curve_dispatches():
-    assert list(qp.METHODS) == ["slerp", "squad", "squad_timed", "spline", "c2", "log_bspline"]
+    assert list(qp.METHODS)[: len(BUILT_IN)] == BUILT_IN
     for name, cls in qp.METHODS.items():
         curve = qp.Curve(KEYS, name)
         assert type(curve) is cls and isinstance(curve, qp.Curve) and curve.method == name
@@ -21,8 +28,34 @@ def test_registry_lists_every_method_once_and_curve_dispatches():
         qp.METHODS["cubic"] = qp.SlerpCurve  # read-only
 
 
+def test_a_subclass_registers_itself_under_its_own_name_only():
+    class Nudged(qp.SlerpCurve):  # inherits "slerp": not a method of its own
+        pass
+
+    assert qp.METHODS["slerp"] is qp.SlerpCurve and type(Nudged(KEYS)) is Nudged
+    with methods_defined_here():
+
+        class Reversed(qp.SlerpCurve):
+            method = "reversed_slerp_for_this_test"
+
+        assert qp.METHODS["reversed_slerp_for_this_test"] is Reversed
+        assert type(qp.Curve(KEYS, "reversed_slerp_for_this_test")) is Reversed
+        assert list(qp.METHODS)[-1] == "reversed_slerp_for_this_test"  # after the others
+        with pytest.raises(TypeError, match="'slerp' is already registered by quatplan._slerp"):
+
+            class Another(qp.Curve):
+                method = "slerp"
+
+        with pytest.raises(TypeError, match="method must be a name like 'my_method'"):
+
+            class Spaced(qp.Curve):
+                method = "my method"
+
+    assert "reversed_slerp_for_this_test" not in qp.METHODS
+
+
 def test_unknown_method_and_option_are_refused_with_the_list():
-    with pytest.raises(ValueError, match=r"method to be one of \['c2', 'log_bspline', 'slerp'"):
+    with pytest.raises(ValueError, match=re.escape(f"method to be one of {sorted(qp.METHODS)}")):
         qp.Curve(KEYS, "cubic")
     with pytest.raises(
         ValueError,

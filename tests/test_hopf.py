@@ -3,12 +3,13 @@
 import numpy as np
 import pytest
 import sympy as sp
-from conftest import random_unit_quaternions, unit_quaternions
 from hypothesis import given
 from hypothesis import strategies as st
+from support import unit_quaternions
 
 import quatplan as qp
 from quatplan.app import symbolic
+from quatplan.testing import random_unit_quaternions
 
 
 @given(unit_quaternions)

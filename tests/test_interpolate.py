@@ -4,12 +4,13 @@ import math
 
 import numpy as np
 import pytest
-from conftest import assert_same_rotation, random_unit_quaternions, unit_quaternions
 from hypothesis import given
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation, Slerp
+from support import unit_quaternions
 
 import quatplan as qp
+from quatplan.testing import assert_same_rotation, random_unit_quaternions
 
 # ---- an independent, per-sample, pure-Python implementation of eqs. (8)-(9) -----------------
 

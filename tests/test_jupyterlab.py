@@ -15,7 +15,7 @@ import time
 import urllib.request
 
 import pytest
-from conftest import ROOT
+from support import ROOT
 
 NOTEBOOK = "notebooks/04-sphere-curves.ipynb"
 

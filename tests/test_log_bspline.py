@@ -2,11 +2,11 @@
 
 import numpy as np
 import pytest
-from conftest import assert_same_rotation, random_unit_quaternions
 from scipy.interpolate import CubicSpline
 
 import quatplan as qp
 from quatplan.app import c2paper, examples
+from quatplan.testing import assert_same_rotation, random_unit_quaternions
 
 SEAM = qp.keys_from_axis_angles(examples.WELD_SEAM_POSES)
 

@@ -11,8 +11,8 @@ import sys
 
 import nbformat
 import pytest
-from conftest import ROOT
 from nbformat.v4 import new_code_cell, new_notebook
+from support import ROOT
 
 DRAW = (
     "import io\nfrom IPython.display import Image, display\nfrom PIL import Image as I\n"

@@ -468,7 +468,7 @@ class TestInterpolatorsCompared(Battery):
         assert found == [
             (motion, m) for motion in ("your poses", "with the hold") for m in refused
         ], found
-        for m in ("slerp", "squad", "squad_timed", "spline", "c2", "log_bspline"):
+        for m in qp.METHODS:
             # in the tables of the paper, the second motion and the hold
             assert len(re.findall(rf"^{m}\s", text, re.M)) >= (1 if m in refused else 3), m
         # the frame-invariance claim is withheld where consecutive keys are a half turn apart
@@ -513,7 +513,7 @@ class TestPathToMotion(Battery):
             "paper example (as given)" if case == "paper's keys as quaternions" else "your poses"
         )
         assert f"paper example: 3 keys; {second}: {len(keys)} keys" in text
-        methods = ["slerp", "squad", "squad_timed", "spline", "c2", "log_bspline"]
+        methods = list(qp.METHODS)
         rows = re.findall(rf"^({'|'.join(methods)})\s+\d", text, re.M)
         not_timed = re.findall(rf"^({'|'.join(methods)}): not timed: (.*)$", text, re.M)
         if case in STILL:
@@ -549,7 +549,7 @@ class TestToolPath(Battery):
 
     def expect(self, text, case, keys, nb):
         assert f"your tool path: {len(keys)} keys with positions in mm" in text
-        methods = ["slerp", "squad", "squad_timed", "spline", "c2", "log_bspline"]
+        methods = list(qp.METHODS)
         # a method that refuses the keys says so (scipy's spline on intervals 1000 times
         # apart, the log spline where the keys reach -1)
         refused = re.findall(rf"^({'|'.join(methods)}): not built: ", text, re.M)

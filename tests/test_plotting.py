@@ -310,7 +310,7 @@ def test_the_notebooks_show_figures_through_the_package_only():
     differ from the committed bytes and nbval would fail: the notebooks show figures through
     save_figure(..., show=True) and show_figure, which compact them in the kernel."""
     import nbformat
-    from conftest import ROOT
+    from support import ROOT
 
     for path in sorted((ROOT / "notebooks").glob("[0-9][0-9]-*.ipynb")):
         nb = nbformat.read(path, as_version=4)

@@ -8,14 +8,15 @@ import tracemalloc
 
 import numpy as np
 import pytest
-from conftest import ROOT, assert_same_rotation, diverse_keys, random_unit_quaternions
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
+from support import ROOT, diverse_keys
 
 import quatplan as qp
 from quatplan import poses_io
 from quatplan.app.paper import paper_key_poses
+from quatplan.testing import assert_same_rotation, random_unit_quaternions
 
 FORMATS_DIR = ROOT / "examples" / "formats"
 ALL_FORMATS = ("quaternion", "abb", "axis-angle", "rotvec", "kuka", "fanuc", "staubli", "rpy")

@@ -11,8 +11,8 @@ from urllib.parse import unquote, urlsplit
 
 import nbformat
 import pytest
-from conftest import ROOT
 from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook
+from support import ROOT
 
 from quatplan.app import cli, html_page
 from quatplan.app._files import is_temporary

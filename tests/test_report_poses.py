@@ -10,8 +10,8 @@ import re
 
 import nbformat
 import pytest
-from conftest import ROOT
 from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook, new_output
+from support import ROOT
 
 from quatplan.app import cli
 from quatplan.app._files import is_temporary

@@ -7,10 +7,10 @@ import sys
 
 import numpy as np
 import pytest
-from conftest import ROOT, diverse_keys
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
+from support import ROOT, diverse_keys
 
 import quatplan as qp
 from quatplan.app import check_page as cp

@@ -2,11 +2,11 @@
 
 import numpy as np
 import pytest
-from conftest import random_unit_quaternions
 
 import quatplan as qp
 from quatplan.app import examples
 from quatplan.app.paper import paper_key_poses
+from quatplan.testing import random_unit_quaternions
 
 
 def test_paper_example_slerp_kinks_squad_is_c1(paper_keys):
@@ -140,14 +140,15 @@ def test_a_swing_between_keys_that_barely_move_is_found_for_every_method_but_sle
         swings = qp.segment_swings(keys, method)
         if method == "slerp":
             assert swings == []
-            continue
-        (s,) = swings
-        assert s.segment == 1 and s.step == pytest.approx(step)
-        assert round(s.max_angle_deg, 1) == expected[method]
-        # the record is where the curve is: its angle to the nearer key at s.at
-        q = qp.Curve(keys, method)(np.array([s.at]))
-        near = min(qp.rotation_angle(q, keys[1])[0], qp.rotation_angle(q, keys[2])[0])
-        assert near == pytest.approx(s.max_angle, rel=1e-12)
+        if method in expected:
+            assert [s.segment for s in swings] == [1]
+            assert round(swings[0].max_angle_deg, 1) == expected[method]
+        for s in swings:  # any method's record is where its curve is
+            assert s.step == pytest.approx(qp.rotation_angle(keys[s.segment], keys[s.segment + 1]))
+            q = qp.Curve(keys, method)(np.array([s.at]))
+            a, b = (qp.rotation_angle(q, keys[s.segment + j])[0] for j in (0, 1))
+            assert min(a, b) == pytest.approx(s.max_angle, rel=1e-12)
+    assert step == pytest.approx(np.radians(1.0))
 
 
 def test_no_swing_where_the_keys_are_far_apart_or_a_hold():

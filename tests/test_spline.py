@@ -2,11 +2,11 @@
 
 import numpy as np
 import pytest
-from conftest import assert_same_rotation, random_unit_quaternions
 from scipy.spatial.transform import Rotation, RotationSpline
 
 import quatplan as qp
 from quatplan.app import examples
+from quatplan.testing import assert_same_rotation, random_unit_quaternions
 
 
 def scipy_spline(keys, times, max_iter):

@@ -127,7 +127,7 @@ def test_path_metrics_show_the_impulse_of_slerp(paper_keys):
 @pytest.mark.parametrize("ratio", [1e-3, 1e-2, 0.1, 12.0, 25.0, 100.0, 1e3])
 def test_timed_squad_is_c1_at_every_interval_ratio(ratio, rng):
     # Large rotations (random keys) and neighbouring intervals in the ratio 1:ratio
-    from conftest import random_unit_quaternions
+    from quatplan.testing import random_unit_quaternions
 
     for _ in range(5):
         keys = qp.hemisphere_consistent(random_unit_quaternions(rng, 6))

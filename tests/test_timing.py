@@ -12,7 +12,6 @@ import warnings
 import numpy as np
 import pytest
 from _smoothstep_path import ConePath, SmoothstepSlerp, TurnBack
-from conftest import assert_same_rotation
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy import integrate
@@ -22,6 +21,7 @@ import quatplan as qp
 from quatplan.app import examples
 from quatplan.app.paper import paper_key_poses
 from quatplan.metrics import compare_timings
+from quatplan.testing import assert_same_rotation
 from quatplan.timing import LIMIT_RANGE
 
 #: The timing issue's promises: the duration within 0.05% of the converged optimum, the

@@ -11,7 +11,8 @@ from test_timing import EXACT, WITHIN, bang_bang, random_keys, rot
 
 import quatplan as qp
 from quatplan.app import examples
-from quatplan.toolpath import COUNTERPARTS, POSITION_KINDS
+from quatplan.testing import methods_defined_here
+from quatplan.toolpath import BY_CONTINUITY, COUNTERPARTS, POSITION_KINDS
 
 KINDS = POSITION_KINDS
 UNEVEN = np.array([0.0, 0.4, 2.0, 2.3, 5.0, 5.5])
@@ -172,13 +173,36 @@ def test_c2_positions_stop_at_a_held_position_and_stay_there():
 def test_every_method_has_its_counterpart_and_any_kind_can_be_chosen():
     rng = np.random.default_rng(4)
     keys, p = random_keys(rng, 4), seam_positions(4, rng)
-    for method in qp.METHODS:
+    built_in = {
+        "slerp": "linear",
+        "squad": "catmull_rom",
+        "squad_timed": "catmull_rom_timed",
+        "spline": "chord_ends",
+        "c2": "c2",
+        "log_bspline": "natural",
+    }
+    assert built_in == COUNTERPARTS
+    for method, cls in qp.METHODS.items():
         path = qp.ToolPath(p, keys, method)
         assert path.orientation.method == method
-        assert path.position_kind == COUNTERPARTS[method]
+        # a method added to the registry: a position curve as smooth as its orientation
+        assert path.position_kind == built_in.get(method, BY_CONTINUITY[cls.continuity])
     assert qp.ToolPath(p, keys, "log_bspline", ends="repeated").position_kind == "repeated"
     assert qp.ToolPath(p, keys, "slerp", position="c2").position_kind == "c2"
     assert "position='c2'" in repr(qp.ToolPath(p, keys))
+
+
+def test_a_method_without_a_counterpart_gets_a_position_curve_as_smooth_as_it():
+    rng = np.random.default_rng(4)
+    keys, p = random_keys(rng, 4), seam_positions(4, rng)
+    with methods_defined_here():
+        for base, kind in ((qp.SlerpCurve, "linear"), (qp.SquadTimedCurve, "catmull_rom_timed")):
+            copy = type("Copy", (base,), {"method": f"{base.method}_copy_for_this_test"})
+            assert qp.ToolPath(p, keys, copy.method).position_kind == kind
+        copy = type("Copy", (qp.C2Curve,), {"method": "c2_copy_for_this_test"})
+        path = qp.ToolPath(p, keys, copy.method, times=[0.0, 1.0, 1.5, 4.0])
+        assert path.position_kind == "natural"
+        np.testing.assert_array_equal(path.position(path.orientation.knots), p)
 
 
 @pytest.mark.parametrize(

@@ -114,9 +114,7 @@ def test_unit_tolerance_is_documented_value():
     [
         (
             lambda: qp.interpolate(KEYS, 0.5, method="cubic"),
-            r"method to be one of "
-            r"\['c2', 'log_bspline', 'slerp', 'spline', 'squad', 'squad_timed'\], "
-            r"got 'cubic'",
+            re.escape(f"method to be one of {sorted(qp.METHODS)}, got 'cubic'"),
         ),
         (lambda: qp.angular_velocity(KEYS, 0.5, frame="tool"), r"frame to be one of"),
         (lambda: qp.angular_velocity(KEYS, 0.5, side="both"), r"side to be one of"),

@@ -2,9 +2,9 @@
 
 import numpy as np
 import pytest
-from conftest import random_unit_quaternions
 
 import quatplan as qp
+from quatplan.testing import random_unit_quaternions
 
 
 def central_difference_omega(keys, u, method, frame, eps=1e-6, **kw):
