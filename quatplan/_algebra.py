@@ -70,8 +70,8 @@ def _multiply(p: np.ndarray, q: np.ndarray) -> np.ndarray:
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Cross product of broadcastable (..., 3) arrays, component by component (about three
-    times faster than ``np.cross`` on blocks of samples). No validation."""
+    """Cross product of broadcastable (..., 3) arrays, component by component (without
+    ``np.cross``'s checks and axis handling). No validation."""
     a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
     b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
     out = np.empty(np.broadcast_shapes(a.shape, b.shape))

@@ -128,7 +128,7 @@ class Curve:
     #: The registry name; set by each subclass.
     method = ""
     #: Names of the keyword options the method accepts beyond the common ones.
-    options: tuple = ()
+    options: tuple[str, ...] = ()
     #: Whether ``order=2`` is in closed form (else a one-sided finite difference in ``h``).
     analytic_acceleration = False
     #: The continuity the method guarantees at every interior knot at any key times: "C0",

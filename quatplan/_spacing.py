@@ -1,8 +1,8 @@
 r"""Key times from the geometry of the keys: uniform, chord length, centripetal.
 
 An interpolating curve through keys placed at times far from their geometry (a 10 ms interval
-beside 1 s ones for similar turns) must speed up and overshoot to meet them: ``c2`` on the keys
-of notebook 08 with times ``[0, .01, 1, 2, 3]`` travels 12.7 rad where SLERP travels 2.25.
+beside 1 s ones for similar turns) must speed up and overshoot to meet them: notebook 08 shows
+``c2`` through the seam's keys at badly chosen times travelling several times SLERP's path.
 Times proportional to the turn of each segment (chord length) or to its square root
 (centripetal, the usual choice for splines through points) keep the curve close to the
 shortest path; :func:`quatplan.time_optimal` then gives that path the fastest timing within an

@@ -312,7 +312,7 @@ class SquadCurve(Curve):
 
     method = "squad"
     continuity_without_times = "C1"
-    options = ("controls",)
+    options: tuple[str, ...] = ("controls",)
     analytic_acceleration = True
 
     def _setup(self, controls=None):

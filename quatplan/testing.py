@@ -74,10 +74,10 @@ def key_family(family: str, n: int, seed: int, timing: str = "none"):
     elif family in ("half turns", "179.999 deg", "near-identical"):
         angle = {"half turns": np.pi, "179.999 deg": np.radians(179.999), "near-identical": 1e-6}
         steps = from_axis_angle(_unit(rng.normal(size=(n - 1, 3))), angle[family])
-        keys = [q0]
+        chain = [q0]
         for s in steps:
-            keys.append(multiply(keys[-1], s))
-        keys = np.array(keys)
+            chain.append(multiply(chain[-1], s))
+        keys = np.array(chain)
     elif family == "opposite pairs":
         base = _unit(rng.normal(size=(n, 4)))
         keys = base.copy()

@@ -286,7 +286,7 @@ class ToolPath:
         """Each segment's largest distance from the straight line between its two keys (in
         the positions' unit), sampled at ``per_segment`` + 1 points: how far the TCP leaves
         the polyline through the keys (0 for ``"linear"``). Shape (n - 1,)."""
-        per = check_positive(per_segment, "per_segment", integer=True, minimum=2)
+        per = int(check_positive(per_segment, "per_segment", integer=True, minimum=2))
         h = np.linspace(0.0, 1.0, per + 1)
         nseg = self.n_keys - 1
         i = np.repeat(np.arange(nseg), len(h))

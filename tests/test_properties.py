@@ -133,7 +133,7 @@ def test_verdicts_do_not_depend_on_the_size_of_the_motion(scale):
 @PROFILE
 @given(key_families())
 def test_centripetal_times_keep_c2_close_to_slerp(case):
-    # Issue 15: c2 on times far from the geometry detours (12.7 rad against 2.25); on the keys'
+    # Issue 15: c2 on times far from the geometry detours; on the keys'
     # own centripetal times its path is within 10% of SLERP's, the shortest through the keys.
     # The family's times are replaced: this is about the times centripetal_times gives.
     family, keys, _ = case
