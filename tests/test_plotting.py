@@ -295,14 +295,16 @@ def test_resampling_shrinks_only_and_puts_transparency_on_white():
 
     from PIL import Image
 
+    from quatplan.app.plotting.show import _resampled as resampled
+
     buf = io.BytesIO()
     Image.new("RGBA", (40, 20), (0, 0, 0, 0)).save(buf, format="png")
-    small = Image.open(io.BytesIO(plotting._resampled(buf.getvalue(), 0.5)))
+    small = Image.open(io.BytesIO(resampled(buf.getvalue(), 0.5)))
     assert small.size == (20, 10)
     assert small.convert("RGB").getextrema() == ((255, 255),) * 3  # white, not black
     for scale in (0, 1.5):
         with pytest.raises(ValueError, match=r"scale in \(0, 1\]"):
-            plotting._resampled(buf.getvalue(), scale)
+            resampled(buf.getvalue(), scale)
 
 
 def test_the_notebooks_show_figures_through_the_package_only():

@@ -22,12 +22,13 @@ def figure_png(curves, title="paper example: angular speed (4.28 s)", colours=No
     import matplotlib.pyplot as plt
 
     series = {f"m{j}": [(u, np.column_stack([y, 0 * y, 0 * y]))] for j, (u, y) in enumerate(curves)}
-    old = plotting.COLOURS
-    plotting.COLOURS = tuple(colours or old)
+    drawing = plotting.rates_static  # the module whose COLOURS magnitude_axes draws in
+    old = drawing.COLOURS
+    drawing.COLOURS = tuple(colours or old)
     try:
         fig = plotting.magnitude_axes(series, title, knots=[1.0])
     finally:
-        plotting.COLOURS = old
+        drawing.COLOURS = old
     buf = io.BytesIO()
     with matplotlib.rc_context(plotting.DRAWING):
         fig.savefig(buf, format="png", dpi=dpi, metadata={"Software": None})

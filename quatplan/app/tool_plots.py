@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..tool_timing import bound_intervals
-from .plotting import COLOURS, _exactly, on_grid, settle_limits
+from .plotting import COLOURS, exactly, on_grid, settle_limits
 
 #: The colour of each limit, the same in every figure.
 LIMIT_COLOURS = {
@@ -86,7 +86,7 @@ def tcp_path_figure(paths: dict, keys, title: str = "", unit: str = "mm"):
     return fig
 
 
-@_exactly
+@exactly
 def tcp_path_axes(paths: dict, keys, title: str = "", unit: str = "mm"):
     """The static rendering of :func:`tcp_path_figure`: the paths seen from above (X, Y, at
     equal scales) and from the side (X, Z), with the keys marked."""
@@ -116,7 +116,7 @@ def tcp_path_axes(paths: dict, keys, title: str = "", unit: str = "mm"):
     return fig
 
 
-@_exactly
+@exactly
 def limits_figure(motion, title: str, per_interval: int = 8, knots_at=None):
     """Which limit binds where: the motion's linear and angular velocity (top) and
     acceleration (bottom) as fractions of their limits against time, with a band under each
