@@ -134,8 +134,8 @@ def test_the_cycle_check_can_fail():
     # inside the function that runs `report`
     top_level = {
         n.module
-        for n in ast.parse(MODULES["quatplan.app.cli"].read_text()).body
+        for n in ast.parse(MODULES["quatplan.app.cli.report"].read_text()).body
         if isinstance(n, ast.ImportFrom)
     }
     assert "html_report" not in top_level
-    assert "quatplan.app.html_report" in {t for t, _ in _imports("quatplan.app.cli")}
+    assert "quatplan.app.html_report" in {t for t, _ in _imports("quatplan.app.cli.report")}
