@@ -471,7 +471,7 @@ def test_notebooks_run_at_the_same_time(tmp_path):
 
 @pytest.mark.slow
 def test_export_failure_leaves_nothing_behind(tmp_path, monkeypatch):
-    from quatplan.app import html_report
+    from quatplan.app.html_report import pages
 
     root = make_project(tmp_path, "print('fine')")
     before = snapshot(root)
@@ -479,7 +479,7 @@ def test_export_failure_leaves_nothing_behind(tmp_path, monkeypatch):
     def broken_export(nb, title, **kwargs):
         raise ReportError(title, None, "the HTML page still loads something remote")
 
-    monkeypatch.setattr(html_report, "export_html", broken_export)
+    monkeypatch.setattr(pages, "export_html", broken_export)
     out = tmp_path / "report"
     with pytest.raises(ReportError, match="remote"):
         build_report(root, out, progress=lambda line: None)

@@ -183,7 +183,7 @@ def test_keep_committed_puts_back_the_same_pictures_only(reference):
 
 
 def test_write_back_keeps_committed_bytes_of_the_same_picture(tmp_path, reference):
-    from quatplan.app.html_report import _write_back
+    from quatplan.app.html_report import write_back_to_project
 
     same = figure_png(flipped(10))
     changed = figure_png([(u, 1.01 * y) for u, y in CURVES])
@@ -197,10 +197,10 @@ def test_write_back_keeps_committed_bytes_of_the_same_picture(tmp_path, referenc
     made = tmp_path / "made"
     made.mkdir()
     (made / "fig1a-x.png").write_bytes(same)
-    _write_back(root, [path], [notebook_with(same)], made)
+    write_back_to_project(root, [path], [notebook_with(same)], made)
     assert path.read_bytes() == committed
     assert (root / "figures" / "fig1a-x.png").read_bytes() == reference
     (made / "fig1a-x.png").write_bytes(changed)
-    _write_back(root, [path], [notebook_with(changed)], made)
+    write_back_to_project(root, [path], [notebook_with(changed)], made)
     assert path.read_bytes() != committed
     assert (root / "figures" / "fig1a-x.png").read_bytes() == changed
