@@ -42,10 +42,10 @@ from nbconvert.preprocessors import CoalesceStreamsPreprocessor
 
 import quatplan as qp
 from quatplan.app.paper import paper_key_poses
+from quatplan.app.sameness import PLOTLY_MIME
 
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = ROOT / "notebooks"
-PLOTLY_MIME = "application/vnd.plotly.v1+json"
 
 pytestmark = pytest.mark.slow  # every test here executes notebooks
 
