@@ -22,12 +22,13 @@ def figure_png(curves, title="paper example: angular speed (4.28 s)", colours=No
     import matplotlib.pyplot as plt
 
     series = {f"m{j}": [(u, np.column_stack([y, 0 * y, 0 * y]))] for j, (u, y) in enumerate(curves)}
-    old = plotting.COLOURS
-    plotting.COLOURS = tuple(colours or old)
+    drawing = plotting.rates_static  # the module whose COLOURS magnitude_axes draws in
+    old = drawing.COLOURS
+    drawing.COLOURS = tuple(colours or old)
     try:
         fig = plotting.magnitude_axes(series, title, knots=[1.0])
     finally:
-        plotting.COLOURS = old
+        drawing.COLOURS = old
     buf = io.BytesIO()
     with matplotlib.rc_context(plotting.DRAWING):
         fig.savefig(buf, format="png", dpi=dpi, metadata={"Software": None})
@@ -182,7 +183,7 @@ def test_keep_committed_puts_back_the_same_pictures_only(reference):
 
 
 def test_write_back_keeps_committed_bytes_of_the_same_picture(tmp_path, reference):
-    from quatplan.app.html_report import _write_back
+    from quatplan.app.html_report import write_back_to_project
 
     same = figure_png(flipped(10))
     changed = figure_png([(u, 1.01 * y) for u, y in CURVES])
@@ -196,10 +197,10 @@ def test_write_back_keeps_committed_bytes_of_the_same_picture(tmp_path, referenc
     made = tmp_path / "made"
     made.mkdir()
     (made / "fig1a-x.png").write_bytes(same)
-    _write_back(root, [path], [notebook_with(same)], made)
+    write_back_to_project(root, [path], [notebook_with(same)], made)
     assert path.read_bytes() == committed
     assert (root / "figures" / "fig1a-x.png").read_bytes() == reference
     (made / "fig1a-x.png").write_bytes(changed)
-    _write_back(root, [path], [notebook_with(changed)], made)
+    write_back_to_project(root, [path], [notebook_with(changed)], made)
     assert path.read_bytes() != committed
     assert (root / "figures" / "fig1a-x.png").read_bytes() == changed
