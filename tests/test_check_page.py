@@ -212,6 +212,26 @@ def test_short_verdict_and_compact_knot_table(monkeypatch):
     assert len(full.splitlines()) == 2 + 38
 
 
+def test_the_page_shell_inlines_its_assets_when_standalone():
+    """html_page.page(standalone=True): the style (and the extra style) and plotly.js inlined,
+    no MathJax, no navigation; links to other pages refused (it has none)."""
+    page = html_page.page(
+        "t", "<p>body</p>", plotly=True, index=None, standalone=True, extra_css="x{}"
+    )
+    assert f"<style>\n{html_page.CSS}x{{}}</style>\n{html_page.PLOTLY_CONFIG}\n<script>" in page
+    assert page.count(html_page.plotly_js_file().read_text(encoding="utf-8")) == 1
+    assert "<link " not in page and "<script src=" not in page and "MathJax = " not in page
+    assert "<nav" not in page and "<p>body</p>" in page
+    linked = html_page.page("t", "<p>body</p>", index=None)
+    assert '<link rel="stylesheet" href="static/quatplan.css">' in linked and "<nav" in linked
+    with pytest.raises(ValueError, match="Expected index None on a standalone page"):
+        html_page.page("t", "", standalone=True)
+    with pytest.raises(ValueError, match="Expected prev None on a standalone page"):
+        html_page.page("t", "", prev=("a.html", "a"), index=None, standalone=True)
+    with pytest.raises(ValueError, match="extra_css only with standalone"):
+        html_page.page("t", "", extra_css="x{}")
+
+
 @pytest.mark.slow
 def test_page_is_standalone_with_every_section():
     a = cp.analyse_poses(HELD, lines=np.arange(len(HELD)) + 2)

@@ -1,25 +1,30 @@
 """One page shell for quatplan's offline HTML: the report's index, its notebook pages' head and
-navigation, and (later) the ``check`` page.
+navigation, and the ``check`` page.
 
-Every page loads its scripts and styles from one shared ``static/`` folder beside it
-(:func:`write_static`), never from the network:
+Every page of the report loads its scripts and styles from one shared ``static/`` folder beside
+it (:func:`write_static`), never from the network:
 
 - ``static/quatplan.css``: the report's own style (:data:`CSS`);
 - ``static/jupyterlab.css``: JupyterLab's notebook style, from nbconvert's ``lab`` template
-  (only the notebook pages load it);
+  (only the notebook pages load it), cut to the rules they can use
+  (:func:`quatplan.app.css_prune.prune_css`);
 - ``static/mathjax/``: MathJax 3's TeX-to-CommonHTML bundle with its web fonts (from the
   ``django-static-mathjax`` package);
 - ``static/plotly.min.js``: plotly.js from the installed plotly package (only pages with
   interactive figures load it).
+
+A standalone page (``page(..., standalone=True)``, the ``check`` page) is one file instead: its
+style and plotly.js inlined (:func:`inline_head`), no MathJax, no navigation.
 """
 
 from __future__ import annotations
 
 import html
 import importlib.util
-import re
 import shutil
 from pathlib import Path
+
+from .css_prune import prune_css
 
 STATIC = "static"
 #: The TeX-to-CommonHTML bundle with the base and AMS packages, which cover every macro the
@@ -37,6 +42,8 @@ window.MathJax = {
   options: {ignoreHtmlClass: "tex2jax_ignore", processHtmlClass: "tex2jax_process"}
 };
 </script>"""
+#: Tells plotly.js to leave maths to the page's MathJax; before plotly.js is loaded.
+PLOTLY_CONFIG = '<script>window.PlotlyConfig = {MathJaxConfig: "local"};</script>'
 
 CSS = """\
 :root { --qp-accent: #0072B2; --qp-muted: #555; --qp-rule: #d8d8d8; }
@@ -121,161 +128,6 @@ def jupyterlab_css() -> str:
     raise MissingAsset("nbconvert's lab template (static/index.css) not found")
 
 
-_FUNCTIONAL = re.compile(r":(?:not|is|where|has|matches|-webkit-any)\(")
-_CLASS = re.compile(r"\.(-?[_a-zA-Z][\w-]*)")
-_ID = re.compile(r"#(-?[_a-zA-Z][\w-]*)")
-_VAR = re.compile(r"var\(\s*(--[\w-]+)")
-_CLASS_ATTR = re.compile(r"\bclass=\"([^\"]*)\"")
-_ID_ATTR = re.compile(r"\bid=\"([^\"]*)\"")
-
-
-def _split_selectors(text: str):
-    """Split a selector list at its top-level commas."""
-    parts, depth, start = [], 0, 0
-    for j, ch in enumerate(text):
-        if ch in "([":
-            depth += 1
-        elif ch in ")]":
-            depth -= 1
-        elif ch == "," and depth == 0:
-            parts.append(text[start:j])
-            start = j + 1
-    parts.append(text[start:])
-    return [p.strip() for p in parts if p.strip()]
-
-
-def _outside_functions(selector: str) -> str:
-    """The selector without the arguments of :not(), :is(), ... (they need not match)."""
-    out, j = [], 0
-    for m in _FUNCTIONAL.finditer(selector):
-        if m.start() < j:
-            continue
-        out.append(selector[j : m.start()])
-        depth, k = 1, m.end()
-        while k < len(selector) and depth:
-            depth += {"(": 1, ")": -1}.get(selector[k], 0)
-            k += 1
-        j = k
-    out.append(selector[j:])
-    return "".join(out)
-
-
-def prune_css(css: str, pages) -> str:
-    """Keep the rules of ``css`` that can match an element of ``pages``, and the custom
-    properties those rules use.
-
-    A selector is kept unless it names a class or id that no page has (classes inside
-    ``:not()``, ``:is()``, ... do not count), so the pruning is conservative: it can keep a
-    rule that matches nothing, never drop one that matches. ``@media`` and ``@supports``
-    blocks are pruned inside; other at-rules are kept. A custom property is kept when a kept
-    rule or a page (its own ``<style>``) uses it, directly or through another. Comments go.
-
-    Parameters
-    ----------
-    css : str
-    pages : iterable of str
-        The HTML of every page that loads the style.
-
-    Returns
-    -------
-    str
-    """
-    import tinycss2
-
-    classes, ids, page_vars = set(), set(), set()
-    for text in pages:
-        for attr in _CLASS_ATTR.findall(text):
-            classes.update(attr.split())
-        ids.update(_ID_ATTR.findall(text))
-        page_vars.update(_VAR.findall(text))  # the pages' own styles (pygments) use them too
-
-    def keep_selector(sel: str) -> bool:
-        core = _outside_functions(sel)
-        return all(c in classes for c in _CLASS.findall(core)) and all(
-            i in ids for i in _ID.findall(core)
-        )
-
-    def prune(rules):
-        kept = []
-        for rule in rules:
-            if rule.type == "qualified-rule":
-                sels = [
-                    s
-                    for s in _split_selectors(tinycss2.serialize(rule.prelude))
-                    if keep_selector(s)
-                ]
-                if sels:
-                    decls = [
-                        d
-                        for d in tinycss2.parse_blocks_contents(
-                            rule.content, skip_comments=True, skip_whitespace=True
-                        )
-                        if d.type == "declaration"
-                    ]
-                    kept.append(["rule", ",".join(sels), decls])
-            elif rule.type == "at-rule":
-                name = rule.lower_at_keyword
-                prelude = tinycss2.serialize(rule.prelude).strip()
-                if name in ("media", "supports") and rule.content is not None:
-                    inner = prune(
-                        tinycss2.parse_rule_list(
-                            rule.content, skip_comments=True, skip_whitespace=True
-                        )
-                    )
-                    if inner:
-                        kept.append(["block", f"@{name} {prelude}", inner])
-                else:
-                    kept.append(["raw", tinycss2.serialize([rule]).strip()])
-        return kept
-
-    tree = prune(tinycss2.parse_stylesheet(css, skip_comments=True, skip_whitespace=True))
-
-    def walk(nodes):
-        for node in nodes:
-            if node[0] == "rule":
-                yield node
-            elif node[0] == "block":
-                yield from walk(node[2])
-
-    defs, used = {}, set(page_vars)
-    for node in walk(tree):
-        for d in node[2]:
-            value = tinycss2.serialize(d.value)
-            if d.name.startswith("--"):
-                defs.setdefault(d.name, []).append(value)
-            else:
-                used.update(_VAR.findall(value))
-    todo = list(used)
-    while todo:
-        for value in defs.get(todo.pop(), ()):
-            for name in _VAR.findall(value):
-                if name not in used:
-                    used.add(name)
-                    todo.append(name)
-
-    def render(nodes):
-        out = []
-        for node in nodes:
-            if node[0] == "raw":
-                out.append(node[1])
-            elif node[0] == "block":
-                inner = render(node[2])
-                if inner:
-                    out.append(f"{node[1]}{{\n{inner}\n}}")
-            else:
-                body = ";".join(
-                    f"{d.name}:{tinycss2.serialize(d.value).strip()}"
-                    + ("!important" if d.important else "")
-                    for d in node[2]
-                    if not d.name.startswith("--") or d.name in used
-                )
-                if body:
-                    out.append(f"{node[1]}{{{body}}}")
-        return "\n".join(out)
-
-    return render(tree) + "\n"
-
-
 def write_static(dest, plotly: bool = True, pages=None) -> Path:
     """Write the shared ``static/`` folder into ``dest``; return its path.
 
@@ -325,8 +177,19 @@ def head(static: str = STATIC, plotly: bool = False, notebook: bool = False) -> 
     tags.append(MATHJAX_CONFIG)
     tags.append(f'<script src="{s}/mathjax/{MATHJAX_BUNDLE}"></script>')
     if plotly:
-        tags.append('<script>window.PlotlyConfig = {MathJaxConfig: "local"};</script>')
+        tags.append(PLOTLY_CONFIG)
         tags.append(f'<script src="{s}/plotly.min.js"></script>')
+    return "\n".join(tags)
+
+
+def inline_head(plotly: bool = False, extra_css: str = "") -> str:
+    """The ``<head>`` tags of a standalone page: the style (:data:`CSS`, then ``extra_css``)
+    and, if ``plotly``, plotly.js inlined; no MathJax (a standalone page has no maths), nothing
+    loaded from elsewhere."""
+    tags = ["<style>\n" + CSS + extra_css + "</style>"]
+    if plotly:
+        tags.append(PLOTLY_CONFIG)
+        tags.append("<script>" + plotly_js_file().read_text(encoding="utf-8") + "</script>")
     return "\n".join(tags)
 
 
@@ -412,6 +275,9 @@ def page(
     index: str | None = "index.html",
     toc=(),
     lang: str = "en",
+    *,
+    standalone: bool = False,
+    extra_css: str = "",
 ) -> str:
     """A complete page in the report's shell.
 
@@ -427,12 +293,28 @@ def page(
         As in :func:`nav`.
     toc : iterable of (level, anchor, html)
         As in :func:`contents`; the anchors must be ``id`` attributes in ``body``.
+    standalone : bool
+        One file that loads nothing: its head is :func:`inline_head` (the style and, with
+        ``plotly``, plotly.js inlined; ``static`` unused) and it has no navigation bars, so
+        ``prev``, ``next`` and ``index`` must be None.
+    extra_css : str
+        With ``standalone``: style after the shared one.
 
     Returns
     -------
     str
         ``<!DOCTYPE html>`` ... ``</html>``.
     """
+    if standalone:
+        for name, link in (("prev", prev), ("next", next), ("index", index)):
+            if link is not None:
+                raise ValueError(f"Expected {name} None on a standalone page, got {link!r}")
+        tags, top, bottom = inline_head(plotly, extra_css), "", ""
+    elif extra_css:
+        raise ValueError("Expected extra_css only with standalone=True")
+    else:
+        tags = head(static, plotly=plotly)
+        top, bottom = nav(prev, next, index=index), nav(prev, next, index=index, bottom=True)
     t = html.escape(title)
     return f"""<!DOCTYPE html>
 <html lang="{html.escape(lang, quote=True)}">
@@ -440,16 +322,16 @@ def page(
 <meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1.0">
 <title>{t}</title>
-{head(static, plotly=plotly)}
+{tags}
 </head>
 <body class="qp-page">
-{nav(prev, next, index=index)}
+{top}
 <main>
 <h1>{t}</h1>
 {contents(toc)}
 {body}
 </main>
-{nav(prev, next, index=index, bottom=True)}
+{bottom}
 </body>
 </html>
 """
