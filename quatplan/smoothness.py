@@ -182,10 +182,11 @@ class SmoothnessReport:
                 "undefined" if np.isnan(k.hopf_tangent_angle) else f"{k.hopf_tangent_angle_deg:.3f}"
             )
             lines.append(
-                f"{k.knot:4d} {k.u:7.3g} {_shown(scale * k.omega_jump, k.omega_jump_rel, 10, 3)} "
-                f"{_shown(k.omega_jump_rel, k.omega_jump_rel, 9, 2, True)} "
-                f"{_shown(scale * k.alpha_jump, k.alpha_jump_rel, 10, 3)} "
-                f"{_shown(k.alpha_jump_rel, k.alpha_jump_rel, 9, 2, True)} {ang:>10s}  "
+                f"{k.knot:4d} {k.u:7.3g} "
+                f"{jump_text(scale * k.omega_jump, k.omega_jump_rel, 10, 3)} "
+                f"{jump_text(k.omega_jump_rel, k.omega_jump_rel, 9, 2, True)} "
+                f"{jump_text(scale * k.alpha_jump, k.alpha_jump_rel, 10, 3)} "
+                f"{jump_text(k.alpha_jump_rel, k.alpha_jump_rel, 9, 2, True)} {ang:>10s}  "
                 f"{'yes' if k.c1 else 'no ':3s}  {'yes' if k.c2 else 'no'}"
             )
         if not self.knots:
@@ -204,10 +205,11 @@ class SmoothnessReport:
 SHOWN_RTOL = 1e-9
 
 
-def _shown(
+def jump_text(
     value: float, relative: float, width: int, digits: int, is_relative: bool = False
 ) -> str:
-    """A jump of the knot table: its digits, or where its relative size is below
+    """A jump as the knot tables show it (:meth:`SmoothnessReport.table_lines`, the check
+    page's): its digits, or where its relative size is below
     :data:`SHOWN_RTOL` "<1e-9" (the relative column, ``is_relative``) or "rounding" (the
     absolute one, whether the jump came out as 0 or as a few last bits: which one is the
     CPU's choice)."""

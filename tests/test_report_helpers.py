@@ -208,12 +208,12 @@ def test_build_curves_refuses_what_no_method_could_take():
 def test_timing_table_shows_every_magnitude_in_its_column():
     from dataclasses import replace
 
-    from quatplan.app.tables import _cell, accuracy_text
+    from quatplan.app.tables import accuracy_text, cell
     from quatplan.metrics import compare_timings
 
-    assert _cell(3.1372, 9, 3) == "    3.137" and _cell(0.0, 7, 3) == "  0.000"
-    assert _cell(1.9e-5, 9, 3).strip() == "1.9e-05"  # not 0.000
-    assert _cell(123.277, 7, 4).strip() == "123"  # 123.2770 would not fit in 7
+    assert cell(3.1372, 9, 3) == "    3.137" and cell(0.0, 7, 3) == "  0.000"
+    assert cell(1.9e-5, 9, 3).strip() == "1.9e-05"  # not 0.000
+    assert cell(123.277, 7, 4).strip() == "123"  # 123.2770 would not fit in 7
     x = compare_timings(paper_key_poses(), ["c2"], 1.0, 2.0)["c2"]
     rows = {
         "small": replace(x, duration=1.9e-5, lower_bound=1.7e-9, uniform_duration=2.7e-9),

@@ -43,7 +43,7 @@ import numpy as np
 from .. import METHODS
 from ..validation import ANGLE_UNITS
 from ._files import atomic_file
-from .tables import UNIFORM_NOTE, _cell, accuracy_text
+from .tables import UNIFORM_NOTE, accuracy_text, cell
 
 #: A path longer than this times SLERP's (the shortest path through the keys) is warned about.
 LONG_PATH_RATIO = 1.5
@@ -892,7 +892,7 @@ def _table(head, rows, bad=None) -> str:
 
 
 def _knot_rows(report, lines, indices, angle_unit="rad"):
-    from ..smoothness import _shown
+    from ..smoothness import jump_text
 
     f = ANGLE_UNITS[angle_unit]
     rows, bad = [], []
@@ -904,10 +904,10 @@ def _knot_rows(report, lines, indices, angle_unit="rad"):
             row.append(str(int(lines[k.knot])))
         row += [
             f"{k.u:.6g}",
-            _shown(f * k.omega_jump, k.omega_jump_rel, 0, 3),
-            _shown(k.omega_jump_rel, k.omega_jump_rel, 0, 2, True),
-            _shown(f * k.alpha_jump, k.alpha_jump_rel, 0, 3),
-            _shown(k.alpha_jump_rel, k.alpha_jump_rel, 0, 2, True),
+            jump_text(f * k.omega_jump, k.omega_jump_rel, 0, 3),
+            jump_text(k.omega_jump_rel, k.omega_jump_rel, 0, 2, True),
+            jump_text(f * k.alpha_jump, k.alpha_jump_rel, 0, 3),
+            jump_text(k.alpha_jump_rel, k.alpha_jump_rel, 0, 2, True),
             angle,
             "yes" if k.c1 else "no",
             "yes" if k.c2 else "no",
@@ -1033,7 +1033,7 @@ def _timing_table(analysis: CheckAnalysis) -> str:
             continue
 
         def num(v, decimals):
-            return _cell(v, 9, decimals).strip()  # as in the text table
+            return cell(v, 9, decimals).strip()  # as in the text table
 
         stops = _listed(x.stops) if x.stops else "none"
         if x.cusps:

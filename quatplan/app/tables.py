@@ -274,7 +274,7 @@ def format_method_comparison(results: dict, per: str | None = None, angle_unit: 
     return "\n".join(lines)
 
 
-def _cell(x: float, width: int, decimals: int) -> str:
+def cell(x: float, width: int, decimals: int) -> str:
     """``x`` right-aligned in ``width`` characters with ``decimals`` decimals, or in three
     significant digits where fixed-point would not fit or would show a value that is not zero
     as 0 (durations of a microsecond, peaks of a million)."""
@@ -334,10 +334,10 @@ def format_timings(timings: dict, angle_unit: str = "rad") -> str:
         if x.cusps:
             stops += f"; {len(x.cusps)} cusp(s) inside segments"
         lines.append(
-            f"{m:12s} {_cell(x.duration, 9, 4)} {accuracy_text(x.accuracy):>8s} "
-            f"{_cell(x.lower_bound, 7, 3)} "
-            f"{_cell(x.uniform_duration, 8, 3)}{mark} {_cell(x.path_length, 7, 4)} "
-            f"{_cell(f * x.peak_speed, 8, 4)} {_cell(f * x.peak_acceleration, 8, 4)}  "
+            f"{m:12s} {cell(x.duration, 9, 4)} {accuracy_text(x.accuracy):>8s} "
+            f"{cell(x.lower_bound, 7, 3)} "
+            f"{cell(x.uniform_duration, 8, 3)}{mark} {cell(x.path_length, 7, 4)} "
+            f"{cell(f * x.peak_speed, 8, 4)} {cell(f * x.peak_acceleration, 8, 4)}  "
             f"{stops}"
         )
     lines.append(
