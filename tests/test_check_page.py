@@ -10,6 +10,8 @@ import pytest
 import quatplan as qp
 from quatplan.app import check_page as cp
 from quatplan.app import counterexamples, examples, html_page
+from quatplan.app.check_page import bounds, figures, sample_format
+from quatplan.app.tables import accuracy_text
 from quatplan.metrics import compare_timings
 
 SEAM = qp.keys_from_axis_angles(examples.WELD_SEAM_POSES)
@@ -191,8 +193,8 @@ def test_short_verdict_and_compact_knot_table(monkeypatch):
         "kinks (not C1) at 38 knot(s): 1, 2, 3, 4, 5, 6, 7, 8, 9, 10 and 28 more"
     )
     assert cp.knot_table_text(rep) == repr(rep)  # 38 knots: in full
-    monkeypatch.setattr(cp, "FULL_TABLE_KNOTS", 10)
-    monkeypatch.setattr(cp, "WORST_KNOTS", 5)
+    monkeypatch.setattr(bounds, "FULL_TABLE_KNOTS", 10)
+    monkeypatch.setattr(bounds, "WORST_KNOTS", 5)
     text = cp.knot_table_text(rep)
     lines = text.splitlines()
     assert lines[1] == (
@@ -283,8 +285,8 @@ def test_camera_when_the_key_images_balance_out():
 
 
 def test_drawing_is_decimated_but_keys_are_kept(monkeypatch):
-    monkeypatch.setattr(cp, "DRAW_POINTS", 120)
-    monkeypatch.setattr(cp, "LABELLED_KEYS", 5)
+    monkeypatch.setattr(bounds, "DRAW_POINTS", 120)
+    monkeypatch.setattr(bounds, "LABELLED_KEYS", 5)
     rng = np.random.default_rng(3)
     keys = qp.normalize(np.cumsum(rng.normal(scale=0.05, size=(60, 4)), axis=0) + [1, 0, 0, 0])
     a = cp.analyse_poses(keys, ["squad"])
@@ -292,11 +294,11 @@ def test_drawing_is_decimated_but_keys_are_kept(monkeypatch):
     assert d["hopf"].shape == (120, 3) and d["axes"].shape == (120, 3, 3)
     assert len(d["omega"]) == 1 and d["omega"][0][0].shape == (120,)  # 3 * 59 > 120
     assert d["rates_note"].startswith("decimated: 120 samples evenly in u over 59 segments")
-    fig = cp._sphere({"squad": d["hopf"]}, qp.hopf(a.keys), "t")
+    fig = figures.sphere({"squad": d["hopf"]}, qp.hopf(a.keys), "t")
     markers = fig.data[-1]
     assert markers.mode == "markers" and len(markers.x) == 60  # every key, unlabelled
     keys2 = np.concatenate([keys] * 3)
-    fig = cp._sphere({}, qp.hopf(keys2), "t")
+    fig = figures.sphere({}, qp.hopf(keys2), "t")
     assert len(fig.data[-1].x) == 120  # every k-th
 
 
@@ -326,7 +328,7 @@ def test_sample_times_are_on_the_rate_grid_and_reach_the_last_key():
 
 def test_sample_cells_read_back_to_the_last_bit_in_the_fewest_digits():
     values = np.array([0.04, 0.1 + 0.2, 1 / 3, 1.7e9 + 0.004, 2.5, 1e-300])
-    text = cp._shortest(values)
+    text = sample_format.shortest(values)
     assert list(text[:2]) == ["0.04", "0.30000000000000004"]
     np.testing.assert_array_equal(text.astype(float), values)
 
@@ -419,7 +421,7 @@ def test_samples_need_a_time_base():
 
 
 def test_samples_too_many_rows_refused(monkeypatch, tmp_path):
-    monkeypatch.setattr(cp, "MAX_SAMPLE_ROWS", 100)
+    monkeypatch.setattr(bounds, "MAX_SAMPLE_ROWS", 100)
     a = cp.analyse_poses(SEAM, ["slerp"], times=SEAM_TIMES)
     with pytest.raises(ValueError, match="721 rows at 100 Hz over 7.2 s: more than 100"):
         cp.write_samples(tmp_path / "s.csv", a, "slerp", 100.0)
@@ -484,7 +486,7 @@ def test_the_verdict_with_limits_gives_the_duration_and_its_accuracy():
     t = a.methods["c2"].timing
     assert pick == "c2"
     assert (
-        f", {t.duration:.4g} s within the limits ({cp.accuracy_text(t.accuracy)} from the optimum"
+        f", {t.duration:.4g} s within the limits ({accuracy_text(t.accuracy)} from the optimum"
     ) in line
     page = cp.build_check_page(a, "seam")
     assert f'<p class="qp-verdict">{html.escape(line, quote=True)}</p>' in page

@@ -16,9 +16,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..tool_timing import binding_shares
-from ..validation import ANGLE_UNITS
-from .tables import accuracy_text
+from ...tool_timing import binding_shares
+from ...validation import ANGLE_UNITS
+from ..tables import accuracy_text
 
 #: The names of the four limits, in the order the text and the page give them.
 LIMIT_NAMES = ("angular velocity", "angular acceleration", "linear velocity", "linear acceleration")
@@ -38,8 +38,6 @@ class ToolCheck:
     motion : quatplan.Motion
     duration : float
         Seconds, rest to rest.
-    peaks : dict of name -> float
-        Each rate's largest value over its limit, sampled densely.
     shares : dict of name -> float
         The fraction of the time each limit binds.
     """
@@ -47,7 +45,6 @@ class ToolCheck:
     path: object
     motion: object
     duration: float
-    peaks: dict
     shares: dict
 
     @property
@@ -58,7 +55,7 @@ class ToolCheck:
 def tool_path(analysis, check):
     """The method's :class:`quatplan.ToolPath` through the analysis' key positions (the curve's
     keys, times and, for ``c2``, its hold tolerance)."""
-    from ..toolpath import ToolPath
+    from ...toolpath import ToolPath
 
     curve = check.curve
     return ToolPath(
@@ -74,7 +71,7 @@ def time_tools(analysis, v_max: float, a_max: float, progress=None) -> None:
     """Time every usable method's tool path within the analysis' angular limits and ``v_max``,
     ``a_max`` (its length unit per second, per second squared): sets ``check.tool`` (a
     :class:`ToolCheck`), or ``check.tool_error`` with a warning."""
-    from ..timing import time_optimal
+    from ...timing import time_optimal
 
     W, A = analysis.limits
     for m, check in analysis.usable.items():
@@ -90,32 +87,39 @@ def time_tools(analysis, v_max: float, a_max: float, progress=None) -> None:
             check.tool_error = str(exc)
             check.warnings.append(f"its tool path could not be timed: {exc}")
             continue
-        t = np.union1d(
-            np.linspace(0.0, motion.duration, PEAK_SAMPLES),
-            np.clip(motion.grid_times, 0.0, motion.duration),
-        )
-        peaks = {k: float(v.max()) for k, v in motion.limit_ratios(t).items()}
         ts, ratios = motion.sampled_ratios(8)
-        check.tool = ToolCheck(path, motion, motion.duration, peaks, binding_shares(ts, ratios))
-        if motion.scale > 1.0 + STRETCH_WARN:
-            check.warnings.append(
-                f"its tool motion is stretched by {100 * (motion.scale - 1):.3g}% to keep its "
-                "limits: the timing's grid could not be refined where it needed (intervals too "
-                "short to halve in the key times' floating point), so its duration may be that "
-                "much above the optimum."
-            )
-        over = {k: v for k, v in peaks.items() if v > 1.001}
-        for name, ratio in over.items():  # time_optimal promises 0.1%: a safety net
-            check.warnings.append(
+        check.tool = ToolCheck(path, motion, motion.duration, binding_shares(ts, ratios))
+        check.warnings.extend(_motion_warnings(motion))
+
+
+def _motion_warnings(motion) -> list:
+    """A tool motion stretched to keep its limits, or over a limit when sampled densely."""
+    out = []
+    if motion.scale > 1.0 + STRETCH_WARN:
+        out.append(
+            f"its tool motion is stretched by {100 * (motion.scale - 1):.3g}% to keep its "
+            "limits: the timing's grid could not be refined where it needed (intervals too "
+            "short to halve in the key times' floating point), so its duration may be that "
+            "much above the optimum."
+        )
+    t = np.union1d(
+        np.linspace(0.0, motion.duration, PEAK_SAMPLES),
+        np.clip(motion.grid_times, 0.0, motion.duration),
+    )
+    peaks = {k: float(v.max()) for k, v in motion.limit_ratios(t).items()}
+    for name, ratio in peaks.items():
+        if ratio > 1.001:  # time_optimal promises 0.1%: a safety net
+            out.append(
                 f"the timed tool motion's {name} is {100 * (ratio - 1):.2f}% "
                 "over its limit when sampled densely, beyond the 0.1% "
                 "quatplan.time_optimal promises."
             )
+    return out
 
 
 def untimed_positions_line(analysis) -> str | None:
     """The one line that says positions were read and not timed, or None."""
-    if analysis.positions is None or getattr(analysis, "linear_limits", None) is not None:
+    if analysis.positions is None or analysis.linear_limits is not None:
         return None
     return (
         f"Positions read ({analysis.n_keys:,} keys, {analysis.length_unit}) and not timed: "
@@ -126,13 +130,13 @@ def untimed_positions_line(analysis) -> str | None:
 
 def _rows(analysis):
     for m, c in analysis.usable.items():
-        if getattr(c, "tool", None) is not None:
+        if c.tool is not None:
             yield m, c, c.tool
 
 
 def tool_text(analysis) -> list:
     """The lines ``check`` prints about the tool paths (empty without linear limits)."""
-    if getattr(analysis, "linear_limits", None) is None:
+    if analysis.linear_limits is None:
         return []
     V, Acc = analysis.linear_limits
     W, A = analysis.limits
@@ -153,7 +157,7 @@ def tool_text(analysis) -> list:
             f"{more:>7s}  " + "  ".join(f"{s[n]:4.0%}" for n in LIMIT_NAMES)
         )
     for m, c in analysis.usable.items():
-        if getattr(c, "tool_error", None):
+        if c.tool_error:
             out.append(f"{m:12s} not timed: {c.tool_error}")
     out.append(
         "within: how far the duration may be above the converged optimum (a motion "
@@ -176,41 +180,20 @@ def _alone(check, tool, decimals=4):
 def tool_section(analysis, figures) -> str:
     """The page's section on the tool paths (HTML), drawing through ``figures`` (the page's
     numbered plotly figures); empty without positions."""
-    from .tool_plots import limit_ratios_figure, tcp_path_figure, tcp_samples
-
     if analysis.positions is None:
         return ""
-    esc = html.escape
-    L = esc(analysis.length_unit)
-    parts = ['<h2 id="tool">The tool path</h2>']
-    paths = {}
-    for m, c in analysis.usable.items():
-        try:
-            paths[m] = (
-                c.tool.path if getattr(c, "tool", None) is not None else tool_path(analysis, c)
-            )
-        except ValueError:
-            continue
-    parts.append(
+    L = html.escape(analysis.length_unit)
+    parts = [
+        '<h2 id="tool">The tool path</h2>',
         f"<p>The TCP's path through the key positions ({L}), each method's position "
         "counterpart (quatplan.ToolPath: straight lines for SLERP, SQUAD's eq. 9 "
         "with straight lines, cubic splines for spline and log_bspline, c2's quintics "
-        "at rest at both ends).</p>"
-    )
-    if paths:
-        parts.append(
-            figures.html(
-                tcp_path_figure(
-                    {m: tcp_samples(p) for m, p in paths.items()},
-                    analysis.positions,
-                    "the TCP's path",
-                    unit=analysis.length_unit,
-                )
-            )
-        )
+        "at rest at both ends).</p>",
+    ]
+    parts += _tcp_figure(analysis, figures)
     line = untimed_positions_line(analysis)
     if line is not None:
-        parts.append(f'<p class="qp-muted">{esc(line)}</p>')
+        parts.append(f'<p class="qp-muted">{html.escape(line)}</p>')
         return "\n".join(parts)
     V, Acc = analysis.linear_limits
     rows = list(_rows(analysis))
@@ -220,6 +203,47 @@ def tool_section(analysis, figures) -> str:
         "the orientation's alone (the section above), what the positions add, and the "
         "share of the time each limit binds (within 0.1% of it).</p>"
     )
+    parts.append(_timing_table(rows))
+    if rows:
+        from ..tool_plots import limit_ratios_figure
+
+        parts.append(
+            figures.html(
+                limit_ratios_figure(
+                    {m: x.motion for m, _, x in rows}, "each rate over its limit (1: it binds)"
+                )
+            )
+        )
+    return "\n".join(parts)
+
+
+def _tcp_figure(analysis, figures) -> list:
+    """The TCP's path of every method that has one, as one figure (or none)."""
+    from ..tool_plots import tcp_path_figure, tcp_samples
+
+    paths = {}
+    for m, c in analysis.usable.items():
+        try:
+            paths[m] = c.tool.path if c.tool is not None else tool_path(analysis, c)
+        except ValueError:
+            continue
+    if not paths:
+        return []
+    return [
+        figures.html(
+            tcp_path_figure(
+                {m: tcp_samples(p) for m, p in paths.items()},
+                analysis.positions,
+                "the TCP's path",
+                unit=analysis.length_unit,
+            )
+        )
+    ]
+
+
+def _timing_table(rows) -> str:
+    """The table of the timed tool paths: duration, the orientation's alone, the shares."""
+    esc = html.escape
     head = [
         "method",
         "duration (s)",
@@ -230,34 +254,19 @@ def tool_section(analysis, figures) -> str:
     body = []
     for m, c, x in rows:
         alone, more = _alone(c, x, 3)
-        body.append(
-            "<tr>"
-            + "".join(
-                f"<td>{v}</td>"
-                for v in (
-                    esc(m),
-                    f"<strong>{x.duration:.3f}</strong>",
-                    esc(accuracy_text(x.accuracy)),
-                    alone,
-                    more,
-                    *(f"{x.shares[n]:.0%}" for n in LIMIT_NAMES),
-                )
-            )
-            + "</tr>"
+        cells = (
+            esc(m),
+            f"<strong>{x.duration:.3f}</strong>",
+            esc(accuracy_text(x.accuracy)),
+            alone,
+            more,
+            *(f"{x.shares[n]:.0%}" for n in LIMIT_NAMES),
         )
-    parts.append(
+        body.append("<tr>" + "".join(f"<td>{v}</td>" for v in cells) + "</tr>")
+    return (
         '<table class="qp-table"><thead><tr>'
         + "".join(f"<th>{h}</th>" for h in head)
         + "</tr></thead><tbody>"
         + "".join(body)
         + "</tbody></table>"
     )
-    if rows:
-        parts.append(
-            figures.html(
-                limit_ratios_figure(
-                    {m: x.motion for m, _, x in rows}, "each rate over its limit (1: it binds)"
-                )
-            )
-        )
-    return "\n".join(parts)
