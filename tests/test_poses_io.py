@@ -576,7 +576,8 @@ def test_a_file_over_the_size_limit_is_refused_before_reading(tmp_path):
 
 
 def test_a_stream_over_the_size_limit_is_refused_while_reading(tmp_path, monkeypatch):
-    monkeypatch.setattr(poses_io, "MAX_FILE_BYTES", 1000)
+    # (the limit as the reader of the bytes sees it: quatplan.poses_io re-exports it)
+    monkeypatch.setattr(poses_io._text, "MAX_FILE_BYTES", 1000)
     r, w = os.pipe()  # a pipe reports size 0
     os.write(w, b"w,x,y,z\n" + b"1,0,0,0\n" * 200)
     os.close(w)
