@@ -2,33 +2,40 @@ r"""The fastest rest-to-rest traversal of a path within its limits: :func:`time_
 
 The steps, each in its own module:
 
-1. :class:`~quatplan.timing.path.PathGeometry`: the path by its arc length, its stops (corners
+1. :mod:`~quatplan.timing.channels`: what is timed, a curve's orientation (and a tool path's
+   position), as rates per unit of the curve's parameter;
+2. :class:`~quatplan.timing.path.PathGeometry`: the path by its arc length, its stops (corners
    at knots, cusps), and a grid that follows its length and its turning;
-2. :mod:`~quatplan.timing.constraints`: every limit as bounds on ``x`` and intervals of ``u``
+3. :mod:`~quatplan.timing.constraints`: every limit as bounds on ``x`` and intervals of ``u``
    on that grid;
-3. :mod:`~quatplan.timing.passes`: the backward and forward passes, in closed form;
-4. :class:`~quatplan.timing.stages.Stages`: the problem on one grid, solved, its
+4. :mod:`~quatplan.timing.passes`: the backward and forward passes, in closed form;
+5. :class:`~quatplan.timing.stages.Stages`: the problem on one grid, solved, its
    :class:`~quatplan.timing.motion.Motion` checked at 9 points of every grid interval (both
-   ends included) against every limit; an interval that exceeds one by more than
-   :data:`LIMIT_TOL` (in time) is halved (or, too short to halve, slowed inside itself), and
-   what a few rounds leave is taken out by stretching the time;
-5. refinement: the duration on the grid is compared with the duration on every other point
-   of it; while they differ by more than ``rtol``, the intervals where the two differ most are
-   halved; that difference is the motion's :attr:`~quatplan.timing.motion.Motion.accuracy`.
+   ends included) against every limit; in :mod:`~quatplan.timing.local`'s rounds an interval
+   that exceeds one by more than :data:`~quatplan.timing.local.LIMIT_TOL` (in time) is halved
+   (or, too short to halve, slowed inside itself), and what a few rounds leave is taken out
+   by stretching the time;
+6. refinement (here): the duration on the grid is compared with the duration on every other
+   point of it; while they differ by more than ``rtol``, the intervals where the two differ
+   most are halved; that difference is the motion's
+   :attr:`~quatplan.timing.motion.Motion.accuracy`.
+
+The arguments are checked by :mod:`quatplan.validation`, before any of it.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .._curve import Curve
 from ..toolpath import ToolPath
 from ..validation import as_float_array, check_positive
+from .channels import orientation_channel, position_channel
 from .constraints import AccelerationLimit, VelocityLimit
 from .grid import Grid, coarsened
+from .local import _within
 from .motion import Motion
-from .path import Channel, PathGeometry, sided
-from .stages import SHARP_TURN, Caps, Stages
+from .path import PathGeometry
+from .stages import Caps, Stages
 
 #: The limits time_optimal accepts (rad/s and rad/s^2): far beyond any arm's, where the
 #: squared speeds of the timing stay well inside double precision.
@@ -40,6 +47,9 @@ STILL_ANGLE = 1e-6
 #: The first grid of the refinement (intervals), and the finest it goes to (or 100 intervals a
 #: segment, if more).
 START_INTERVALS, MAX_INTERVALS = 250, 64000
+#: The local rounds stop growing the grid past this many times the refinement's own bound
+#: (:data:`MAX_INTERVALS`, or 100 a segment); what is left is taken out by stretching.
+LOCAL_GRID_FACTOR = 2
 #: Default relative tolerance of the duration: the refinement stops when doubling the grid
 #: changes it by less than this (the timing issue asks for 0.05% of the converged optimum).
 RTOL = 4e-4
@@ -106,179 +116,8 @@ def _check_flag(value, name: str) -> None:
         raise ValueError(f"Expected {name} to be True or False, got {value!r}")
 
 
-def orientation_channel(curve, knots) -> Channel:
-    """The curve's orientation as a channel: its world angular velocity and acceleration per
-    unit of its parameter, checked for shape and finiteness. A :class:`quatplan.Curve` is asked
-    on explicit segments (one call per evaluation); anything else through
-    ``curve(s, order, frame="world", side=...)``."""
-
-    def checked(out, s, order):
-        out = np.asarray(out, dtype=float)
-        if out.shape != s.shape + (3,):
-            raise ValueError(
-                f"Expected curve(s, {order}) to return shape {s.shape + (3,)}, got {out.shape}"
-            )
-        if not np.isfinite(out).all():
-            raise ValueError(f"curve(s, {order}) returned NaN or inf")
-        return out
-
-    if isinstance(curve, Curve):
-        width = np.diff(knots)
-
-        def rates(s, seg, order):
-            h = np.clip((s - knots[seg]) / width[seg], 0.0, 1.0)
-            return checked(curve.on_segments(seg, h, order, "world"), s, order)
-
-        def both(s, seg):
-            h = np.clip((s - knots[seg]) / width[seg], 0.0, 1.0)
-            w, a = curve.rates_on_segments(seg, h, "world")
-            return checked(w, s, 1), checked(a, s, 2)
-
-        return Channel("orientation", rates, 1.0, both)
-
-    def call(s, order, side):
-        try:
-            out = curve(s, order, frame="world", side=side)
-        except (TypeError, ValueError) as exc:
-            raise ValueError(f"curve(s, {order}) failed on the timing grid: {exc}") from None
-        return checked(out, s, order)
-
-    return Channel("orientation", sided(call, knots), 1.0)
-
-
-def position_channel(path: ToolPath, knots, scale: float) -> Channel:
-    """A tool path's position as a channel: its velocity and acceleration per unit of the
-    parameter, ``scale`` length units to a radian in the path's metric."""
-    width = np.diff(knots)
-
-    def rates(s, seg, order):
-        h = np.clip((s - knots[seg]) / width[seg], 0.0, 1.0)
-        return path.on_segments(seg, h, order)
-
-    def both(s, seg):
-        return rates(s, seg, 1), rates(s, seg, 2)
-
-    return Channel("position", rates, scale, both)
-
-
-#: The motion is within every limit to this time factor (an acceleration within twice this,
-#: relative): intervals beyond it are halved (up to LOCAL_ROUNDS times), and what is left is
-#: taken out by stretching the time.
-LIMIT_TOL = 2.5e-4
-LOCAL_ROUNDS = 24
-#: The local rounds stop growing the grid past this many times the refinement's own bound
-#: (:data:`MAX_INTERVALS`, or 100 a segment); what is left is taken out by stretching.
-LOCAL_GRID_FACTOR = 2
-#: Intervals shorter than this fraction of the path's arc length are not halved for the change
-#: of the speed across them (beside a rest, where x grows from 0): the time the motion spends
-#: in them is of the order of the square root of their length.
-TINY_ARC = 1e-13
-#: Across an interval that neither starts nor ends at rest, x changes by at most this factor.
-X_RATIO = 2.5
-
-
-def _within(curve, grid: Grid, limits, rtol, caps: Caps):
-    """The stages on a grid whose intervals have been halved where the motion exceeds a limit
-    by more than LIMIT_TOL, turns sharply, switches or changes speed fast (or, where an
-    interval is too short to halve, slowed inside itself: ``caps`` is tightened in place);
-    returns (stages, motion, time stretch): 1 if within LIMIT_TOL, else (after LOCAL_ROUNDS
-    rounds, or when the rounds stall or most of the grid cannot be cut) the factor that takes
-    out what is left."""
-    history = []
-    bound = LOCAL_GRID_FACTOR * max(MAX_INTERVALS, 100 * (len(grid.path.knots) - 1))
-    for _ in range(LOCAL_ROUNDS):
-        st = Stages(grid, limits, caps)
-        motion = st.motion(curve, grid.path, limits)
-        factor = st.excess(motion, limits)
-        worst = float(factor.max(initial=1.0))
-        history.append((len(st.s), worst))
-        room = st.grid_.room()
-        if _stalled(history) or room.mean() < 0.5:
-            # (a grid most of whose intervals are too short to halve is as fine as the
-            # curve's parameter allows)
-            break
-        stuck = np.flatnonzero((factor > 1.0 + LIMIT_TOL) & ~room)
-        if stuck.size:
-            # a little more than the factor, so that the next round is within
-            caps.tighten(st.s[stuck], factor[stuck] * (1.0 + 0.5 * LIMIT_TOL))
-        # an interval where the motion switches (from a limit to cruising, say) holds an error
-        # of up to its own duration: halved until the switches together hold at most a
-        # quarter of rtol
-        allowed = 0.25 * rtol * motion._t[-1] / max(1, int(st.transition.sum()))
-        switching = st.transition & (motion._dt > allowed) & room
-        # an interval over which the speed changes by a large factor (beside a rest, where
-        # x grows from 0 as the arc length) holds a time law that its 9 nodes do not follow
-        # to 1e-6: halved until x changes by at most X_RATIO across every interval that does
-        # not start or end at rest
-        lo_x, hi_x = np.minimum(st.x[:-1], st.x[1:]), np.maximum(st.x[:-1], st.x[1:])
-        uneven = (
-            (lo_x > 0) & (hi_x > X_RATIO * lo_x) & (st.delta > TINY_ARC * grid.path.length) & room
-        )
-        # an interval across which the path turns sharply where its curvature is a good part
-        # of an acceleration limit: the geometry inside it, interpolated from its ends and
-        # its middle, is not what the check needs (SQUAD on 200 random keys: an interval that
-        # turned by 1.9 rad, its curvature peaking at 29 /rad between 17 and 11 at its nodes,
-        # hid an acceleration 64% over the limit): halved until it turns by SHARP_TURN at most
-        turn = st.turn * room
-        sharp = turn > SHARP_TURN
-        # (a tool path) an interval inside which a channel's share of the speed bends where
-        # it nears its velocity limit: halved until the bend is within a limit's tolerance
-        bent = (st.bend > LIMIT_TOL) & room
-        if (
-            worst <= 1.0 + LIMIT_TOL
-            and not switching.any()
-            and not uneven.any()
-            and not sharp.any()
-            and not bent.any()
-        ):
-            return st, motion, 1.0
-        # cut each interval into as many parts as its error needs, at most 16 at a time:
-        # an excess falls as the square of the interval's length where the motion rides a
-        # limit, a switch's error as its length
-        with np.errstate(divide="ignore", invalid="ignore"):
-            need = np.maximum(
-                np.where(
-                    factor > 1.0 + 0.5 * LIMIT_TOL, np.sqrt((factor - 1.0) / (0.5 * LIMIT_TOL)), 1.0
-                ),
-                np.where(switching, motion._dt / allowed, 1.0),
-            )
-        need = np.where(uneven, np.maximum(need, 2.0), need)
-        need = np.where(sharp, np.maximum(need, turn / SHARP_TURN), need)
-        need = np.where(bent, np.maximum(need, np.sqrt(st.bend / LIMIT_TOL)), need)
-        pieces = np.clip(np.ceil(need), 1, 16).astype(int)
-        if len(st.s) + int(pieces.sum()) - len(pieces) > bound:
-            # the grid does not grow past the refinement's own bound: a c2 tool path through
-            # 1e-7 s intervals that detours by 1e13 rad split into 850,000 intervals (23 GB)
-            # before this; what is left is taken out by stretching
-            break
-        grid = st.grid_.split(pieces)
-        if grid is st.grid_ and not stuck.size:  # nothing left to cut, nor to slow
-            break
-    return st, motion, (worst if worst > 1.0 + LIMIT_TOL else 1.0)
-
-
-def _stalled(history, rounds: int = 4) -> bool:
-    """Whether the last ``rounds`` rounds of :func:`_within` neither grew the grid by 1% nor
-    brought the excess down by a tenth of itself: where a path turns below the rounding of
-    its parameter (c2's swing through a 3e-7 s interval at 84 s: 50,000 intervals, 49,000
-    too short to halve, 4 s a round) more rounds would not help; what is left is taken out
-    by stretching the time."""
-    if len(history) <= rounds:
-        return False
-    (n0, w0), (n1, w1) = history[-rounds - 1], history[-1]
-    return n1 < 1.01 * n0 and (w1 - 1.0) > 0.9 * (w0 - 1.0)
-
-
 def time_optimal(
-    curve,
-    omega_max,
-    alpha_max,
-    *,
-    v_max=None,
-    a_max=None,
-    per_axis=False,
-    grid=None,
-    rtol: float = RTOL,
+    curve, omega_max, alpha_max, *, v_max=None, a_max=None, per_axis=False, grid=None, rtol=RTOL
 ) -> Motion:
     r"""The fastest rest-to-rest traversal of a curve's path (or a tool path's) within angular
     velocity and acceleration limits (and linear ones, for a tool path).
@@ -340,10 +179,11 @@ def time_optimal(
     - A held pose (a stretch that does not turn) takes no time.
     - The motion is within every limit wherever it is sampled, to 0.1% (tested; 0.05% in
       practice): it was checked at 9 points of every grid interval, intervals beyond
-      :data:`LIMIT_TOL` were halved, an interval too short to halve in its parameter's
-      floating point (a turn within 1e-13 of the path's arc: ``squad_timed`` with a 1 ms
-      interval beside a 998 s one) was slowed inside itself by the factor it needed, and any
-      excess left was taken out by stretching the time (the factor is :attr:`Motion.scale`).
+      :data:`~quatplan.timing.local.LIMIT_TOL` were halved, an interval too short to halve in
+      its parameter's floating point (a turn within 1e-13 of the path's arc: ``squad_timed``
+      with a 1 ms interval beside a 998 s one) was slowed inside itself by the factor it
+      needed, and any excess left was taken out by stretching the time (the factor is
+      :attr:`Motion.scale`).
 
     Examples
     --------
@@ -358,6 +198,14 @@ def time_optimal(
     >>> float(np.linalg.norm(motion(motion.duration / 2, 1))).__round__(6)  # cruising at W
     1.0
     """
+    return solve_path(
+        curve, *_problem(curve, omega_max, alpha_max, v_max, a_max, per_axis, grid, rtol)
+    )
+
+
+def _problem(curve, omega_max, alpha_max, v_max, a_max, per_axis, grid, rtol):
+    """:func:`time_optimal`'s arguments checked (a ``ValueError`` naming the bad one), as
+    :func:`solve_path` takes them: ``(channels, knots, limits, start, rtol)``."""
     tool = isinstance(curve, ToolPath)
     lo, hi, knots = check_curve(curve.orientation if tool else curve)
     _check_flag(per_axis, "per_axis")
@@ -381,7 +229,7 @@ def time_optimal(
                 "v_max and a_max limit a tool path's positions, and a Curve has "
                 "none: time a quatplan.ToolPath(positions, keys, ...)"
             )
-        return solve_path(curve, [orientation_channel(curve, knots)], knots, limits, start, rtol)
+        return [orientation_channel(curve, knots)], knots, limits, start, rtol
     if v_max is None or a_max is None:
         raise ValueError(
             "a ToolPath is timed within limits on its positions too: pass v_max "
@@ -398,7 +246,7 @@ def time_optimal(
         orientation_channel(curve.orientation, knots),
         position_channel(curve, knots, scale),
     ]
-    return solve_path(curve, channels, knots, limits, start, rtol)
+    return channels, knots, limits, start, rtol
 
 
 def solve_path(curve, channels, knots, limits, start: int, rtol: float) -> Motion:
@@ -414,8 +262,9 @@ def solve_path(curve, channels, knots, limits, start: int, rtol: float) -> Motio
         )
     grid = Grid(path, *path.grid(int(start)))
     caps = Caps()
+    most = max(MAX_INTERVALS, 100 * (len(knots) - 1))
     while True:
-        st, motion, stretch = _within(curve, grid, limits, rtol, caps)
+        st, motion, stretch = _within(curve, grid, limits, rtol, caps, LOCAL_GRID_FACTOR * most)
         duration = motion.duration * stretch
         # the same problem with every other grid point left out (no new evaluation): the
         # change of the duration bounds its error from above (the error is of the second
@@ -431,11 +280,7 @@ def solve_path(curve, channels, knots, limits, start: int, rtol: float) -> Motio
             abs(duration - coarse.duration()) / duration
             + float(motion._dt[st.transition].sum()) / motion._t[-1]
         )
-        if (
-            change <= rtol
-            or len(st.s) > max(MAX_INTERVALS, 100 * (len(knots) - 1))
-            or st.grid_.room().mean() < 0.5
-        ):
+        if change <= rtol or len(st.s) > most or st.grid_.room().mean() < 0.5:
             break
         grid = st.grid_.split(_where_to_halve(st, coarse, starts, merged, rtol))
         if grid is st.grid_:  # too short to cut anywhere it would

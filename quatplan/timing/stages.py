@@ -15,7 +15,8 @@ import numpy as np
 
 from .constraints import AccelerationLimit, VelocityLimit
 from .grid import Grid
-from .motion import _GAUSS_W, _GAUSS_X, Motion
+from .laws import _GAUSS_W, _GAUSS_X
+from .motion import Motion
 from .passes import controllable, forward, stage_bounds
 from .path import PathGeometry, PointGeometry, _angle
 
@@ -236,57 +237,15 @@ class Stages:
             r[exact[0], 0], r[exact[0], 1] = 0.0, 1.0
         x, acc = motion._at_fraction(i, r)
         vel = np.sqrt(x)
-        # intervals too short to halve where the geometry changes fast (a sharp turn, a
-        # minimum of the path's speed, a point where the motion meets an acceleration
-        # limit's speed): the motion itself is checked at 33 times, in up to OWN_CHECKS of
-        # them (where a path turns below the rounding of its parameter throughout, as c2's
-        # swing through a 3e-7 s interval at 84 s, 49,000 such intervals; the rest keep the
-        # interpolated check)
-        own = np.flatnonzero(
-            ~self.grid_.room()
-            & (self.delta > 0)
-            & (motion._exact | self.touch[:-1] | self.touch[1:] | (self.turn > SHARP_TURN))
-        )
-        if own.size > OWN_CHECKS:
-            own = np.sort(own[np.argsort(self.delta[own])[-OWN_CHECKS:]])
-        if own.size:
-            ii = np.repeat(own, 33)
-            tau = np.tile(np.linspace(0.0, 1.0, 33), own.size) * motion._dt[ii] * motion.scale
-            names = [c.name for c in self.grid_.path.channels]
-            evaluated = dict(
-                zip(names, motion._both_rates(ii, tau, range(len(names))), strict=True)
-            )
-        # Lagrange weights of the nodes r = 0, lam_m, 1 at r
-        m = self.lam[:, None]
-        l0 = (r - m) * (r - 1.0) / m
-        l1 = r * (r - 1.0) / (m * (m - 1.0))
-        l2 = r * (r - m) / (1.0 - m)
+        own, evaluated = self._own_checks(motion)
+        weights = _lagrange(r, self.lam[:, None])
         factor = np.ones(n)
         # every interval is judged, however short (a turn within 1e-13 of the path's arc,
         # squad_timed's beside a 1 ms interval, is real); one too short to halve is slowed
         # instead (Caps)
         resolved = self.delta > 0
         for lim in limits:
-            g, mid = self.grid[lim.channel], self.mids[lim.channel]
-
-            def at(v0, vm, v1):
-                return (
-                    l0[..., None] * v0[:, None, :]
-                    + l1[..., None] * vm[:, None, :]
-                    + l2[..., None] * v1[:, None, :]
-                )
-
-            w = at(g.w_right[:-1], mid.w, g.w_left[1:])
-            a = at(g.a_right[:-1], mid.a, g.a_left[1:])
-            if exact is not None:
-                # beside a point where the path's speed vanishes (a rest end, a cusp) its
-                # curvature does not interpolate: there the geometry at the points themselves,
-                # and at the two ends the grid's own (the stages' geometry: a turn at a grid
-                # point, where the motion meets its acceleration limit's speed, is checked)
-                rows, (we, ae) = exact[0], exact[2][lim.channel]
-                w[rows], a[rows] = we, ae
-                w[rows, 0], a[rows, 0] = g.w_right[rows], g.a_right[rows]
-                w[rows, 1], a[rows, 1] = g.w_left[rows + 1], g.a_left[rows + 1]
+            w, a = self._geometry(lim, weights, exact)
             if isinstance(lim, VelocityLimit):
                 values = w * vel[..., None]
             else:
@@ -301,6 +260,63 @@ class Stages:
                 f = np.sqrt(f)
             factor = np.maximum(factor, np.where(resolved, f, 1.0))
         return factor
+
+    def _own_checks(self, motion: Motion):
+        """``(own, evaluated)``: the intervals too short to halve where the geometry changes
+        fast (a sharp turn, a minimum of the path's speed, a point where the motion meets an
+        acceleration limit's speed), at most :data:`OWN_CHECKS` of them, and the motion's
+        rates at 33 times in each, ``{channel: (velocity, acceleration)}`` (None without
+        any). (Where a path turns below the rounding of its parameter throughout, as c2's
+        swing through a 3e-7 s interval at 84 s, there are 49,000 such intervals; the rest
+        keep the interpolated check.)"""
+        own = np.flatnonzero(
+            ~self.grid_.room()
+            & (self.delta > 0)
+            & (motion._exact | self.touch[:-1] | self.touch[1:] | (self.turn > SHARP_TURN))
+        )
+        if own.size > OWN_CHECKS:
+            own = np.sort(own[np.argsort(self.delta[own])[-OWN_CHECKS:]])
+        if not own.size:
+            return own, None
+        ii = np.repeat(own, 33)
+        tau = np.tile(np.linspace(0.0, 1.0, 33), own.size) * motion._dt[ii] * motion.scale
+        names = [c.name for c in self.grid_.path.channels]
+        return own, dict(zip(names, motion._both_rates(ii, tau, range(len(names))), strict=True))
+
+    def _geometry(self, lim, weights, exact):
+        """A limit's channel's rates per unit of arc length, ``(w, a)`` of shape (n, k, 3), at
+        the points of :meth:`excess`: interpolated with the Lagrange ``weights`` from each
+        interval's ends and collocation point, and where ``exact`` has them, its own."""
+        g, mid = self.grid[lim.channel], self.mids[lim.channel]
+        l0, l1, l2 = weights
+
+        def at(v0, vm, v1):
+            return (
+                l0[..., None] * v0[:, None, :]
+                + l1[..., None] * vm[:, None, :]
+                + l2[..., None] * v1[:, None, :]
+            )
+
+        w = at(g.w_right[:-1], mid.w, g.w_left[1:])
+        a = at(g.a_right[:-1], mid.a, g.a_left[1:])
+        if exact is not None:
+            # beside a point where the path's speed vanishes (a rest end, a cusp) its
+            # curvature does not interpolate: there the geometry at the points themselves,
+            # and at the two ends the grid's own (the stages' geometry: a turn at a grid
+            # point, where the motion meets its acceleration limit's speed, is checked)
+            rows, (we, ae) = exact[0], exact[2][lim.channel]
+            w[rows], a[rows] = we, ae
+            w[rows, 0], a[rows, 0] = g.w_right[rows], g.a_right[rows]
+            w[rows, 1], a[rows, 1] = g.w_left[rows + 1], g.a_left[rows + 1]
+        return w, a
+
+
+def _lagrange(r, m):
+    """The Lagrange weights of the nodes 0, ``m`` and 1 at ``r``."""
+    l0 = (r - m) * (r - 1.0) / m
+    l1 = r * (r - 1.0) / (m * (m - 1.0))
+    l2 = r * (r - m) / (1.0 - m)
+    return l0, l1, l2
 
 
 def _exact_geometry(stages, motion, r):
