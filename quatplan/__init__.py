@@ -53,9 +53,8 @@ from ._algebra import (
     rotate,
     rotation_angle,
 )
-from ._curve import (
-    METHODS,
-    Curve,
+from ._curve import METHODS, Curve
+from ._functional import (
     angular_acceleration,
     angular_velocity,
     angular_velocity_segments,

@@ -19,7 +19,7 @@ from .._algebra import (
     keys_from_axis_angles,
     normalize,
 )
-from .._curve import interpolate
+from .._functional import interpolate
 from .._hopf import hopf
 from .._squad import squad_controls
 from ..validation import as_float_array, check_keys, check_parameter
