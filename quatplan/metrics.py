@@ -78,7 +78,7 @@ def _jerk(curve, i: np.ndarray, h: np.ndarray) -> np.ndarray:
     near = np.where((s > 0)[:, None], a_hi, a_lo)
     one_sided = s[:, None] * (-3.0 * a_mid + 4.0 * near - far) / (2 * e)
     d = np.where(central[:, None], d, one_sided)
-    return np.linalg.norm(d, axis=-1) * np.take(curve._inv_dt, i)
+    return np.linalg.norm(d, axis=-1) * np.take(1.0 / curve.dt, i)
 
 
 def path_metrics(

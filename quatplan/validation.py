@@ -1,8 +1,18 @@
-"""Input checks shared by the public functions (and by the pose-file reader).
+"""Every check of quatplan's inputs, and the rules the checks share.
 
 Every public function of quatplan validates its arguments here, at the public edge, and raises a
 ``ValueError`` that names the argument, the offending index of a batch, and what was wrong.
 Private helpers elsewhere in the package (names starting with ``_``) skip these checks and say so.
+
+- arrays: :func:`as_float_array`, :func:`check_quaternion`, :func:`check_keys`,
+  :func:`check_times`, :func:`check_parameter`;
+- options: :func:`check_choice`, :func:`check_positive`, :func:`check_bool`,
+  :func:`angle_unit_scale`;
+- the timing's: :func:`check_curve` (the curve interface it takes), :func:`check_limit`
+  (within :data:`LIMIT_RANGE`);
+- the rules, for checks that report in their own terms (the pose-file reader names a file's
+  line, not an index): :func:`scaled_rows` (a norm that does not overflow), :func:`zero_norm`,
+  :func:`off_unit_norm`, :func:`first_not_increasing`.
 """
 
 from __future__ import annotations
@@ -119,13 +129,42 @@ def _checked_shape(arr: np.ndarray, name: str, last, min_ndim: int) -> np.ndarra
     return arr
 
 
+def scaled_rows(arr: np.ndarray):
+    """``(scaled, m, s)`` of the rows (last axis) of ``arr``: ``m`` the largest absolute
+    component of each, ``scaled`` the row divided by it (a zero row by 1) and ``s`` the norm
+    of ``scaled``. The row's norm is ``m * s`` and its unit row ``scaled / s``, and neither
+    overflows nor underflows on the way (``[1e200, 0, 0, 0]``: m = 1e200, s = 1). The one
+    way quatplan takes a norm that must not overflow. No validation.
+
+    Examples
+    --------
+    >>> scaled, m, s = scaled_rows(np.array([[3e200, 4e200], [0.0, 0.0]]))
+    >>> scaled.tolist(), m.tolist(), s.tolist()
+    ([[0.75, 1.0], [0.0, 0.0]], [4e+200, 0.0], [1.25, 0.0])
+    """
+    m = np.max(np.abs(arr), axis=-1)
+    scaled = arr / np.where(m > 0, m, 1.0)[..., None]
+    return scaled, m, np.linalg.norm(scaled, axis=-1)
+
+
+def zero_norm(n) -> np.ndarray:
+    """Which of the norms ``n`` count as zero: below :data:`ZERO_NORM_TOL` (a quaternion with
+    no rotation, an axis with no direction). The rule for every such check."""
+    return np.asarray(n) < ZERO_NORM_TOL
+
+
+def off_unit_norm(n) -> np.ndarray:
+    """Which of the norms ``n`` are not 1 for a unit quaternion: off by more than
+    :data:`UNIT_NORM_TOL` (NaN is not off; inf is). The rule for every such check."""
+    return np.abs(np.asarray(n) - 1.0) > UNIT_NORM_TOL
+
+
 def safe_norm(arr: np.ndarray) -> np.ndarray:
     """Euclidean norm over the last axis without overflow or underflow: the vector is scaled by
-    its largest absolute component first, so ``[1e200, 0, 0, 0]`` has norm 1e200, not inf.
-    No validation."""
-    m = np.max(np.abs(arr), axis=-1)
-    safe = np.where(m > 0, m, 1.0)
-    return m * np.linalg.norm(arr / safe[..., None], axis=-1)
+    its largest absolute component first (:func:`scaled_rows`), so ``[1e200, 0, 0, 0]`` has
+    norm 1e200, not inf. No validation."""
+    _, m, s = scaled_rows(arr)
+    return m * s
 
 
 def unit_rows(arr: np.ndarray, name: str, what: str) -> np.ndarray:
@@ -133,13 +172,11 @@ def unit_rows(arr: np.ndarray, name: str, what: str) -> np.ndarray:
 
     ``what`` names the thing in the message ("zero quaternion; it has no rotation").
     """
-    m = np.max(np.abs(arr), axis=-1)
+    scaled, m, s = scaled_rows(arr)
     zero = ~(m > 0)
     if zero.any():
         raise ValueError(f"{name}{first_bad_index(zero)} is a {what}")
-    scaled = arr / m[..., None]
-    n = np.linalg.norm(scaled, axis=-1)
-    return scaled / n[..., None]
+    return scaled / s[..., None]
 
 
 def angle_unit_scale(unit, name: str = "angle_unit") -> float:
@@ -171,18 +208,16 @@ def check_quaternion(q, name: str = "q", unit: bool = True, normalize: bool = Fa
         A new array (never a view of the caller's data).
     """
     arr = as_float_array(q, name, last=4)
-    # safe_norm and unit_rows in one: the same scaling by the largest component serves both
-    m = np.max(np.abs(arr), axis=-1)
-    scaled = arr / np.where(m > 0, m, 1.0)[..., None]
-    scaled_norm = np.linalg.norm(scaled, axis=-1)
+    # the norm and the unit rows from one scaling by the largest component
+    scaled, m, scaled_norm = scaled_rows(arr)
     n = m * scaled_norm
-    zero = n < ZERO_NORM_TOL
+    zero = zero_norm(n)
     if zero.any():
         raise ValueError(f"{name}{first_bad_index(zero)} is a zero quaternion; it has no rotation")
     if not (normalize or unit):
         return arr.copy()
     if not normalize:
-        off = np.abs(n - 1.0) > UNIT_NORM_TOL
+        off = off_unit_norm(n)
         if off.any():
             where = first_bad_index(off)
             bad_norm = float(n[tuple(np.argwhere(off)[0])]) if n.ndim else float(n)
@@ -213,6 +248,21 @@ TIME_SPAN_LIMIT = 1e50
 TIME_RESOLUTION = 1e-12
 
 
+def first_not_increasing(t) -> int | None:
+    """The index ``j`` of the first time that is not greater than the one before it
+    (``t[j] <= t[j - 1]``, or NaN), or None if ``t`` (1-D) increases strictly. The rule for
+    key times, in an array (:func:`check_times`) and in a file (:func:`quatplan.read_poses`).
+
+    Examples
+    --------
+    >>> first_not_increasing([0.0, 1.0, 1.0, 2.0]), first_not_increasing([0.0, 0.5])
+    (2, None)
+    """
+    with np.errstate(over="ignore", invalid="ignore"):
+        bad = ~(np.diff(t) > 0)
+    return int(np.argmax(bad)) + 1 if bad.any() else None
+
+
 def check_times(times, n_keys: int, name: str = "times", lines=None) -> np.ndarray:
     """Validate key times: shape ``(n_keys,)``, finite, strictly increasing, within range.
 
@@ -222,23 +272,20 @@ def check_times(times, n_keys: int, name: str = "times", lines=None) -> np.ndarr
     t = as_float_array(times, name)
     if t.shape != (n_keys,):
         raise ValueError(f"Expected {name} with shape ({n_keys},), one per key, got {t.shape}")
-    with np.errstate(over="ignore", invalid="ignore"):
-        dt = np.diff(t)
-    bad = ~(dt > 0)
-    if bad.any() and lines is not None:
-        j = int(np.argmax(bad)) + 1
+    j = first_not_increasing(t)
+    if j is not None and lines is not None:
         raise ValueError(
             f"line {int(lines[j])}: time {float(t[j])!r} is not greater than "
             f"{float(t[j - 1])!r} on line {int(lines[j - 1])}: key times must "
             "be strictly increasing"
         )
-    if bad.any():
-        j = int(np.argmax(bad)) + 1
+    if j is not None:
         raise ValueError(
             f"{name}[{j}] = {float(t[j])!r} is not greater than {name}[{j - 1}] = "
             f"{float(t[j - 1])!r}: key times must be strictly increasing"
         )
-    with np.errstate(over="ignore"):
+    with np.errstate(over="ignore", invalid="ignore"):
+        dt = np.diff(t)
         span = float(t[-1] - t[0])
     if not (1.0 / TIME_SPAN_LIMIT <= span <= TIME_SPAN_LIMIT):
         what = name if lines is None else f"lines {int(lines[0])} to {int(lines[-1])}: times"
@@ -316,3 +363,69 @@ def check_bool(value, name: str) -> bool:
     if not isinstance(value, (bool, np.bool_)):
         raise ValueError(f"Expected {name} to be True or False, got {_describe(value)}")
     return bool(value)
+
+
+#: The limits :func:`quatplan.time_optimal` accepts (rad/s and rad/s^2, or a tool path's length
+#: unit per second and per second squared): far beyond any arm's, where the squared speeds of
+#: the timing stay well inside double precision.
+LIMIT_RANGE = (1e-12, 1e12)
+
+
+def check_curve(curve):
+    """Validate the duck-typed curve interface the timing takes (:func:`quatplan.time_optimal`):
+    callable, with ``domain`` two finite numbers ``lo < hi`` and ``knots`` strictly increasing
+    from ``lo`` to ``hi``; return ``(lo, hi, knots)``."""
+    if not callable(curve):
+        raise ValueError(f"Expected curve to be callable as curve(u, order, ...), got {curve!r}")
+    for attr in ("domain", "knots"):
+        if not hasattr(curve, attr):
+            raise ValueError(
+                f"Expected curve to have a '{attr}' attribute (the interface of quatplan.Curve)"
+            )
+    try:
+        lo, hi = (float(v) for v in curve.domain)
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"Expected curve.domain to be two numbers (lo, hi), got {curve.domain!r}"
+        ) from None
+    if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
+        raise ValueError(f"Expected curve.domain with finite lo < hi, got {(lo, hi)!r}")
+    knots = as_float_array(curve.knots, "curve.knots")
+    if knots.ndim != 1 or knots.size < 2:
+        raise ValueError(f"Expected curve.knots of shape (n,) with n >= 2, got {knots.shape}")
+    if np.any(np.diff(knots) <= 0):
+        raise ValueError("Expected curve.knots to be strictly increasing")
+    if knots[0] != lo or knots[-1] != hi:
+        raise ValueError(
+            f"Expected curve.knots to start at curve.domain[0] = {lo:g} and end at "
+            f"curve.domain[1] = {hi:g}, got {knots[0]:g} .. {knots[-1]:g}"
+        )
+    return lo, hi, knots
+
+
+def check_limit(value, name: str, per_axis: bool, unit: str = "rad/s or rad/s^2") -> np.ndarray:
+    """Validate a limit of the timing (a velocity or an acceleration): positive, finite and
+    within :data:`LIMIT_RANGE` (``unit`` names its unit in the message); a number, or with
+    ``per_axis`` a number or 3 numbers, returned as shape (3,)."""
+    arr = as_float_array(value, name)
+    if per_axis:
+        if arr.shape not in ((), (3,)):
+            raise ValueError(
+                f"Expected {name} to be a number or 3 numbers (per axis), got shape {arr.shape}"
+            )
+        arr = np.broadcast_to(arr, (3,)).astype(float)
+    elif arr.shape != ():
+        raise ValueError(
+            f"Expected {name} to be a number (a limit on the norm; pass "
+            f"per_axis=True for per-axis limits), got shape {arr.shape}"
+        )
+    if np.any(arr <= 0):
+        raise ValueError(f"Expected {name} > 0, got {value!r}")
+    if np.any(arr < LIMIT_RANGE[0]) or np.any(arr > LIMIT_RANGE[1]):
+        raise ValueError(
+            f"Expected {name} between {LIMIT_RANGE[0]:g} and {LIMIT_RANGE[1]:g} "
+            f"({unit}), got {value!r}: quatplan times paths within these limits, "
+            "far beyond any arm's, where the squared speeds of the timing stay "
+            "well inside double precision"
+        )
+    return arr

@@ -239,3 +239,112 @@ def test_check_times_names_file_lines_when_given():
     with pytest.raises(ValueError, match=r"^lines 3 to 9: times span 1e\+60 "):
         check_times([0.0, 1.0, 1e60], 3, lines=lines)
     assert check_times([0.0, 1.0, 2.0], 3, lines=lines).tolist() == [0.0, 1.0, 2.0]
+
+
+# ---- the checks other modules share (pose files, timing, peers): one rule, one place ----------
+
+
+def test_scaled_rows_give_the_norm_and_the_unit_rows_without_overflow():
+    from quatplan.validation import scaled_rows
+
+    arr = np.array([[3e200, -4e200, 0, 0], [0, 0, 0, 0], [1e-300, 0, 0, 0], [1, 2, 2, 4]])
+    scaled, m, s = scaled_rows(arr)
+    assert m.tolist() == [4e200, 0.0, 1e-300, 4.0]
+    np.testing.assert_allclose(s, [1.25, 0.0, 1.0, 1.25], rtol=1e-15)
+    assert scaled[1].tolist() == [0.0] * 4  # a zero row divided by 1, not by 0
+    np.testing.assert_allclose(
+        scaled[[0, 2, 3]] / s[[0, 2, 3], None],
+        [[0.6, -0.8, 0, 0], [1, 0, 0, 0], [0.2, 0.4, 0.4, 0.8]],
+        rtol=1e-15,
+    )
+    # batched over leading axes
+    assert scaled_rows(np.ones((2, 3, 4)))[2].shape == (2, 3)
+
+
+def test_the_rules_of_zero_and_unit_norms():
+    from quatplan.validation import UNIT_NORM_TOL, ZERO_NORM_TOL, off_unit_norm, zero_norm
+
+    norms = np.array([0.0, 0.5 * ZERO_NORM_TOL, ZERO_NORM_TOL, 1.0, 1 + 0.5 * UNIT_NORM_TOL])
+    assert zero_norm(norms).tolist() == [True, True, False, False, False]
+    assert off_unit_norm(norms).tolist() == [True, True, True, False, False]
+    assert off_unit_norm([1 - 2 * UNIT_NORM_TOL, np.inf, np.nan]).tolist() == [True, True, False]
+    # the rules the array checks apply
+    with pytest.raises(ValueError, match=r"q is a zero quaternion"):
+        qp.normalize([0.5 * ZERO_NORM_TOL, 0, 0, 0])
+    with pytest.raises(ValueError, match=r"q has norm"):
+        qp.hopf([1 + 2 * UNIT_NORM_TOL, 0, 0, 0])
+
+
+def test_first_not_increasing():
+    from quatplan.validation import first_not_increasing
+
+    assert first_not_increasing([0.0, 1.0, 2.0]) is None
+    assert first_not_increasing([0.0, 1.0, 1.0, 0.5]) == 2
+    assert first_not_increasing([3.0, 2.0]) == 1
+    assert first_not_increasing([0.0, np.nan, 2.0]) == 1  # NaN is not greater
+    assert first_not_increasing([-1.7e308, 1.7e308, 1.8e308]) is None  # steps that overflow
+    assert first_not_increasing([5.0]) is None
+
+
+def test_check_limit():
+    from quatplan.validation import LIMIT_RANGE, check_limit
+
+    assert check_limit(2, "omega_max", False).tolist() == 2.0
+    assert check_limit(2.0, "omega_max", True).tolist() == [2.0, 2.0, 2.0]
+    assert check_limit([1, 2, 3], "alpha_max", True).tolist() == [1.0, 2.0, 3.0]
+    for bad, match in (
+        (0.0, r"^Expected omega_max > 0, got 0\.0$"),
+        ([1.0, 2.0], r"^Expected omega_max to be a number \(a limit on the norm; pass per_axis"),
+        (np.nan, r"^omega_max contains NaN or inf"),
+        (LIMIT_RANGE[1] * 10, r"^Expected omega_max between 1e-12 and 1e\+12 \(rad/s or rad/s"),
+    ):
+        with pytest.raises(ValueError, match=match):
+            check_limit(bad, "omega_max", False)
+    with pytest.raises(ValueError, match=r"a number or 3 numbers \(per axis\), got shape \(2,\)"):
+        check_limit([1.0, 2.0], "alpha_max", True)
+    with pytest.raises(ValueError, match=r"between 1e-12 and 1e\+12 \(mm/s\)"):
+        check_limit(1e-13, "v_max", False, "mm/s")
+    # the timing's own limits are these checks
+    with pytest.raises(ValueError, match=r"^Expected alpha_max > 0, got -1"):
+        qp.time_optimal(qp.Curve(KEYS, "slerp"), 1.0, -1)
+
+
+def test_check_curve():
+    from types import SimpleNamespace
+
+    from quatplan.validation import check_curve
+
+    curve = qp.Curve(KEYS, "squad", times=[0.0, 0.5, 2.0])
+    lo, hi, knots = check_curve(curve)
+    assert (lo, hi, knots.tolist()) == (0.0, 2.0, [0.0, 0.5, 2.0])
+
+    def fake(domain, knots):
+        return type("Fake", (), {"__call__": lambda *a: None, "domain": domain, "knots": knots})()
+
+    for bad, match in (
+        (KEYS, r"^Expected curve to be callable as curve\(u, order, \.\.\.\)"),
+        (SimpleNamespace(__call__=None), r"^Expected curve to be callable"),
+        (fake("ab", [0, 1]), r"^Expected curve.domain to be two numbers \(lo, hi\)"),
+        (fake((1.0, 0.0), [0, 1]), r"^Expected curve.domain with finite lo < hi"),
+        (fake((0.0, 1.0), [0.0]), r"^Expected curve.knots of shape \(n,\) with n >= 2"),
+        (fake((0.0, 1.0), [0.0, 0.0, 1.0]), r"^Expected curve.knots to be strictly increasing"),
+        (fake((0.0, 2.0), [0.0, 1.0]), r"^Expected curve.knots to start at curve.domain\[0\]"),
+    ):
+        with pytest.raises(ValueError, match=match):
+            check_curve(bad)
+    with pytest.raises(ValueError, match=r"^Expected curve to have a 'knots' attribute"):
+        check_curve(type("NoKnots", (), {"__call__": lambda *a: None, "domain": (0, 1)})())
+
+
+def test_flags_are_checked_alike_everywhere():
+    curve = qp.Curve(KEYS, "slerp")
+    for call in (
+        lambda: qp.time_optimal(curve, 1.0, 2.0, per_axis="yes"),
+        lambda: qp.uniform_scaling_duration(curve, 1.0, 2.0, per_axis="yes"),
+    ):
+        with pytest.raises(ValueError, match=r"^Expected per_axis to be True or False, got 'yes'$"):
+            call()
+    with pytest.raises(ValueError, match=r"^Expected normalize to be True or False, got 1$"):
+        qp.keys_from_format([[0.0, 0.0, 0.0]], "kuka", normalize=1)
+    with pytest.raises(ValueError, match=r"^Expected normalize to be True or False, got 'no'$"):
+        qp.read_poses("unread.csv", normalize="no")

@@ -256,8 +256,7 @@ def _times_problem(poses) -> str | None:
 def _limits_problem(args) -> str | None:
     """Why --omega-max or --alpha-max is out of the range quatplan times within, named as
     typed (in --angle-unit); None if neither is."""
-    from ..timing.solve import LIMIT_RANGE
-    from ..validation import ANGLE_UNITS
+    from ..validation import ANGLE_UNITS, LIMIT_RANGE
 
     f = ANGLE_UNITS[args.angle_unit]
     low, high = LIMIT_RANGE

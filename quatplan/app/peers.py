@@ -48,6 +48,7 @@ import operator
 import numpy as np
 
 import quatplan as qp
+from quatplan.validation import check_keys, check_times
 
 try:
     import interpolatepy as _ip
@@ -66,13 +67,10 @@ def _require():
 
 
 def _keys_and_times(keys, times):
-    k = np.asarray(keys, dtype=float)
-    if k.ndim != 2 or k.shape[1] != 4 or len(k) < 2:
-        raise ValueError(f"Expected keys of shape (n, 4) with n >= 2, got shape {k.shape}")
-    k = qp.hemisphere_consistent(qp.normalize(k))
-    t = np.arange(len(k), dtype=float) if times is None else np.asarray(times, dtype=float)
-    if t.shape != (len(k),) or not np.all(np.diff(t) > 0):
-        raise ValueError(f"Expected times to be {len(k)} strictly increasing values, got {t!r}")
+    """The keys (normalised, hemisphere-consistent) and their times (default ``0 .. n-1``),
+    checked as quatplan's own curves check them (:mod:`quatplan.validation`)."""
+    k = qp.hemisphere_consistent(check_keys(keys, "keys", normalize=True))
+    t = np.arange(len(k), dtype=float) if times is None else check_times(times, len(k))
     return k, t
 
 

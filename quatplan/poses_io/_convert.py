@@ -7,24 +7,26 @@ import math
 
 import numpy as np
 
-from ..validation import UNIT_NORM_TOL, ZERO_NORM_TOL, as_float_array
+from ..validation import (
+    UNIT_NORM_TOL,
+    ZERO_NORM_TOL,
+    as_float_array,
+    check_bool,
+    off_unit_norm,
+    scaled_rows,
+    zero_norm,
+)
 from ._formats import _EULER, _check_format_name
 from ._refusals import _RowError
 
 
-def _scaled_norm(v):
-    """(m, s) with ``||v|| = m * s`` and ``v / m`` of norm ``s``: no overflow, no underflow."""
-    m = np.max(np.abs(v), axis=-1)
-    safe = np.where(m > 0, m, 1.0)
-    s = np.linalg.norm(v / safe[:, None], axis=-1)
-    return m, s, safe
-
-
 def _quaternions(q, normalize):
-    m, s, safe = _scaled_norm(q)
+    """Unit quaternions from rows (n, 4) that must be unit (unless ``normalize``) and not zero,
+    by :mod:`quatplan.validation`'s rules; a refusal names its row."""
+    scaled, m, s = scaled_rows(q)
     with np.errstate(over="ignore"):
         n = m * s  # inf only beyond 1.8e308: still not 1
-    zero = n < ZERO_NORM_TOL
+    zero = zero_norm(n)
     if zero.any():
         i = int(np.argmax(zero))
         raise _RowError(
@@ -34,7 +36,7 @@ def _quaternions(q, normalize):
             if m[i] == 0
             else f"zero quaternion: its norm {n[i]:.3g} is below {ZERO_NORM_TOL:g}",
         )
-    off = np.abs(n - 1.0) > UNIT_NORM_TOL
+    off = off_unit_norm(n)
     if off.any() and not normalize:
         i = int(np.argmax(off))
         shown = f"{n[i]:.7g}" if math.isfinite(n[i]) else "over 1.8e308"
@@ -43,23 +45,24 @@ def _quaternions(q, normalize):
             f"quaternion norm {shown}, not 1 (tolerance {UNIT_NORM_TOL:g}); "
             "pass --normalize (normalize=True) to accept values rounded in print",
         )
-    return q / safe[:, None] / s[:, None]
+    return scaled / s[:, None]
 
 
 def _unit_axes(axis):
-    m, s, safe = _scaled_norm(axis)
+    """Unit axes from rows (n, 3), none of them zero; a refusal names its row."""
+    scaled, m, s = scaled_rows(axis)
     with np.errstate(over="ignore"):
         n = m * s
-    zero = n < ZERO_NORM_TOL
+    zero = zero_norm(n)
     if zero.any():
         i = int(np.argmax(zero))
         raise _RowError(i, "zero rotation axis; an axis needs a direction")
-    return axis / safe[:, None] / s[:, None]
+    return scaled / s[:, None]
 
 
 def _rotvecs_reduced(v):
     """Rotation vectors with the same rotation and angle in [0, 4 pi): no overflow in scipy."""
-    m, s, safe = _scaled_norm(v)
+    scaled, m, s = scaled_rows(v)
     with np.errstate(over="ignore"):
         angle = m * s
     bad = ~np.isfinite(angle)
@@ -68,7 +71,7 @@ def _rotvecs_reduced(v):
             int(np.argmax(bad)),
             "the rotation vector is too long: its length overflows (over 1.8e308)",
         )
-    unit = v / safe[:, None] / np.where(s > 0, s, 1.0)[:, None]
+    unit = scaled / np.where(s > 0, s, 1.0)[:, None]
     return unit * np.fmod(angle, 4 * np.pi)[:, None]
 
 
@@ -157,8 +160,7 @@ def keys_from_format(values, format, normalize: bool = False) -> np.ndarray:
     array([0., 0., 0., 1.])
     """
     spec = _check_format_name(format)
-    if not isinstance(normalize, (bool, np.bool_)):
-        raise ValueError(f"Expected normalize to be True or False, got {normalize!r}")
+    check_bool(normalize, "normalize")
     arr = as_float_array(values, "values", last=len(spec.columns))
     flat = arr.reshape(-1, len(spec.columns))
     try:

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..validation import check_bool
 from ._convert import _convert_checked
 from ._formats import _check_format_name
 from ._header import _before_header, _read_header
@@ -149,8 +150,7 @@ def _check_arguments(path, format, normalize, max_poses, length_unit):
     the path as a str, for messages."""
     if format is not None:
         _check_format_name(format)
-    if not isinstance(normalize, (bool, np.bool_)):
-        raise ValueError(f"Expected normalize to be True or False, got {normalize!r}")
+    check_bool(normalize, "normalize")
     if length_unit is not None and (
         not isinstance(length_unit, str) or length_unit not in LENGTH_UNITS
     ):

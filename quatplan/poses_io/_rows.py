@@ -8,6 +8,7 @@ import re
 
 import numpy as np
 
+from ..validation import first_not_increasing
 from ._formats import POSITION_COLUMNS, TIME_COLUMN
 from ._refusals import MAX_CELL_CHARS, PosesError
 
@@ -86,11 +87,8 @@ def _times(arr, names, k, timing, source, line_arr):
     times = arr[:, k + names[k:].index(TIME_COLUMN)].copy()
     if timing[2] != 1.0:
         times /= timing[2]
-    with np.errstate(over="ignore"):
-        steps = np.diff(times)
-    bad = np.flatnonzero(steps <= 0)
-    if bad.size:
-        j = int(bad[0]) + 1
+    j = first_not_increasing(times)
+    if j is not None:
         raise PosesError(
             source,
             int(line_arr[j]),

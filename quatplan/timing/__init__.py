@@ -21,10 +21,11 @@ have closed forms. One module per idea:
 - :mod:`~quatplan.timing.solve`: :func:`time_optimal` (the arguments, the refinement).
 """
 
+from ..validation import LIMIT_RANGE
 from .constraints import AccelerationLimit, VelocityLimit
 from .motion import Motion
 from .path import KINK_ANGLE, Channel, PathGeometry
-from .solve import LIMIT_RANGE, time_optimal, uniform_scaling_duration
+from .solve import time_optimal, uniform_scaling_duration
 
 __all__ = [
     "KINK_ANGLE",

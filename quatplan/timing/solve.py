@@ -28,7 +28,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..toolpath import ToolPath
-from ..validation import as_float_array, check_positive
+from ..validation import LIMIT_RANGE as LIMIT_RANGE  # (its home is quatplan.validation)
+from ..validation import check_bool, check_curve, check_limit, check_positive
 from .channels import orientation_channel, position_channel
 from .constraints import AccelerationLimit, VelocityLimit
 from .grid import Grid, coarsened
@@ -37,9 +38,6 @@ from .motion import Motion
 from .path import PathGeometry
 from .stages import Caps, Stages
 
-#: The limits time_optimal accepts (rad/s and rad/s^2): far beyond any arm's, where the
-#: squared speeds of the timing stay well inside double precision.
-LIMIT_RANGE = (1e-12, 1e12)
 #: A path that turns by less than this (rad) does not turn: its rates are rounding noise (the
 #: logarithm of a near-identity quaternion is accurate to about 1e-8 rad), and there is
 #: nothing to time.
@@ -53,67 +51,6 @@ LOCAL_GRID_FACTOR = 2
 #: Default relative tolerance of the duration: the refinement stops when doubling the grid
 #: changes it by less than this (the timing issue asks for 0.05% of the converged optimum).
 RTOL = 4e-4
-
-
-def check_curve(curve):
-    """Check the duck-typed curve interface; return ``(lo, hi, knots)``."""
-    if not callable(curve):
-        raise ValueError(f"Expected curve to be callable as curve(u, order, ...), got {curve!r}")
-    for attr in ("domain", "knots"):
-        if not hasattr(curve, attr):
-            raise ValueError(
-                f"Expected curve to have a '{attr}' attribute (the interface of quatplan.Curve)"
-            )
-    try:
-        lo, hi = (float(v) for v in curve.domain)
-    except (TypeError, ValueError):
-        raise ValueError(
-            f"Expected curve.domain to be two numbers (lo, hi), got {curve.domain!r}"
-        ) from None
-    if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
-        raise ValueError(f"Expected curve.domain with finite lo < hi, got {(lo, hi)!r}")
-    knots = as_float_array(curve.knots, "curve.knots")
-    if knots.ndim != 1 or knots.size < 2:
-        raise ValueError(f"Expected curve.knots of shape (n,) with n >= 2, got {knots.shape}")
-    if np.any(np.diff(knots) <= 0):
-        raise ValueError("Expected curve.knots to be strictly increasing")
-    if knots[0] != lo or knots[-1] != hi:
-        raise ValueError(
-            f"Expected curve.knots to start at curve.domain[0] = {lo:g} and end at "
-            f"curve.domain[1] = {hi:g}, got {knots[0]:g} .. {knots[-1]:g}"
-        )
-    return lo, hi, knots
-
-
-def check_limit(value, name: str, per_axis: bool, unit: str = "rad/s or rad/s^2") -> np.ndarray:
-    """A positive finite limit: a scalar, or (per axis) a scalar or 3 numbers -> shape (3,)."""
-    arr = as_float_array(value, name)
-    if per_axis:
-        if arr.shape not in ((), (3,)):
-            raise ValueError(
-                f"Expected {name} to be a number or 3 numbers (per axis), got shape {arr.shape}"
-            )
-        arr = np.broadcast_to(arr, (3,)).astype(float)
-    elif arr.shape != ():
-        raise ValueError(
-            f"Expected {name} to be a number (a limit on the norm; pass "
-            f"per_axis=True for per-axis limits), got shape {arr.shape}"
-        )
-    if np.any(arr <= 0):
-        raise ValueError(f"Expected {name} > 0, got {value!r}")
-    if np.any(arr < LIMIT_RANGE[0]) or np.any(arr > LIMIT_RANGE[1]):
-        raise ValueError(
-            f"Expected {name} between {LIMIT_RANGE[0]:g} and {LIMIT_RANGE[1]:g} "
-            f"({unit}), got {value!r}: quatplan times paths within these limits, "
-            "far beyond any arm's, where the squared speeds of the timing stay "
-            "well inside double precision"
-        )
-    return arr
-
-
-def _check_flag(value, name: str) -> None:
-    if not isinstance(value, (bool, np.bool_)):
-        raise ValueError(f"Expected {name} to be True or False, got {value!r}")
 
 
 def time_optimal(
@@ -208,7 +145,7 @@ def _problem(curve, omega_max, alpha_max, v_max, a_max, per_axis, grid, rtol):
     :func:`solve_path` takes them: ``(channels, knots, limits, start, rtol)``."""
     tool = isinstance(curve, ToolPath)
     lo, hi, knots = check_curve(curve.orientation if tool else curve)
-    _check_flag(per_axis, "per_axis")
+    check_bool(per_axis, "per_axis")
     W = check_limit(omega_max, "omega_max", per_axis)
     A = check_limit(alpha_max, "alpha_max", per_axis)
     start = (
@@ -340,7 +277,7 @@ def uniform_scaling_duration(curve, omega_max, alpha_max, *, per_axis=False, sam
         Seconds.
     """
     lo, hi, knots = check_curve(curve)
-    _check_flag(per_axis, "per_axis")
+    check_bool(per_axis, "per_axis")
     W = check_limit(omega_max, "omega_max", per_axis)
     A = check_limit(alpha_max, "alpha_max", per_axis)
     if samples is not None and (
