@@ -80,6 +80,11 @@ scaled before the norm, rotation vectors and axis angles are reduced (modulo 4 p
 before scipy sees them.
 """
 
+# The reader by job: _formats (the table above, as data), _units (length and time units),
+# _refusals (the limits and the errors), _text (bytes -> text -> lines -> cells), _header (the
+# header: the lines before it, its names, its time column), _sniff (the format the header
+# fits), _rows (cells -> numbers, the times, the positions), _read (read_poses, the steps in
+# order), _convert (rows -> keys) and _write (keys -> rows, the samples written back).
 from ._convert import from_scipy, keys_from_format
 from ._formats import _EULER as _EULER  # the reader's internals, for tests and the check page
 from ._formats import _FORMATS as _FORMATS
