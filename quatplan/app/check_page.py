@@ -567,7 +567,7 @@ def analyse_poses(
     f = angle_unit_scale(angle_unit)
     limits = None
     if omega_max is not None:
-        from ..validation import check_limit
+        from ..timing.solve import check_limit
 
         limits = (
             float(check_limit(omega_max, "omega_max", False)),

@@ -256,7 +256,8 @@ def _times_problem(poses) -> str | None:
 def _limits_problem(args) -> str | None:
     """Why --omega-max or --alpha-max is out of the range quatplan times within, named as
     typed (in --angle-unit); None if neither is."""
-    from ..validation import ANGLE_UNITS, LIMIT_RANGE
+    from ..timing.solve import LIMIT_RANGE
+    from ..validation import ANGLE_UNITS
 
     f = ANGLE_UNITS[args.angle_unit]
     low, high = LIMIT_RANGE
