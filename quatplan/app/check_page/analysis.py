@@ -142,7 +142,7 @@ def _checked_limits(omega_max, alpha_max, v_max, a_max, has_positions, spacing, 
     """``(limits, linear_limits)``, each a pair of floats or None, once the options that go
     together, the spacing and the angle unit are checked; ValueError otherwise."""
     from ..._spacing import SPACINGS
-    from ...timing.solve import check_limit
+    from ...validation import check_limit
 
     if (omega_max is None) != (alpha_max is None):
         raise ValueError("Expected omega_max and alpha_max together (both or neither)")
