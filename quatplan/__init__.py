@@ -53,6 +53,7 @@ from ._algebra import (
     rotate,
     rotation_angle,
 )
+from ._chart import ChartCurve
 from ._curve import METHODS, Curve
 from ._functional import (
     angular_acceleration,
@@ -105,6 +106,7 @@ __all__ = [
     "SMOOTH_RTOL",
     "UNIT_NORM_TOL",
     "C2Curve",
+    "ChartCurve",
     "Curve",
     "HoldExcursion",
     "KnotSmoothness",

@@ -38,9 +38,9 @@ from __future__ import annotations
 import numpy as np
 
 from ._algebra import HOLD_TOL, _conjugate, _multiply, _rotate, _rotation_angle
-from ._curve import ChartCurve
+from ._chart import ChartCurve
 from ._spline import slope_system, tridiagonal_solve
-from .so3 import jr_dot, jr_inv, quaternion_to_rotvec, rotvec_to_quaternion
+from .so3 import jr_dot, jr_inv, quaternion_to_rotvec
 from .validation import check_choice, check_positive
 
 ENDS = ("rest", "natural")
@@ -225,10 +225,9 @@ class C2Curve(ChartCurve):
             p[end] = np.take(self._end, i[end], axis=0)
         return p, dp, ddp
 
-    def _values(self, i, h):
-        p, _, _ = self._phi(i, h, 0)
-        return _multiply(np.take(self.keys, i, axis=0), rotvec_to_quaternion(p))
-
     def _chart(self, i, h, derivatives):
+        """The chart of :class:`quatplan.ChartCurve`: about each segment's first key, in ``h``
+        (so ``inv`` is 1 / dt)."""
         p, dp, ddp = self._phi(i, h, derivatives)
-        return (np.take(self.keys, i, axis=0), p, dp, ddp, np.take(self._inv_dt, i)[:, None])
+        inv = np.take(self._inv_dt, i)[:, None] if derivatives else None
+        return np.take(self.keys, i, axis=0), p, dp, ddp, inv

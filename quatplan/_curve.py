@@ -29,8 +29,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-from ._algebra import _hemisphere_consistent, _multiply, _rotate
-from .so3 import body_rates, rotvec_to_quaternion
+from ._algebra import _hemisphere_consistent
 from .validation import (
     check_bool,
     check_choice,
@@ -181,9 +180,7 @@ class Curve:
         check_bool(shortest_path, "shortest_path")
         self.normalize = check_bool(normalize, "normalize")
         self.shortest_path = bool(shortest_path)
-        k = check_keys(keys, "keys", normalize=normalize)
-        if shortest_path:
-            k = _hemisphere_consistent(k)
+        k = self._prepare_keys(check_keys(keys, "keys", normalize=normalize), shortest_path)
         self.keys = k
         self.n_keys = len(k)
         self.times = None if times is None else check_times(times, len(k))
@@ -199,6 +196,13 @@ class Curve:
         self._setup(**options)
 
     # ---- what a method implements -------------------------------------------------------
+
+    def _prepare_keys(self, keys: np.ndarray, shortest_path: bool) -> np.ndarray:
+        """The keys the curve passes through (:attr:`keys`), from the validated unit keys
+        (n, 4), before :meth:`_setup`: hemisphere-consistent with ``shortest_path``
+        (:func:`quatplan.hemisphere_consistent`), else as given. A method whose keys need
+        more (a choice of sign of its own) overrides it."""
+        return _hemisphere_consistent(keys) if shortest_path else keys
 
     def _setup(self, **options):
         """Build what the method needs from ``self.keys`` and ``self.knots``."""
@@ -361,42 +365,3 @@ def as_curve(keys, method=None, times=None, **options) -> Curve:
             )
         return keys
     return Curve(keys, "squad" if method is None else method, times, **options)
-
-
-class ChartCurve(Curve):
-    r"""A curve :math:`q = K\,\exp(\varphi/2)` in the rotation-vector chart of a base
-    quaternion ``K`` per sample (or of the identity), with :math:`\varphi` and its first two
-    derivatives in closed form: the rates are :func:`quatplan.so3.body_rates` of them, rotated
-    to the world by ``q`` where asked. A subclass defines :meth:`_chart`."""
-
-    analytic_acceleration = True
-
-    def _chart(self, i, h, derivatives):
-        """``(base, phi, dphi, ddphi, inv)`` on segments ``i`` at local ``h``: ``base`` the
-        quaternions (N, 4) the chart is about (``None``: the identity), the derivatives up to
-        ``derivatives`` (the others ``None``) per unit of a parameter that is ``1 / inv`` units
-        of the curve's (``inv`` (N, 1), or ``None``: the curve's own)."""
-        raise NotImplementedError
-
-    def _both(self, i, h, frame, acceleration=True):
-        base, phi, dphi, ddphi, inv = self._chart(i, h, 2 if acceleration else 1)
-        w, a = body_rates(phi, dphi, ddphi if acceleration else None)
-        if inv is not None:
-            w = w * inv
-            a = a * inv**2 if acceleration else None
-        if frame == "world":
-            q = rotvec_to_quaternion(phi)
-            if base is not None:
-                q = _multiply(base, q)
-            w = _rotate(q, w)
-            a = _rotate(q, a) if acceleration else None
-        return w, a
-
-    def _omega(self, i, h, frame):
-        return self._both(i, h, frame, False)[0]
-
-    def _alpha(self, i, h, frame):
-        return self._both(i, h, frame)[1]
-
-    def _omega_alpha(self, i, h, frame):
-        return self._both(i, h, frame)

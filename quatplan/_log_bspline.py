@@ -59,9 +59,8 @@ from ._algebra import (
     _is_minus_one,
     _log_vec,
 )
-from ._curve import ChartCurve
+from ._chart import ChartCurve
 from ._spline import cubic_pieces, slope_system, tridiagonal_solve
-from .so3 import rotvec_to_quaternion
 from .validation import check_choice
 
 #: |w| of a step's relative rotation below which the step is a half turn (a tie: both signs of
@@ -140,22 +139,19 @@ class LogBSplineCurve(ChartCurve):
     options = ("ends",)
     analytic_acceleration = True
 
-    def __init__(
-        self, keys, method=None, times=None, *, shortest_path=True, normalize=False, **options
-    ):
-        super().__init__(keys, method, times, shortest_path=False, normalize=normalize, **options)
-        if shortest_path:
-            k = self.keys * _canonical_sign(self.keys[:1])[:, None]
-            self.keys = _away_from_minus_one_at_ties(_hemisphere_consistent(k))
-            self.shortest_path = True
-        self._build()
+    def _prepare_keys(self, keys, shortest_path):
+        """With ``shortest_path``: the first key's scalar part non-negative, the sequence
+        hemisphere-consistent, and -1 avoided where a half turn leaves the sign free (the
+        logarithms depend on the signs); else the keys as given."""
+        if not shortest_path:
+            return keys
+        k = keys * _canonical_sign(keys[:1])[:, None]
+        return _away_from_minus_one_at_ties(_hemisphere_consistent(k))
 
     def _setup(self, ends="natural"):
-        self.ends = check_choice(ends, "ends", ENDS)
-
-    def _build(self):
         from scipy.interpolate import make_interp_spline
 
+        self.ends = check_choice(ends, "ends", ENDS)
         k = self.keys
         minus_one = _is_minus_one(k)
         if minus_one.any():
@@ -200,9 +196,8 @@ class LogBSplineCurve(ChartCurve):
         p, dp, ddp = cubic_pieces(self._coef, i, h * np.take(self.dt, i))
         return 2.0 * p, 2.0 * dp, 2.0 * ddp
 
-    def _values(self, i, h):
-        return rotvec_to_quaternion(self._phi(i, h)[0])
-
     def _chart(self, i, h, derivatives):
+        """The chart of :class:`quatplan.ChartCurve`: about the identity, in the parameter
+        since each segment's first key."""
         phi, dphi, ddphi = self._phi(i, h)
         return None, phi, dphi, ddphi, None

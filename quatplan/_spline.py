@@ -33,10 +33,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._algebra import _cross, _multiply, _rotation_angle
-from ._curve import ChartCurve
+from ._algebra import _cross, _rotation_angle
+from ._chart import ChartCurve
 from .smoothness import knot_jumps, knots_clearly_c2
-from .so3 import rotvec_to_quaternion
 
 #: The smoothness tolerance of the check (that of :func:`quatplan.knot_smoothness`): a converged
 #: scipy spline is continuous to ~1e-9 relative (its solver tolerance), a failed one by O(1).
@@ -276,16 +275,10 @@ class SplineCurve(ChartCurve):
             )
         self._check()
 
-    def _phi(self, i, h):
-        """Rotation vector and its first two time derivatives on segments ``i`` at ``h``."""
-        return cubic_pieces(self._coef, i, h * np.take(self.dt, i))
-
-    def _values(self, i, h):
-        p, _, _ = self._phi(i, h)
-        return _multiply(np.take(self.keys, i, axis=0), rotvec_to_quaternion(p))
-
     def _chart(self, i, h, derivatives):
-        p, dp, ddp = self._phi(i, h)
+        """The chart of :class:`quatplan.ChartCurve`: scipy's rotation vector about each
+        segment's first key and its first two derivatives in the time since that key."""
+        p, dp, ddp = cubic_pieces(self._coef, i, h * np.take(self.dt, i))
         return np.take(self.keys, i, axis=0), p, dp, ddp, None
 
     def _check(self):
