@@ -66,6 +66,7 @@ from ._hopf import construction_curve, hopf, hopf_curve, hopf_fibre, hopf_veloci
 from ._slerp import slerp
 from ._spacing import centripetal_times
 from ._squad import squad_controls, squad_segment, squad_timed_controls
+from .kinks import knot_kinds
 from .metrics import (
     MethodComparison,
     PathMetrics,
@@ -148,6 +149,7 @@ __all__ = [
     "inverse",
     "keys_from_axis_angles",
     "keys_from_format",
+    "knot_kinds",
     "knot_smoothness",
     "log",
     "multiply",

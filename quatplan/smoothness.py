@@ -38,6 +38,7 @@ from ._algebra import HOLD_TOL, _cross, _rotate, _rotation_angle
 from ._curve import as_curve
 from ._geometry import vector_angle
 from ._hopf import _relabel
+from .kinks import knot_kinds
 from .validation import angle_unit_scale, check_positive
 
 #: Default relative tolerance for calling a knot C1 or C2 smooth.
@@ -72,6 +73,9 @@ class KnotSmoothness:
     c1: bool
     c2: bool
     rtol: float = SMOOTH_RTOL
+    #: :func:`quatplan.knot_kinds` of the knot: "smooth" (C1), "speed jump", "corner" (the
+    #: direction of the angular velocity jumps: the arm must stop) or "rest"
+    kind: str = "smooth"
 
     @property
     def hopf_tangent_angle_deg(self) -> float:
@@ -131,6 +135,19 @@ class SmoothnessReport:
         if self.c1:
             return "C1, not C2 at knot(s) " + ", ".join(str(k.knot) for k in self.knots if not k.c2)
         return "kinks (not C1) at knot(s) " + ", ".join(str(k.knot) for k in self.knots if not k.c1)
+
+    @property
+    def corners(self) -> list:
+        """The knots that are not C1 where the direction of the angular velocity jumps (or it
+        is zero on one side only): a motion along the path must stop there
+        (:func:`quatplan.knot_kinds`)."""
+        return [k for k in self.knots if k.kind == "corner"]
+
+    @property
+    def speed_jumps(self) -> list:
+        """The knots that are not C1 where only the angular speed jumps (its direction is
+        continuous): a motion timed along the path passes them."""
+        return [k for k in self.knots if k.kind == "speed jump"]
 
     @property
     def max_hold_excursion(self) -> float:
@@ -436,38 +453,58 @@ def knot_smoothness(
     >>> rep.c1, round(rep[0].omega_jump, 3), rep.verdict
     (False, 2.038, 'kinks (not C1) at knot(s) 1')
     """
+    _check_rtol(rtol)
+    curve = as_curve(keys, method, times, **options)
+    holds = hold_excursions(curve, hold_tol=hold_tol)
+    peaks = segment_peaks(curve)
+    scale_w, scale_a = curve_scales(curve, peaks=peaks)
+    return SmoothnessReport(
+        method=curve.method,
+        knots=_knot_records(curve, float(rtol), peaks) if curve.n_keys >= 3 else [],
+        rtol=float(rtol),
+        param=curve.param,
+        holds=holds,
+        scale_omega=scale_w,
+        scale_alpha=scale_a,
+    )
+
+
+def _check_rtol(rtol):
     if (
         isinstance(rtol, bool)
         or not isinstance(rtol, (int, float))
         or not (np.isfinite(rtol) and rtol >= 0)
     ):
         raise ValueError(f"Expected rtol to be a finite number >= 0, got {rtol!r}")
-    curve = as_curve(keys, method, times, **options)
-    n = curve.n_keys
-    holds = hold_excursions(curve, hold_tol=hold_tol)
-    peaks = segment_peaks(curve)
-    scale_w, scale_a = curve_scales(curve, peaks=peaks)
-    if n < 3:
-        return SmoothnessReport(
-            method=curve.method,
-            knots=[],
-            rtol=rtol,
-            param=curve.param,
-            holds=holds,
-            scale_omega=scale_w,
-            scale_alpha=scale_a,
-        )
-    wl, wr, al, ar, wj, aj, wjr, ajr, c1, c2 = knot_jumps(curve, rtol, peaks)
-    left = np.arange(n - 2)
-    ql = curve.on_segments(left, np.ones(n - 2), 0)
-    qr = curve.on_segments(left + 1, np.zeros(n - 2), 0)
-    # Hopf image velocity: the relabelled velocity of the body y axis, omega x R(q) e_y
+
+
+def _hopf_tangent_angles(curve, wl: np.ndarray, wr: np.ndarray) -> np.ndarray:
+    """The angle between the incoming and outgoing tangents of the Hopf image at each
+    interior knot, from the one-sided world angular velocities ``wl, wr`` there (the Hopf
+    image's velocity is the relabelled velocity of the body y axis, omega x R(q) e_y); NaN
+    where the image is stationary on one side."""
+    m = curve.n_keys - 2
+    left = np.arange(m)
+    ql = curve.on_segments(left, np.ones(m), 0)
+    qr = curve.on_segments(left + 1, np.zeros(m), 0)
     ey = np.array([0.0, 1.0, 0.0])
     hl = _relabel(_cross(wl, _rotate(ql, ey)))
     hr = _relabel(_cross(wr, _rotate(qr, ey)))
-    ang = vector_angle(hl, hr, np.maximum(np.linalg.norm(wl, axis=-1), np.linalg.norm(wr, axis=-1)))
+    return vector_angle(
+        hl, hr, np.maximum(np.linalg.norm(wl, axis=-1), np.linalg.norm(wr, axis=-1))
+    )
+
+
+def _knot_records(curve, rtol: float, peaks) -> list:
+    """:class:`KnotSmoothness` of every interior knot of ``curve`` (n >= 3 keys): its jumps
+    and verdicts (:func:`knot_jumps`), its Hopf tangent angle and its kind
+    (:func:`quatplan.knot_kinds` of its one-sided angular velocities and its C1 verdict, a
+    speed at the level of rounding at rest)."""
+    wl, wr, al, ar, wj, aj, wjr, ajr, c1, c2 = knot_jumps(curve, rtol, peaks)
+    ang = _hopf_tangent_angles(curve, wl, wr)
+    kinds = knot_kinds(wl, wr, c1, ROUNDING_OMEGA / np.minimum(curve.dt[:-1], curve.dt[1:]))
     u = curve.knots[1:-1]
-    knots = [
+    return [
         KnotSmoothness(
             knot=int(m + 1),
             u=float(u[m]),
@@ -482,16 +519,8 @@ def knot_smoothness(
             hopf_tangent_angle=float(ang[m]),
             c1=bool(c1[m]),
             c2=bool(c2[m]),
-            rtol=float(rtol),
+            rtol=rtol,
+            kind=str(kinds[m]),
         )
-        for m in range(n - 2)
+        for m in range(len(u))
     ]
-    return SmoothnessReport(
-        method=curve.method,
-        knots=knots,
-        rtol=float(rtol),
-        param=curve.param,
-        holds=holds,
-        scale_omega=scale_w,
-        scale_alpha=scale_a,
-    )

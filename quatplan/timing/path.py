@@ -17,9 +17,10 @@ curvature :math:`\kappa = |w_s \times a_s| / |w_s|^3`.
   than :data:`PILOT_TURN` between two samples, so that a sharp turn inside a segment is seen;
   an interval that keeps turning by more than a right angle down to :data:`CUSP_WIDTH` of its
   segment holds a *cusp* (the path stops and goes back);
-- the *stops*: knots where the direction of travel jumps by more than :data:`KINK_ANGLE`
-  (a corner: the motion must come to rest), judged at each knot by its own one-sided
-  directions, through any stretch that does not move (a held pose), and the cusps;
+- the *stops*: the corners of :func:`quatplan.knot_kinds`, knots where the direction of
+  travel jumps by more than :data:`~quatplan.kinks.KINK_ANGLE` (the motion must come to rest),
+  judged at each knot by its own one-sided directions, through any stretch that does not move
+  (a held pose), and the cusps;
 - the *grid* (:meth:`PathGeometry.grid`): the knots, the cusps, and points spread evenly in
   a measure that is half arc length and half turning of the direction of travel.
 
@@ -33,6 +34,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+# the stop rule and its angle live with the knots' kinds (quatplan.kinks); KINK_ANGLE and
+# _angle keep their names here (quatplan.timing exports KINK_ANGLE, the stages use _angle)
+from ..kinks import KINK_ANGLE as KINK_ANGLE
+from ..kinks import direction_angle as _angle
+from ..kinks import knot_kinds
+
 #: The pilot bisects a stretch between two samples where the direction of travel turns by
 #: more than this (rad).
 PILOT_TURN = 0.05
@@ -41,9 +48,6 @@ PILOT_START = 16
 #: An interval of the pilot narrower than this fraction of its segment that still turns by
 #: more than a right angle is a cusp.
 CUSP_WIDTH = 1e-9
-#: A knot where the direction of travel jumps by more than this angle (rad) is a corner: the
-#: motion stops there.
-KINK_ANGLE = 1e-6
 #: A stretch of a segment shorter than this fraction of the path's arc length (or exactly
 #: zero) does not move: a held pose, crossed in no time.
 STILL = 1e-12
@@ -116,16 +120,6 @@ def channel_rates_both(channels, s, seg, knots):
 def _stack(channels, vs):
     """The combined vector of the arc-length metric: each channel's vector over its scale."""
     return np.concatenate([v / c.scale for c, v in zip(channels, vs, strict=True)], axis=-1)
-
-
-def _angle(a, b):
-    """Angles between rows of ``a`` and ``b`` (any dimension); 0 where either is zero."""
-    na, nb = np.linalg.norm(a, axis=-1), np.linalg.norm(b, axis=-1)
-    ok = (na > 0) & (nb > 0)
-    ua = a / np.where(ok, na, 1.0)[..., None]
-    ub = b / np.where(ok, nb, 1.0)[..., None]
-    ang = 2.0 * np.arctan2(np.linalg.norm(ua - ub, axis=-1), np.linalg.norm(ua + ub, axis=-1))
-    return np.where(ok, ang, 0.0)
 
 
 @dataclass
@@ -269,7 +263,8 @@ class PathGeometry:
         return v / np.where(n > 0, n, 1.0)[:, None]
 
     def _find_stops(self):
-        """Corners at knots, judged on each knot's own one-sided directions; a stretch that
+        """Corners at knots (:func:`quatplan.knot_kinds`), judged on each knot's own one-sided
+        directions of travel (a little inside a side whose speed vanishes); a stretch that
         does not move is looked through (the directions either side of a held pose)."""
         knots = self.knots
         nseg = len(knots) - 1
@@ -291,8 +286,9 @@ class PathGeometry:
             ks, es = (np.array(v, dtype=int) for v in zip(*pairs, strict=True))
             before = self.direction(knots[ks], ks - 1, "left")
             after = self.direction(knots[es], es, "right")
-            for k, e, turn in zip(ks, es, _angle(before, after), strict=True):
-                if turn > KINK_ANGLE:
+            kinds = knot_kinds(before, after)
+            for k, e, kind in zip(ks, es, kinds, strict=True):
+                if kind == "corner":
                     stops.extend(range(int(k), int(e) + 1))
         self.stop_knots = np.asarray(stops, dtype=int)
 
