@@ -12,14 +12,15 @@ rate and acceleration are continuous. What scipy leaves unsaid, stated here:
   starts and stops moving, it does not start or stop at rest; the acceleration there is free;
 - its solver stops after ``MAX_ITER = 10`` fixed-point iterations whether or not it has
   converged, and raises nothing. On random keys with large rotations that is often too few: in
-  a seeded test of 200 sets of 6 random keys (``tests/test_spline.py``), 75 left an angular
+  a seeded test of 200 sets of 6 random keys (``tests/test_spline.py``), 76 left an angular
   acceleration jump above 1e-6 of the curve's scale after 10 iterations, 1 after 30, none after
   100. quatplan runs scipy's construction with :data:`SPLINE_MAX_ITER` iterations, and still
   checks the result. It runs it itself (:func:`rotation_spline_rates`): the same equations,
   rotation vectors and iteration, the coefficients equal to scipy's to the last bit
   (``tests/test_spline.py``), but the iteration's constant matrix factored once instead of at
-  every iteration, which makes the construction about 2x faster than scipy's at any number of
-  keys.
+  every iteration, which makes the whole construction (with the checks below) 1.3 to 1.4 times
+  as fast as scipy's with as many iterations, at 50 to 20,000 keys (the "build spline" rows of
+  ``benchmarks/results/interpolation.md``).
 
 quatplan evaluates scipy's coefficients itself, segment by segment (so a value at a knot is the
 one-sided value of the segment asked for: scipy's own evaluation at a knot always takes the
@@ -38,7 +39,7 @@ from ._chart import ChartCurve
 from .smoothness import knot_jumps, knots_clearly_c2
 
 #: The smoothness tolerance of the check (that of :func:`quatplan.knot_smoothness`): a converged
-#: scipy spline is continuous to ~1e-9 relative (its solver tolerance), a failed one by O(1).
+#: scipy spline is continuous to its solver's relative tolerance (:data:`SPLINE_TOL`).
 SPLINE_CHECK_RTOL = 1e-6
 #: Fixed-point iterations allowed to scipy's solver (scipy's default is 10; see above).
 SPLINE_MAX_ITER = 100

@@ -25,7 +25,7 @@ rad per segment duration squared). Every reference scales like the jump under a 
 unit (all times times ``k``) and of the size of the motion, so the verdicts do not change; nor
 do they when a segment that does not touch the knot is made faster or slower by any factor
 from 1e-6 to 1e6 (both in ``tests/test_properties.py``). The rounding floors only matter for
-motions with steps below about 1e-6 rad.
+motions with steps below about ``ROUNDING_OMEGA / SMOOTH_RTOL`` = 1e-6 rad.
 """
 
 from __future__ import annotations
@@ -45,10 +45,12 @@ from .validation import angle_unit_scale, check_positive
 SMOOTH_RTOL = 1e-6
 
 #: Jumps of angular velocity below ``ROUNDING_OMEGA / dt`` (dt: the shorter neighbouring
-#: interval) are rounding: the closed-form rates are accurate to ~1e-15 rad per segment.
+#: interval) are rounding: the closed-form rates carry a few float64 roundings of a rate of the
+#: order of a radian per segment, far less.
 ROUNDING_OMEGA = 1e-12
-#: Jumps of angular acceleration below ``ROUNDING_ALPHA / dt**2`` are rounding: the one-sided
-#: differences of the SQUAD methods are accurate to ~1e-12 rad per segment squared.
+#: Jumps of angular acceleration below ``ROUNDING_ALPHA / dt**2`` are rounding: above the
+#: truncation error of the one-sided differences a method without a closed-form acceleration
+#: gets (:data:`quatplan._curve.ALPHA_STEP` to the fourth power, in rad per segment squared).
 ROUNDING_ALPHA = 1e-11
 
 #: Samples per held segment when measuring how far a method leaves the held pose.

@@ -58,11 +58,12 @@ def test_one_sided_values_at_knots_come_from_each_segment():
 
 @pytest.mark.slow
 def test_scipy_default_iterations_are_often_too_few():
-    # The finding behind SPLINE_MAX_ITER: on 200 sets of 6 random keys (half with random
-    # times), scipy's 10 iterations leave an acceleration jump above 1e-6 of the scale on
-    # many of them; 100 iterations on none.
+    # The finding behind SPLINE_MAX_ITER (the figures quatplan._spline's docstring quotes):
+    # on 200 sets of 6 random keys (half with random times), scipy's 10 iterations leave an
+    # acceleration jump above 1e-6 of the scale on 76 of them, 30 iterations on 1, 100 on
+    # none (the nearest of the 200 to that threshold is 4% from it after 10 iterations)
     rng = np.random.default_rng(1)
-    failed = {10: 0, 100: 0}
+    failed = {10: 0, 30: 0, 100: 0}
     for trial in range(200):
         keys = qp.hemisphere_consistent(random_unit_quaternions(rng, 6))
         times = np.cumsum(rng.uniform(0.2, 3, 6)) if trial % 2 else np.arange(6.0)
@@ -82,7 +83,7 @@ def test_scipy_default_iterations_are_often_too_few():
             scale = max(np.abs(left).max(), np.abs(right).max(), np.abs(mid).max())
             if np.linalg.norm(right - left, axis=1).max() > 1e-6 * scale:
                 failed[it] += 1
-    assert failed[10] > 40 and failed[100] == 0
+    assert failed == {10: 76, 30: 1, 100: 0}
 
 
 def test_refused_with_a_message_naming_times_when_scipy_fails(monkeypatch):

@@ -445,8 +445,8 @@ def _thin(pts, end, keep):
     those closer to the point before them, or to ``end``, than a grid interval can be cut
     (:meth:`~quatplan.timing.grid.Grid.room`: 1e-12 of the parameter's size), except
     ``keep`` (the cusps). Where the pilot bisected a sharp turn to the last bit of the
-    parameter (squad_timed in a 2e-7 s segment at 849 s: points 1e-13 apart), the geometry
-    at such points is the rounding of the parameter, not the path's."""
+    parameter (squad_timed in a segment far shorter than the time at which it starts), the
+    geometry at such points is the rounding of the parameter, not the path's."""
     tol = 1e-12 * max(abs(pts[0]), abs(end))
     gap = np.diff(np.append(pts, end))
     ok = np.r_[True, gap[:-1] > tol] & (end - pts > tol)
@@ -459,8 +459,9 @@ def _alive(speed, s, seg, knots):
     """Pilot samples whose direction of travel counts: at a segment's ends (where the speed
     may vanish, a rest end, and the direction is rounding noise that would move the grid with
     the last bits of another CPU) a speed above 1e-9 of the segment's highest; inside it, above
-    1e-12 (a near-cusp of c2's, where the speed falls to 2.7e-3 between samples at 1e2 and a
-    peak of 1e7, reverses there: its direction is good to 1e-6 rad and its turn is a stop)."""
+    1e-12 (a near-cusp of c2's, where the speed falls far below 1e-9 of the segment's peak
+    between two samples and the path reverses there: its direction is still good, and its turn
+    is a stop)."""
     top = np.maximum.reduceat(speed, np.flatnonzero(np.r_[True, seg[1:] != seg[:-1]]))
     end = (s == knots[seg]) | (s == knots[np.minimum(seg + 1, len(knots) - 1)])
     return speed > np.where(end, 1e-9, 1e-12) * top[seg]
