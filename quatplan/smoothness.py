@@ -35,12 +35,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ._algebra import HOLD_TOL as HOLD_TOL  # (defined once there; importable from here too)
 from ._algebra import _cross, _rotate
 from ._curve import as_curve
 from ._geometry import vector_angle
 from ._hopf import _relabel
 
 # the holds' records and searches have a module of their own; their names stay here too
+from .holds import HOLD_SAMPLES as HOLD_SAMPLES
+from .holds import SWING_SAMPLES as SWING_SAMPLES
 from .holds import HoldExcursion as HoldExcursion
 from .holds import hold_excursions
 from .holds import segment_swings as segment_swings
