@@ -9,8 +9,8 @@ import quatplan as qp
 from quatplan.app import check_page as cp
 from quatplan.app import examples
 from quatplan.kinks import KINDS, KINK_ANGLE, REST_RTOL, knot_kinds
+from quatplan.timing.channels import orientation_channel
 from quatplan.timing.path import PathGeometry
-from quatplan.timing.solve import orientation_channel
 
 SEAM = qp.keys_from_axis_angles(examples.WELD_SEAM_POSES)
 SEAM_TIMES = np.array(examples.WELD_SEAM_TIMES)
