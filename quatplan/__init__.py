@@ -53,6 +53,7 @@ from ._algebra import (
     rotate,
     rotation_angle,
 )
+from ._chart import ChartCurve
 from ._curve import METHODS, Curve
 from ._functional import (
     angular_acceleration,
@@ -65,6 +66,7 @@ from ._hopf import construction_curve, hopf, hopf_curve, hopf_fibre, hopf_veloci
 from ._slerp import slerp
 from ._spacing import centripetal_times
 from ._squad import squad_controls, squad_segment, squad_timed_controls
+from .kinks import knot_kinds
 from .metrics import (
     MethodComparison,
     PathMetrics,
@@ -105,6 +107,7 @@ __all__ = [
     "SMOOTH_RTOL",
     "UNIT_NORM_TOL",
     "C2Curve",
+    "ChartCurve",
     "Curve",
     "HoldExcursion",
     "KnotSmoothness",
@@ -146,6 +149,7 @@ __all__ = [
     "inverse",
     "keys_from_axis_angles",
     "keys_from_format",
+    "knot_kinds",
     "knot_smoothness",
     "log",
     "multiply",

@@ -12,14 +12,15 @@ rate and acceleration are continuous. What scipy leaves unsaid, stated here:
   starts and stops moving, it does not start or stop at rest; the acceleration there is free;
 - its solver stops after ``MAX_ITER = 10`` fixed-point iterations whether or not it has
   converged, and raises nothing. On random keys with large rotations that is often too few: in
-  a seeded test of 200 sets of 6 random keys (``tests/test_spline.py``), 75 left an angular
+  a seeded test of 200 sets of 6 random keys (``tests/test_spline.py``), 76 left an angular
   acceleration jump above 1e-6 of the curve's scale after 10 iterations, 1 after 30, none after
   100. quatplan runs scipy's construction with :data:`SPLINE_MAX_ITER` iterations, and still
   checks the result. It runs it itself (:func:`rotation_spline_rates`): the same equations,
   rotation vectors and iteration, the coefficients equal to scipy's to the last bit
   (``tests/test_spline.py``), but the iteration's constant matrix factored once instead of at
-  every iteration, which makes the construction about 2x faster than scipy's at any number of
-  keys.
+  every iteration, which makes the whole construction (with the checks below) 1.3 to 1.4 times
+  as fast as scipy's with as many iterations, at 50 to 20,000 keys (the "build spline" rows of
+  ``benchmarks/results/interpolation.md``).
 
 quatplan evaluates scipy's coefficients itself, segment by segment (so a value at a knot is the
 one-sided value of the segment asked for: scipy's own evaluation at a knot always takes the
@@ -33,13 +34,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._algebra import _cross, _multiply, _rotation_angle
-from ._curve import ChartCurve
+from ._algebra import _cross, _rotation_angle
+from ._chart import ChartCurve
 from .smoothness import knot_jumps, knots_clearly_c2
-from .so3 import rotvec_to_quaternion
 
 #: The smoothness tolerance of the check (that of :func:`quatplan.knot_smoothness`): a converged
-#: scipy spline is continuous to ~1e-9 relative (its solver tolerance), a failed one by O(1).
+#: scipy spline is continuous to its solver's relative tolerance (:data:`SPLINE_TOL`).
 SPLINE_CHECK_RTOL = 1e-6
 #: Fixed-point iterations allowed to scipy's solver (scipy's default is 10; see above).
 SPLINE_MAX_ITER = 100
@@ -276,16 +276,10 @@ class SplineCurve(ChartCurve):
             )
         self._check()
 
-    def _phi(self, i, h):
-        """Rotation vector and its first two time derivatives on segments ``i`` at ``h``."""
-        return cubic_pieces(self._coef, i, h * np.take(self.dt, i))
-
-    def _values(self, i, h):
-        p, _, _ = self._phi(i, h)
-        return _multiply(np.take(self.keys, i, axis=0), rotvec_to_quaternion(p))
-
     def _chart(self, i, h, derivatives):
-        p, dp, ddp = self._phi(i, h)
+        """The chart of :class:`quatplan.ChartCurve`: scipy's rotation vector about each
+        segment's first key and its first two derivatives in the time since that key."""
+        p, dp, ddp = cubic_pieces(self._coef, i, h * np.take(self.dt, i))
         return np.take(self.keys, i, axis=0), p, dp, ddp, None
 
     def _check(self):

@@ -1,4 +1,5 @@
-r"""Measured smoothness of a planned curve at its interior knots, and where it leaves a hold.
+r"""Measured smoothness of a planned curve at its interior knots, and where it leaves a hold
+(measured by :mod:`quatplan.holds`; its functions are importable from here too).
 
 At an interior knot the curve's two one-sided values are compared:
 
@@ -25,7 +26,7 @@ rad per segment duration squared). Every reference scales like the jump under a 
 unit (all times times ``k``) and of the size of the motion, so the verdicts do not change; nor
 do they when a segment that does not touch the knot is made faster or slower by any factor
 from 1e-6 to 1e6 (both in ``tests/test_properties.py``). The rounding floors only matter for
-motions with steps below about 1e-6 rad.
+motions with steps below about ``ROUNDING_OMEGA / SMOOTH_RTOL`` = 1e-6 rad.
 """
 
 from __future__ import annotations
@@ -34,24 +35,32 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._algebra import HOLD_TOL, _cross, _rotate, _rotation_angle
+from ._algebra import HOLD_TOL as HOLD_TOL  # (defined once there; importable from here too)
+from ._algebra import _cross, _rotate
 from ._curve import as_curve
 from ._geometry import vector_angle
 from ._hopf import _relabel
-from .validation import angle_unit_scale, check_positive
+
+# the holds' records and searches have a module of their own; their names stay here too
+from .holds import HOLD_SAMPLES as HOLD_SAMPLES
+from .holds import SWING_SAMPLES as SWING_SAMPLES
+from .holds import HoldExcursion as HoldExcursion
+from .holds import hold_excursions
+from .holds import segment_swings as segment_swings
+from .kinks import knot_kinds
+from .validation import angle_unit_scale
 
 #: Default relative tolerance for calling a knot C1 or C2 smooth.
 SMOOTH_RTOL = 1e-6
 
 #: Jumps of angular velocity below ``ROUNDING_OMEGA / dt`` (dt: the shorter neighbouring
-#: interval) are rounding: the closed-form rates are accurate to ~1e-15 rad per segment.
+#: interval) are rounding: the closed-form rates carry a few float64 roundings of a rate of the
+#: order of a radian per segment, far less.
 ROUNDING_OMEGA = 1e-12
-#: Jumps of angular acceleration below ``ROUNDING_ALPHA / dt**2`` are rounding: the one-sided
-#: differences of the SQUAD methods are accurate to ~1e-12 rad per segment squared.
+#: Jumps of angular acceleration below ``ROUNDING_ALPHA / dt**2`` are rounding: above the
+#: truncation error of the one-sided differences a method without a closed-form acceleration
+#: gets (:data:`quatplan._curve.ALPHA_STEP` to the fourth power, in rad per segment squared).
 ROUNDING_ALPHA = 1e-11
-
-#: Samples per held segment when measuring how far a method leaves the held pose.
-HOLD_SAMPLES = 257
 
 
 @dataclass(frozen=True)
@@ -72,26 +81,13 @@ class KnotSmoothness:
     c1: bool
     c2: bool
     rtol: float = SMOOTH_RTOL
+    #: :func:`quatplan.knot_kinds` of the knot: "smooth" (C1), "speed jump", "corner" (the
+    #: direction of the angular velocity jumps: the arm must stop) or "rest"
+    kind: str = "smooth"
 
     @property
     def hopf_tangent_angle_deg(self) -> float:
         return float(np.degrees(self.hopf_tangent_angle))
-
-
-@dataclass(frozen=True)
-class HoldExcursion:
-    """How far a curve leaves a held pose (two consecutive equal keys) inside that segment."""
-
-    segment: int  # the held segment: keys[segment] and keys[segment + 1] within a hold
-    u_start: float
-    u_end: float
-    max_angle: float  # rad: the largest rotation away from the held pose inside the segment
-    at: float  # the parameter where it is largest
-    step: float = 0.0  # rad: how far apart the two keys are (0: an exact repeat)
-
-    @property
-    def max_angle_deg(self) -> float:
-        return float(np.degrees(self.max_angle))
 
 
 @dataclass(frozen=True)
@@ -131,6 +127,19 @@ class SmoothnessReport:
         if self.c1:
             return "C1, not C2 at knot(s) " + ", ".join(str(k.knot) for k in self.knots if not k.c2)
         return "kinks (not C1) at knot(s) " + ", ".join(str(k.knot) for k in self.knots if not k.c1)
+
+    @property
+    def corners(self) -> list:
+        """The knots that are not C1 where the direction of the angular velocity jumps (or it
+        is zero on one side only): a motion along the path must stop there
+        (:func:`quatplan.knot_kinds`)."""
+        return [k for k in self.knots if k.kind == "corner"]
+
+    @property
+    def speed_jumps(self) -> list:
+        """The knots that are not C1 where only the angular speed jumps (its direction is
+        continuous): a motion timed along the path passes them."""
+        return [k for k in self.knots if k.kind == "speed jump"]
 
     @property
     def max_hold_excursion(self) -> float:
@@ -227,92 +236,6 @@ def _reference(left: np.ndarray, right: np.ndarray, scale: float) -> np.ndarray:
 
 def _relative(jump: np.ndarray, reference: np.ndarray) -> np.ndarray:
     return np.where(jump > 0, jump / np.where(reference > 0, reference, 1.0), 0.0)
-
-
-def _curve_and_steps(keys, method, times, hold_tol, options):
-    """The curve, its hold tolerance (the given one, the curve's own, else HOLD_TOL) and the
-    rotation angle of every step between consecutive keys."""
-    curve = as_curve(keys, method, times, **options)
-    tol = (
-        getattr(curve, "hold_tol", HOLD_TOL)
-        if hold_tol is None
-        else check_positive(hold_tol, "hold_tol", minimum=0.0)
-    )
-    k = curve.keys
-    return curve, tol, _rotation_angle(k[:-1], k[1:])
-
-
-def _excursions(curve, segments, steps, samples: int) -> list:
-    """For each of ``segments``, the largest angle of the curve inside it to the nearer of its
-    two keys, where it is, and the keys' own distance: HoldExcursion records. Sampled at
-    ``samples`` points of each segment (ends included), a bounded number of samples at a
-    time; a loop over those blocks and over the records, not over samples."""
-    k, knots = curve.keys, curve.knots
-    h = np.linspace(0.0, 1.0, samples)
-    worst = np.zeros(len(segments))
-    where = np.zeros(len(segments), int)
-    per_block = max(1, 2_000_000 // samples)
-    for lo in range(0, len(segments), per_block):
-        seg = segments[lo : lo + per_block]
-        i = np.repeat(seg, samples)
-        q = curve.on_segments(i, np.tile(h, seg.size), 0)
-        away = np.minimum(_rotation_angle(q, k[i]), _rotation_angle(q, k[i + 1]))
-        away = away.reshape(seg.size, samples)
-        worst[lo : lo + seg.size], where[lo : lo + seg.size] = away.max(axis=1), away.argmax(axis=1)
-    return [
-        HoldExcursion(
-            segment=int(j),
-            u_start=float(knots[j]),
-            u_end=float(knots[j + 1]),
-            max_angle=float(a),
-            at=float(knots[j] + h[w] * (knots[j + 1] - knots[j])),
-            step=float(steps[j]),
-        )
-        for j, a, w in zip(segments, worst, where, strict=True)
-    ]
-
-
-def hold_excursions(
-    keys, method=None, *, times=None, samples: int = HOLD_SAMPLES, hold_tol=None, **options
-) -> list:
-    """Where two consecutive keys are the same pose (within ``hold_tol`` rad: by default the
-    curve's own, ``"c2"``'s ``hold_tol``, else :data:`quatplan.HOLD_TOL`, 0.001 deg), how far
-    the curve leaves those poses inside the segment between them (the angle to the nearer of
-    the two).
-
-    SLERP stays still (0); ``"c2"`` too (it stops at both keys); SQUAD and the splines move,
-    because their tangents at the two keys come from the neighbouring segments.
-
-    Returns
-    -------
-    list of HoldExcursion
-    """
-    curve, tol, steps = _curve_and_steps(keys, method, times, hold_tol, options)
-    return _excursions(curve, np.flatnonzero(steps <= tol), steps, samples)
-
-
-#: Samples per segment when looking for swings (:func:`segment_swings`).
-SWING_SAMPLES = 17
-
-
-def segment_swings(
-    keys, method=None, *, times=None, samples: int = SWING_SAMPLES, hold_tol=None, **options
-) -> list:
-    """The segments (not holds) along which the curve goes farther from both of its keys than
-    they are from each other, a detour SLERP never makes (``"c2"`` swings 22.4 deg away
-    between two poses 1 deg apart, on KUKA rows 90,0,0 / 91,0,0 between 0,0,0 and 0,0,45).
-
-    Returns
-    -------
-    list of HoldExcursion
-        One per such segment: ``max_angle`` is the largest angle to the nearer key, ``step``
-        the angle between the keys. Holds (keys within ``hold_tol``, as in
-        :func:`hold_excursions`) are left to that function.
-    """
-    check_positive(samples, "samples", integer=True, minimum=2)
-    curve, tol, steps = _curve_and_steps(keys, method, times, hold_tol, options)
-    moving = np.flatnonzero(steps > tol)
-    return [x for x in _excursions(curve, moving, steps, samples) if x.max_angle > x.step]
 
 
 def segment_peaks(curve, per_segment: int = 9):
@@ -436,38 +359,58 @@ def knot_smoothness(
     >>> rep.c1, round(rep[0].omega_jump, 3), rep.verdict
     (False, 2.038, 'kinks (not C1) at knot(s) 1')
     """
+    _check_rtol(rtol)
+    curve = as_curve(keys, method, times, **options)
+    holds = hold_excursions(curve, hold_tol=hold_tol)
+    peaks = segment_peaks(curve)
+    scale_w, scale_a = curve_scales(curve, peaks=peaks)
+    return SmoothnessReport(
+        method=curve.method,
+        knots=_knot_records(curve, float(rtol), peaks) if curve.n_keys >= 3 else [],
+        rtol=float(rtol),
+        param=curve.param,
+        holds=holds,
+        scale_omega=scale_w,
+        scale_alpha=scale_a,
+    )
+
+
+def _check_rtol(rtol):
     if (
         isinstance(rtol, bool)
         or not isinstance(rtol, (int, float))
         or not (np.isfinite(rtol) and rtol >= 0)
     ):
         raise ValueError(f"Expected rtol to be a finite number >= 0, got {rtol!r}")
-    curve = as_curve(keys, method, times, **options)
-    n = curve.n_keys
-    holds = hold_excursions(curve, hold_tol=hold_tol)
-    peaks = segment_peaks(curve)
-    scale_w, scale_a = curve_scales(curve, peaks=peaks)
-    if n < 3:
-        return SmoothnessReport(
-            method=curve.method,
-            knots=[],
-            rtol=rtol,
-            param=curve.param,
-            holds=holds,
-            scale_omega=scale_w,
-            scale_alpha=scale_a,
-        )
-    wl, wr, al, ar, wj, aj, wjr, ajr, c1, c2 = knot_jumps(curve, rtol, peaks)
-    left = np.arange(n - 2)
-    ql = curve.on_segments(left, np.ones(n - 2), 0)
-    qr = curve.on_segments(left + 1, np.zeros(n - 2), 0)
-    # Hopf image velocity: the relabelled velocity of the body y axis, omega x R(q) e_y
+
+
+def _hopf_tangent_angles(curve, wl: np.ndarray, wr: np.ndarray) -> np.ndarray:
+    """The angle between the incoming and outgoing tangents of the Hopf image at each
+    interior knot, from the one-sided world angular velocities ``wl, wr`` there (the Hopf
+    image's velocity is the relabelled velocity of the body y axis, omega x R(q) e_y); NaN
+    where the image is stationary on one side."""
+    m = curve.n_keys - 2
+    left = np.arange(m)
+    ql = curve.on_segments(left, np.ones(m), 0)
+    qr = curve.on_segments(left + 1, np.zeros(m), 0)
     ey = np.array([0.0, 1.0, 0.0])
     hl = _relabel(_cross(wl, _rotate(ql, ey)))
     hr = _relabel(_cross(wr, _rotate(qr, ey)))
-    ang = vector_angle(hl, hr, np.maximum(np.linalg.norm(wl, axis=-1), np.linalg.norm(wr, axis=-1)))
+    return vector_angle(
+        hl, hr, np.maximum(np.linalg.norm(wl, axis=-1), np.linalg.norm(wr, axis=-1))
+    )
+
+
+def _knot_records(curve, rtol: float, peaks) -> list:
+    """:class:`KnotSmoothness` of every interior knot of ``curve`` (n >= 3 keys): its jumps
+    and verdicts (:func:`knot_jumps`), its Hopf tangent angle and its kind
+    (:func:`quatplan.knot_kinds` of its one-sided angular velocities and its C1 verdict, a
+    speed at the level of rounding at rest)."""
+    wl, wr, al, ar, wj, aj, wjr, ajr, c1, c2 = knot_jumps(curve, rtol, peaks)
+    ang = _hopf_tangent_angles(curve, wl, wr)
+    kinds = knot_kinds(wl, wr, c1, ROUNDING_OMEGA / np.minimum(curve.dt[:-1], curve.dt[1:]))
     u = curve.knots[1:-1]
-    knots = [
+    return [
         KnotSmoothness(
             knot=int(m + 1),
             u=float(u[m]),
@@ -482,16 +425,8 @@ def knot_smoothness(
             hopf_tangent_angle=float(ang[m]),
             c1=bool(c1[m]),
             c2=bool(c2[m]),
-            rtol=float(rtol),
+            rtol=rtol,
+            kind=str(kinds[m]),
         )
-        for m in range(n - 2)
+        for m in range(len(u))
     ]
-    return SmoothnessReport(
-        method=curve.method,
-        knots=knots,
-        rtol=float(rtol),
-        param=curve.param,
-        holds=holds,
-        scale_omega=scale_w,
-        scale_alpha=scale_a,
-    )
