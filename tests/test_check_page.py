@@ -95,9 +95,9 @@ def test_corners_and_speed_jumps_agree_with_the_timing_stops():
     # timed motion passes them; SLERP's direction jumps: it stops
     a = cp.analyse_poses(SEAM, ["slerp", "squad"], times=SEAM_TIMES, omega_max=1.0, alpha_max=2.0)
     for m in ("slerp", "squad"):
-        corners, speed = cp.kink_kinds(a.methods[m].smoothness)
+        corners = a.methods[m].smoothness.corners
         assert tuple(k.knot for k in corners) == a.methods[m].timing.stops
-    assert [k.knot for k in cp.kink_kinds(a.methods["squad"].smoothness)[1]] == [1, 2, 4, 5]
+    assert [k.knot for k in a.methods["squad"].smoothness.speed_jumps] == [1, 2, 4, 5]
     text = " ".join(a.methods["squad"].warnings)
     assert (
         "the angular speed jumps at 4 knot(s): 1, 2, 4, 5; the largest, 0.4533 rad/s at "

@@ -6,7 +6,6 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import quatplan as qp
-from quatplan.app import check_page as cp
 from quatplan.app import examples
 from quatplan.kinks import KINDS, KINK_ANGLE, REST_RTOL, knot_kinds
 from quatplan.timing.channels import orientation_channel
@@ -141,6 +140,30 @@ def test_bad_input_is_named(left, right, c1, message):
         knot_kinds(left, right, c1)
 
 
+def _former_check_page_rule(report):
+    """The check page's own rule before it took the core's (its kink_kinds, kept here as an
+    independent statement of the rule): of the knots that are not C1, a corner where the
+    direction of the angular velocity jumps by more than KINK_ANGLE, or where it is zero (below
+    1e-6 of the knot's larger one-sided speed) on one side only; else a speed jump."""
+    from quatplan._geometry import vector_angle
+    from quatplan.timing import KINK_ANGLE
+
+    bad = [k for k in report if not k.c1]
+    if not bad:
+        return [], []
+    wl = np.array([k.omega_left for k in bad])
+    wr = np.array([k.omega_right for k in bad])
+    nl, nr = np.linalg.norm(wl, axis=-1), np.linalg.norm(wr, axis=-1)
+    zero = 1e-6 * np.maximum(nl, nr)
+    zl, zr = nl <= zero, nr <= zero
+    angle = np.nan_to_num(vector_angle(wl, wr), nan=0.0)
+    corner = (zl != zr) | (~zl & ~zr & (angle > KINK_ANGLE))
+    return (
+        [k for k, c in zip(bad, corner, strict=True) if c],
+        [k for k, c in zip(bad, corner, strict=True) if not c],
+    )
+
+
 @pytest.mark.slow
 def test_the_reports_kinds_are_the_check_pages_kink_kinds_on_every_family():
     # the check page's kink_kinds (corners and speed jumps of the knots that are not C1) is
@@ -148,7 +171,7 @@ def test_the_reports_kinds_are_the_check_pages_kink_kinds_on_every_family():
     seen = set()
     for name, method, curve in _curves():
         rep = qp.knot_smoothness(curve)
-        corners, speed = cp.kink_kinds(rep)
+        corners, speed = _former_check_page_rule(rep)
         assert [k.knot for k in rep.corners] == [k.knot for k in corners], (name, method)
         assert [k.knot for k in rep.speed_jumps] == [k.knot for k in speed], (name, method)
         assert all(k.c1 == (k.kind in ("smooth", "rest")) for k in rep), (name, method)

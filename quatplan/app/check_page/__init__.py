@@ -4,7 +4,7 @@ stdout, the offline page, and the sampled trajectory. One module per job:
 - :mod:`~quatplan.app.check_page.analysis`: :func:`analyse_poses`, what the check measures for
   each method (its results in :mod:`~quatplan.app.check_page.results`:
   :class:`CheckAnalysis`, :class:`MethodCheck`);
-- :mod:`~quatplan.app.check_page.warnings`: each method's warnings, and :func:`kink_kinds`
+- :mod:`~quatplan.app.check_page.warnings`: each method's warnings
   (corners and speed jumps at the knots);
 - :mod:`~quatplan.app.check_page.tool`: the tool path, positions and orientations timed
   together (its text and its section of the page);
@@ -63,7 +63,7 @@ from .text import (
     short_verdict,
     timing_grid_note,
 )
-from .warnings import HOLD_WARN_DEG, LONG_PATH_RATIO, ROUNDING, kink_kinds
+from .warnings import HOLD_WARN_DEG, LONG_PATH_RATIO, ROUNDING
 
 __all__ = [
     "CHECK_CSS",
@@ -90,7 +90,6 @@ __all__ = [
     "analyse_poses",
     "build_check_page",
     "format_check_text",
-    "kink_kinds",
     "knot_summary",
     "knot_table_html",
     "knot_table_text",

@@ -1,6 +1,7 @@
 """The warnings of the check, one method at a time (:func:`method_warnings`): kinks and speed
-jumps at knots (:func:`kink_kinds`), holds the curve leaves, swings between keys, a path much
-longer than SLERP's, a curve that does not start or end at rest."""
+jumps at knots (the report's corners and speed jumps, by the core's one rule for knots), holds
+the curve leaves, swings between keys, a path much longer than SLERP's, a curve that does not
+start or end at rest."""
 
 from __future__ import annotations
 
@@ -19,36 +20,6 @@ HOLD_WARN_DEG = 0.1
 #: length, at least 1 rad, per parameter span; per span squared for accelerations): far above
 #: double rounding (1e-16) and far below any motion worth a warning.
 ROUNDING = 1e-12
-
-
-def kink_kinds(report):
-    """The knots of a report that are not C1, in two lists: ``(corners, speed_jumps)``.
-
-    A corner is a knot where the direction of the angular velocity jumps (by more than
-    :data:`quatplan.timing.KINK_ANGLE`), or where it is zero on one side only (below 1e-6 of
-    the knot's own larger one-sided speed): the arm must stop there. At
-    a speed jump only the magnitude jumps (the path turns on smoothly), so a motion timed along
-    the path passes it. The same criterion as :func:`quatplan.time_optimal`'s stops.
-    """
-    from ..._geometry import vector_angle
-    from ...timing import KINK_ANGLE
-
-    bad = [k for k in report if not k.c1]
-    if not bad:
-        return [], []
-    wl = np.array([k.omega_left for k in bad])
-    wr = np.array([k.omega_right for k in bad])
-    # zero relative to the knot's own rates, not the path's peak
-    nl, nr = np.linalg.norm(wl, axis=-1), np.linalg.norm(wr, axis=-1)
-    zero = 1e-6 * np.maximum(nl, nr)
-    zl = nl <= zero
-    zr = nr <= zero
-    angle = np.nan_to_num(vector_angle(wl, wr), nan=0.0)
-    corner = (zl != zr) | (~zl & ~zr & (angle > KINK_ANGLE))
-    return (
-        [k for k, c in zip(bad, corner, strict=True) if c],
-        [k for k, c in zip(bad, corner, strict=True) if not c],
-    )
 
 
 def detours(path_length: float, slerp_length: float) -> bool:
@@ -91,7 +62,8 @@ def _kink_warnings(check, lines, angle_unit: str) -> list:
     """Kinks (the direction of the angular velocity jumps) and speed jumps at knots."""
     f, r = angle_unit_scale(angle_unit), angle_unit
     t = time_unit(check.curve.param)
-    corners, speed = kink_kinds(check.smoothness)
+    # the core's one rule for knots (quatplan.knot_kinds), as the timing stops by it
+    corners, speed = check.smoothness.corners, check.smoothness.speed_jumps
     out = []
 
     def jumps(what, kinks, consequence):
