@@ -91,23 +91,35 @@ def _away_from_minus_one_at_ties(k: np.ndarray) -> np.ndarray:
     return k
 
 
-def _repeated_end_pieces(p: np.ndarray, dt: np.ndarray) -> np.ndarray:
+def _end_pieces(p: np.ndarray, dt: np.ndarray, ends: str):
     r"""Per-segment cubics (powers ``tau^3 .. tau^0``, ``tau`` in the parameter since the
-    segment's first key) of the C2 cubic spline through ``p`` (n, 3) at knot intervals ``dt``
-    with :math:`\ddot p = 2\dot p/\Delta t_0` at the first knot and
-    :math:`\ddot p = -2\dot p/\Delta t_{n-2}` at the last: for unit intervals the uniform
+    segment's first key) of the C2 cubic spline through ``p`` (n, 3) at knot intervals ``dt``.
+    ``ends="natural"``: :math:`\ddot p = 0` at the first and last knot. ``ends="repeated"``:
+    :math:`\ddot p = 2\dot p/\Delta t_0` at the first knot and
+    :math:`\ddot p = -2\dot p/\Delta t_{n-2}` at the last, for unit intervals the uniform
     cubic B-spline whose end control points are repeated. One banded solve for the slopes
-    :math:`m` at the knots; then each segment's Hermite cubic."""
+    :math:`m` at the knots; then each segment's Hermite cubic, from its own two keys and
+    slopes only, in two forms: about its first key (``forward``) and about its last
+    (``backward``, powers of ``tau - dt``). Evaluated from the nearer key, the two sides of a
+    knot give its value and slope exactly: an error of 3e-11 in the value at a knot, where the
+    curve turns at 3e5 rad/s beside a 1e-6 s interval, was an angular acceleration jump of
+    1.1e-6 of the acceleration, a C2 knot judged not C2."""
     s = np.diff(p, axis=0) / dt[:, None]  # chord slopes (n - 1, 3)
     ab, rhs = slope_system(s, dt)  # the interior knots
-    # the ends: 3 m0 + m1 = 3 s0 and m_{n-2} + 3 m_{n-1} = 3 s_{n-2}
-    ab[1, 0], ab[0, 1], rhs[0] = 3.0, 1.0, 3.0 * s[0]
-    ab[1, -1], ab[2, -2], rhs[-1] = 3.0, 1.0, 3.0 * s[-1]
+    # the ends: natural 2 m0 + m1 = 3 s0 and m_{n-2} + 2 m_{n-1} = 3 s_{n-2} (p'' = 0);
+    # repeated 3 m0 + m1 = 3 s0 and m_{n-2} + 3 m_{n-1} = 3 s_{n-2}
+    diagonal = 2.0 if ends == "natural" else 3.0
+    ab[1, 0], ab[0, 1], rhs[0] = diagonal, 1.0, 3.0 * s[0]
+    ab[1, -1], ab[2, -2], rhs[-1] = diagonal, 1.0, 3.0 * s[-1]
     m = tridiagonal_solve(ab, rhs)
     d = dt[:, None]
     c3 = (m[:-1] + m[1:] - 2.0 * s) / d**2
     c2 = (3.0 * s - 2.0 * m[:-1] - m[1:]) / d
-    return np.ascontiguousarray(np.stack((c3, c2, m[:-1], p[:-1]), axis=1))  # (n - 1, 4, 3)
+    forward = np.stack((c3, c2, m[:-1], p[:-1]), axis=1)  # (n - 1, 4, 3)
+    # the same cubic about each segment's last key (powers of tau - dt): its value and slope
+    # there are that key's own, exactly, as the next segment's are at its start
+    backward = np.stack((c3, c2 + 3.0 * c3 * d, m[1:], p[1:]), axis=1)
+    return np.ascontiguousarray(forward), np.ascontiguousarray(backward)
 
 
 class LogBSplineCurve(ChartCurve):
@@ -149,8 +161,6 @@ class LogBSplineCurve(ChartCurve):
         return _away_from_minus_one_at_ties(_hemisphere_consistent(k))
 
     def _setup(self, ends="natural"):
-        from scipy.interpolate import make_interp_spline
-
         self.ends = check_choice(ends, "ends", ENDS)
         k = self.keys
         minus_one = _is_minus_one(k)
@@ -163,17 +173,7 @@ class LogBSplineCurve(ChartCurve):
             )
         logs = _log_vec(k)
         self.logs = logs
-        if self.ends == "repeated":
-            self._coef = _repeated_end_pieces(logs, self.dt)
-            return
-        bspline = make_interp_spline(self.knots, logs, k=3, bc_type="natural")
-        # Each segment's cubic, from the derivatives at its first key (a B-spline evaluated at
-        # a knot takes the piece that starts there): powers tau^3 .. tau^0.
-        start = self.knots[:-1]
-        d = [bspline(start, nu) for nu in (3, 2, 1, 0)]
-        self._coef = np.ascontiguousarray(
-            np.stack((d[0] / 6.0, d[1] / 2.0, d[2], d[3]), axis=1)
-        )  # (n - 1, 4, 3)
+        self._coef, self._coef_end = _end_pieces(logs, self.dt, self.ends)
 
     def rotation_vectors(self, u, order: int = 0, side: str = "right") -> np.ndarray:
         r"""The spline in :math:`\mathbb{R}^3` itself: the rotation vector :math:`2p(u)`
@@ -193,7 +193,17 @@ class LogBSplineCurve(ChartCurve):
 
     def _phi(self, i, h):
         """Rotation vector ``2 p`` and its first two derivatives on segments ``i`` at ``h``."""
-        p, dp, ddp = cubic_pieces(self._coef, i, h * np.take(self.dt, i))
+        d = np.take(self.dt, i)
+        back = h > 0.5
+        if not back.any():
+            p, dp, ddp = cubic_pieces(self._coef, i, h * d)
+        else:  # from each segment's nearer key
+            p, dp, ddp = (np.empty((len(h), 3)) for _ in range(3))
+            for mask, coef, tau in (
+                (~back, self._coef, h * d),
+                (back, self._coef_end, (h - 1.0) * d),
+            ):
+                p[mask], dp[mask], ddp[mask] = cubic_pieces(coef, i[mask], tau[mask])
         return 2.0 * p, 2.0 * dp, 2.0 * ddp
 
     def _chart(self, i, h, derivatives):
