@@ -131,7 +131,7 @@ def _knot_rates(v: np.ndarray, dt: np.ndarray, ends: str, stops=None):
         ab[1, 0], ab[0, 1], rhs[0] = 2.0, 1.0, 3.0 * v[0]
         ab[1, -1], ab[2, -2], rhs[-1] = 2.0, 1.0, 3.0 * v[-1]
     if stops is not None:
-        for j in np.flatnonzero(stops):  # row j becomes m_j = 0 (banded storage)
+        for j in np.flatnonzero(stops).tolist():  # row j becomes m_j = 0 (banded storage)
             ab[1, j] = 1.0
             if j >= 1:
                 ab[2, j - 1] = 0.0  # a[j, j-1]
@@ -149,8 +149,8 @@ def _knot_rates(v: np.ndarray, dt: np.ndarray, ends: str, stops=None):
         m[stops] = 0.0
     alpha = np.zeros((n, 3))
     if n > 2:
-        j = np.arange(1, n - 1)
-        alpha[j] = (6.0 * v[j] - 4.0 * m[j] - 2.0 * m[j + 1]) / dt[j, None]
+        inner = np.arange(1, n - 1)
+        alpha[inner] = (6.0 * v[inner] - 4.0 * m[inner] - 2.0 * m[inner + 1]) / dt[inner, None]
     if stops is not None:
         alpha[stops] = 0.0
     return m, alpha

@@ -252,7 +252,8 @@ class Curve:
     def check_parameter(self, u, name: str = "u") -> np.ndarray:
         """Validate curve parameters: finite and inside :attr:`domain`."""
         what = "the key times" if self.times is not None else "one unit of u per segment"
-        return check_parameter(u, name, *self.domain, what=what)
+        low, high = self.domain
+        return check_parameter(u, name, low, high, what=what)
 
     def __call__(self, u, order: int = 0, frame: str = "world", side: str = "right") -> np.ndarray:
         """Evaluate the curve.

@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 import numbers
 import warnings
+from typing import Literal, cast, overload
 
 import numpy as np
 
@@ -340,14 +341,23 @@ def check_choice(value, name: str, choices) -> str:
     return value
 
 
+@overload
+def check_positive(
+    value, name: str, integer: Literal[True], minimum: float | None = None
+) -> int: ...
+@overload
+def check_positive(
+    value, name: str, integer: Literal[False] = False, minimum: float | None = None
+) -> float: ...
 def check_positive(value, name: str, integer: bool = False, minimum=None) -> float | int:
     """Validate a finite real number > 0 (or >= ``minimum``); ``integer=True`` requires an int."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         kind = "an integer" if integer else "a number"
         raise ValueError(f"Expected {name} to be {kind}, got {_describe(value)}")
-    if integer and int(value) != value:
+    number = cast(float, value)  # a numbers.Real: int() and float() take it
+    if integer and int(number) != value:
         raise ValueError(f"Expected {name} to be an integer, got {_describe(value)}")
-    v = int(value) if integer else float(value)
+    v = int(number) if integer else float(number)
     if not np.isfinite(v):
         raise ValueError(f"Expected {name} to be finite, got {value!r}")
     if minimum is None:

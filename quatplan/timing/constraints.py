@@ -169,7 +169,7 @@ class AccelerationLimit:
     def _xmax(self, w, a) -> np.ndarray:
         with np.errstate(divide="ignore", invalid="ignore"):
             if not self.per_axis:
-                A = float(self.limit)
+                A: float | np.ndarray = float(self.limit)  # type: ignore[arg-type]
                 nw = np.sqrt(_norm_sq(w))
                 turn = np.where(
                     nw > 0,

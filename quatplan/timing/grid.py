@@ -126,7 +126,7 @@ class Grid:
         return new
 
 
-def coarsened(grid: Grid, keep_points) -> Grid:
+def coarsened(grid: Grid, keep_points) -> tuple[Grid, np.ndarray, np.ndarray]:
     """The grid with every other point removed (except ``keep_points``, bool (m,): knots,
     stops), evaluating nothing: a removed point becomes the collocation point of the merged
     interval, whose length is the sum of its two halves'. For an estimate of the error of a

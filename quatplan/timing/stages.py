@@ -52,7 +52,9 @@ class Stages:
         self.grid, self.mids = grid.points, grid.mids
         xmax = np.full(len(self.s), np.inf)
         xmax_acc = xmax.copy()
-        rows, acc_rows, vel_rows = [], [], []
+        rows: list = []
+        acc_rows: list = []
+        vel_rows: list = []
         slow = np.ones(len(self.delta)) if caps is None else caps.at(self.s[:-1])
         for lim in limits:
             bound = lim.xmax(self.grid[lim.channel])
