@@ -6,7 +6,11 @@ product (``i*j = k``). Functions whose name starts with ``_`` skip input validat
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import Any
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .validation import (
     ZERO_NORM_TOL,
@@ -186,7 +190,7 @@ def _hemisphere_consistent(keys: np.ndarray) -> np.ndarray:
 # --------------------------------------------------------------------------------------------
 
 
-def from_axis_angle(axis, angle, degrees: bool = False) -> np.ndarray:
+def from_axis_angle(axis: ArrayLike, angle: ArrayLike, degrees: bool = False) -> np.ndarray:
     r"""Unit quaternion of a rotation by ``angle`` about ``axis`` (paper eq. 6).
 
     .. math:: Q = [\cos(\varphi/2), \sin(\varphi/2)\,(a, b, c)/\|(a, b, c)\|]
@@ -216,8 +220,7 @@ def from_axis_angle(axis, angle, degrees: bool = False) -> np.ndarray:
         raise ValueError(
             f"axis{first_bad_index(zero)} is a zero vector; a rotation axis needs a direction"
         )
-    if degrees:
-        angle = np.radians(angle)
+    angle = np.radians(angle) if degrees else np.asarray(angle, dtype=float)
     half = 0.5 * angle
     unit_axis = unit_rows(axis, "axis", "zero vector; a rotation axis needs a direction")
     w = np.cos(half)
@@ -226,7 +229,7 @@ def from_axis_angle(axis, angle, degrees: bool = False) -> np.ndarray:
     return np.concatenate((w[..., :1], vec), axis=-1)
 
 
-def keys_from_axis_angles(poses, degrees: bool = True) -> np.ndarray:
+def keys_from_axis_angles(poses: Sequence[Any], degrees: bool = True) -> np.ndarray:
     """Key quaternions from ``(axis, angle)`` pairs (eq. 6), one per pose, in order.
 
     Parameters
@@ -269,7 +272,7 @@ def keys_from_axis_angles(poses, degrees: bool = True) -> np.ndarray:
     return np.array(keys)
 
 
-def multiply(p, q) -> np.ndarray:
+def multiply(p: ArrayLike, q: ArrayLike) -> np.ndarray:
     r"""Hamilton product ``p * q`` of quaternions (any norm), broadcast over leading axes.
 
     Parameters
@@ -288,17 +291,17 @@ def multiply(p, q) -> np.ndarray:
     return _multiply(as_float_array(p, "p", last=4), as_float_array(q, "q", last=4))
 
 
-def conjugate(q) -> np.ndarray:
+def conjugate(q: ArrayLike) -> np.ndarray:
     """Conjugate ``(w, -x, -y, -z)`` (paper eq. 3), shape (..., 4)."""
     return _conjugate(as_float_array(q, "q", last=4))
 
 
-def norm(q) -> np.ndarray:
+def norm(q: ArrayLike) -> np.ndarray:
     r"""Norm :math:`\sqrt{w^2 + x^2 + y^2 + z^2}` (paper eq. 4); shape ``q.shape[:-1]``."""
     return safe_norm(as_float_array(q, "q", last=4))
 
 
-def normalize(q) -> np.ndarray:
+def normalize(q: ArrayLike) -> np.ndarray:
     """Unit quaternion ``q / ||q||``; a zero quaternion raises ``ValueError``.
 
     Use it on values pasted from print (the paper's 3-decimal values are off unit norm by ~4e-4).
@@ -307,14 +310,14 @@ def normalize(q) -> np.ndarray:
     return check_quaternion(q, "q", normalize=True)
 
 
-def inverse(q) -> np.ndarray:
+def inverse(q: ArrayLike) -> np.ndarray:
     """Inverse ``q* / ||q||^2`` (paper eq. 5); a zero quaternion raises ``ValueError``."""
     arr = check_quaternion(q, "q", unit=False)
     n = safe_norm(arr)
     return _conjugate(arr) / n[..., None] / n[..., None]
 
 
-def log(q) -> np.ndarray:
+def log(q: ArrayLike) -> np.ndarray:
     r"""Logarithm of unit quaternions: the pure quaternion ``(0, theta n)``.
 
     For :math:`q = (\cos\theta, \sin\theta\, n)` with :math:`\theta \in [0, \pi]`,
@@ -349,7 +352,7 @@ def log(q) -> np.ndarray:
     return out
 
 
-def exp(q) -> np.ndarray:
+def exp(q: ArrayLike) -> np.ndarray:
     r"""Exponential of pure quaternions ``(0, v)``: ``(cos|v|, sin|v| v/|v|)``, a unit quaternion.
 
     Parameters
@@ -368,7 +371,7 @@ def exp(q) -> np.ndarray:
     return _exp_vec(arr[..., 1:])
 
 
-def rotate(q, v) -> np.ndarray:
+def rotate(q: ArrayLike, v: ArrayLike) -> np.ndarray:
     r"""Rotate vectors by unit quaternions (paper eq. 7): :math:`v_1 = Q v_0 Q^{-1}`.
 
     Parameters
@@ -386,7 +389,7 @@ def rotate(q, v) -> np.ndarray:
     return _rotate(check_quaternion(q, "q"), as_float_array(v, "v", last=3))
 
 
-def rotation_angle(p, q) -> np.ndarray:
+def rotation_angle(p: ArrayLike, q: ArrayLike) -> np.ndarray:
     r"""Angle (radians, in ``[0, pi]``) of the rotation that takes pose ``p`` to pose ``q``.
 
     Sign-blind (``q`` and ``-q`` are one pose) and accurate near 0 and pi: computed as
@@ -416,7 +419,7 @@ def rotation_angle(p, q) -> np.ndarray:
     return _rotation_angle(a, b)
 
 
-def hemisphere_consistent(keys) -> np.ndarray:
+def hemisphere_consistent(keys: ArrayLike) -> np.ndarray:
     """Flip key signs so each key is on the same 4-D hemisphere as the previous one.
 
     ``q`` and ``-q`` are the same pose (double cover). Interpolating between consecutive keys

@@ -28,6 +28,7 @@ from __future__ import annotations
 from types import MappingProxyType
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ._algebra import _hemisphere_consistent
 from .validation import (
@@ -161,8 +162,15 @@ class Curve:
         return super().__new__(cls)
 
     def __init__(
-        self, keys, method=None, times=None, *, shortest_path=True, normalize=False, **options
-    ):
+        self,
+        keys: ArrayLike,
+        method: str | None = None,
+        times: ArrayLike | None = None,
+        *,
+        shortest_path: bool = True,
+        normalize: bool = False,
+        **options,
+    ) -> None:
         if method is not None:
             check_choice(method, "method", METHODS)
             if method != self.method:
@@ -235,7 +243,7 @@ class Curve:
 
     # ---- the public face ------------------------------------------------------------------
 
-    def locate(self, u: np.ndarray, side: str = "right"):
+    def locate(self, u: np.ndarray, side: str = "right") -> tuple[np.ndarray, np.ndarray]:
         """Segment index and local parameter ``h`` in [0, 1] of 1-D samples. No validation."""
         knots = self.knots
         if side == "right":
@@ -249,13 +257,15 @@ class Curve:
         np.clip(h, 0.0, 1.0, out=h)
         return i, h
 
-    def check_parameter(self, u, name: str = "u") -> np.ndarray:
+    def check_parameter(self, u: ArrayLike, name: str = "u") -> np.ndarray:
         """Validate curve parameters: finite and inside :attr:`domain`."""
         what = "the key times" if self.times is not None else "one unit of u per segment"
         low, high = self.domain
         return check_parameter(u, name, low, high, what=what)
 
-    def __call__(self, u, order: int = 0, frame: str = "world", side: str = "right") -> np.ndarray:
+    def __call__(
+        self, u: ArrayLike, order: int = 0, frame: str = "world", side: str = "right"
+    ) -> np.ndarray:
         """Evaluate the curve.
 
         Parameters
@@ -305,7 +315,9 @@ class Curve:
             return self._omega(i, h, frame)
         return self._alpha(i, h, frame)
 
-    def rates_on_segments(self, i: np.ndarray, h: np.ndarray, frame: str = "world"):
+    def rates_on_segments(
+        self, i: np.ndarray, h: np.ndarray, frame: str = "world"
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Angular velocity and acceleration together, ``(omega, alpha)``, each as
         :meth:`on_segments` gives it (one evaluation where the method computes both at once).
         No validation of ``i`` and ``h``."""
@@ -316,7 +328,9 @@ class Curve:
         returns both from one pass."""
         return self._omega(i, h, frame), self._alpha(i, h, frame)
 
-    def segment_samples(self, per_segment: int = 201, order: int = 1, frame: str = "world"):
+    def segment_samples(
+        self, per_segment: int = 201, order: int = 1, frame: str = "world"
+    ) -> list[tuple[np.ndarray, np.ndarray]]:
         """Values or rates sampled segment by segment, each segment with its own ends.
 
         Returns

@@ -4,13 +4,26 @@ the one given) and asks it one question, ``interpolate(keys, u, method)`` being
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+from numpy.typing import ArrayLike
+
+if TYPE_CHECKING:
+    from ._curve import Curve
 
 from ._curve import as_curve
 from .validation import check_choice
 
 
-def interpolate(keys, u, method: str | None = None, *, times=None, **options) -> np.ndarray:
+def interpolate(
+    keys: ArrayLike | Curve,
+    u: ArrayLike,
+    method: str | None = None,
+    *,
+    times: ArrayLike | None = None,
+    **options,
+) -> np.ndarray:
     r"""The curve through ``n`` key poses at parameters ``u`` (paper eqs. 8-9 and more).
 
     ``interpolate(keys, u, method, ...)`` is ``quatplan.Curve(keys, method, ...)(u)``; build the
@@ -54,13 +67,13 @@ def interpolate(keys, u, method: str | None = None, *, times=None, **options) ->
 
 
 def angular_velocity(
-    keys,
-    u,
+    keys: ArrayLike | Curve,
+    u: ArrayLike,
     method: str | None = None,
     frame: str = "world",
     side: str = "right",
     *,
-    times=None,
+    times: ArrayLike | None = None,
     **options,
 ) -> np.ndarray:
     r"""Angular velocity of the curve of :func:`interpolate`, in closed form.
@@ -102,13 +115,13 @@ def angular_velocity(
 
 
 def angular_acceleration(
-    keys,
-    u,
+    keys: ArrayLike | Curve,
+    u: ArrayLike,
     method: str | None = None,
     frame: str = "world",
     side: str = "right",
     *,
-    times=None,
+    times: ArrayLike | None = None,
     **options,
 ) -> np.ndarray:
     r"""Angular acceleration :math:`d\omega/du` (per unit of time squared with ``times``).
@@ -131,15 +144,15 @@ def angular_acceleration(
 
 
 def angular_velocity_segments(
-    keys,
+    keys: ArrayLike | Curve,
     per_segment: int = 201,
     method: str | None = None,
     frame: str = "world",
     quantity: str = "omega",
     *,
-    times=None,
+    times: ArrayLike | None = None,
     **options,
-):
+) -> list[tuple[np.ndarray, np.ndarray]]:
     """Angular velocity (or acceleration) sampled segment by segment, with one-sided ends.
 
     See :meth:`Curve.segment_samples`; ``quantity`` is ``"omega"`` or ``"alpha"``.

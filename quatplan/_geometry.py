@@ -8,7 +8,13 @@ of ``q``), unlike the Hopf image, which follows one axis only.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+from numpy.typing import ArrayLike
+
+if TYPE_CHECKING:
+    from ._curve import Curve
 
 from ._algebra import _cross, _rotate
 from ._curve import as_curve
@@ -27,7 +33,7 @@ def vector_angle(a: np.ndarray, b: np.ndarray, scale=None) -> np.ndarray:
     return np.where(ok, ang, np.nan)
 
 
-def body_axes(q) -> np.ndarray:
+def body_axes(q: ArrayLike) -> np.ndarray:
     """The three body axes of unit quaternions in the fixed frame: shape (..., 3, 3), axis
     ``j`` (x, y, z) in ``[..., j, :]``. Unlike the Hopf image, the three traces together
     determine the rotation (up to the sign of ``q``)."""
@@ -36,7 +42,13 @@ def body_axes(q) -> np.ndarray:
 
 
 def axis_velocities(
-    keys, u, method=None, side: str = "right", *, times=None, **options
+    keys: ArrayLike | Curve,
+    u: ArrayLike,
+    method: str | None = None,
+    side: str = "right",
+    *,
+    times: ArrayLike | None = None,
+    **options,
 ) -> np.ndarray:
     r"""Velocities of the traces of the three body axes, :math:`\omega_w \times R(q) e_j`.
 
@@ -57,7 +69,9 @@ def axis_velocities(
     return _cross(omega[..., None, :], axes)
 
 
-def axis_tangent_angles(keys, method=None, *, times=None, **options) -> np.ndarray:
+def axis_tangent_angles(
+    keys: ArrayLike | Curve, method: str | None = None, *, times: ArrayLike | None = None, **options
+) -> np.ndarray:
     r"""Angle (radians) between the incoming and outgoing tangents of each body-axis trace at
     each interior knot: shape (n - 2, 3); NaN where a trace is stationary on one side.
 
@@ -75,7 +89,7 @@ def axis_tangent_angles(keys, method=None, *, times=None, **options) -> np.ndarr
     return vector_angle(vl, vr, scale)
 
 
-def turning_angle(before, at, after) -> np.ndarray:
+def turning_angle(before: ArrayLike, at: ArrayLike, after: ArrayLike) -> np.ndarray:
     """Turning angle (radians) of a sampled curve at a point: the angle between the chords
     ``at - before`` and ``after - at``. 0 for a straight continuation, pi for a fold back."""
     b = as_float_array(before, "before", last=3)

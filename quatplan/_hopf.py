@@ -18,7 +18,13 @@ body y-axis: its fibre through ``q`` is
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+from numpy.typing import ArrayLike
+
+if TYPE_CHECKING:
+    from ._curve import Curve
 
 from ._algebra import _conjugate, _multiply
 from ._curve import as_curve
@@ -40,7 +46,7 @@ def _relabel(v: np.ndarray) -> np.ndarray:
     return np.stack((v[..., 2], -v[..., 0], v[..., 1]), axis=-1)
 
 
-def hopf(q, normalize: bool = False) -> np.ndarray:
+def hopf(q: ArrayLike, normalize: bool = False) -> np.ndarray:
     r"""Hopf map :math:`S^3 \to S^2` of unit quaternions (paper eq. 10).
 
     .. math::
@@ -79,7 +85,7 @@ def hopf(q, normalize: bool = False) -> np.ndarray:
     return _hopf(check_quaternion(q, "q", normalize=normalize))
 
 
-def hopf_fibre(q, phi) -> np.ndarray:
+def hopf_fibre(q: ArrayLike, phi: ArrayLike) -> np.ndarray:
     r"""Points of the Hopf fibre through ``q``: :math:`q \otimes (\cos\frac\varphi2, 0,
     \sin\frac\varphi2, 0)`.
 
@@ -105,7 +111,7 @@ def hopf_fibre(q, phi) -> np.ndarray:
     return _multiply(q, r)
 
 
-def construction_curve(p0, p, s0) -> np.ndarray:
+def construction_curve(p0: ArrayLike, p: ArrayLike, s0: ArrayLike) -> np.ndarray:
     r"""The construction curve of the paper's eq. (12): :math:`s = P_0^{-1} P(t)\, s_0`.
 
     Parameters
@@ -142,7 +148,14 @@ def construction_curve(p0, p, s0) -> np.ndarray:
     return _multiply(_multiply(_conjugate(p0), p), s0q)
 
 
-def hopf_curve(keys, u, method=None, *, times=None, **options) -> np.ndarray:
+def hopf_curve(
+    keys: ArrayLike | Curve,
+    u: ArrayLike,
+    method: str | None = None,
+    *,
+    times: ArrayLike | None = None,
+    **options,
+) -> np.ndarray:
     """Hopf image (eq. 10) of a planned curve: ``hopf(Curve(keys, method, ...)(u))``.
 
     ``keys`` may be a :class:`quatplan.Curve`; other arguments as in
@@ -152,7 +165,13 @@ def hopf_curve(keys, u, method=None, *, times=None, **options) -> np.ndarray:
 
 
 def hopf_velocity(
-    keys, u, method=None, side: str = "right", *, times=None, **options
+    keys: ArrayLike | Curve,
+    u: ArrayLike,
+    method: str | None = None,
+    side: str = "right",
+    *,
+    times: ArrayLike | None = None,
+    **options,
 ) -> np.ndarray:
     r"""Velocity :math:`dp/du` of the Hopf image :math:`p(u) = \mathrm{hopf}(q(u))`.
 

@@ -17,6 +17,7 @@ accurate at every angle, unlike ``arccos`` of the dot product near 0 and pi.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ._algebra import _conjugate, _log_vec, _multiply, _rotate
 from ._curve import Curve, blocks
@@ -84,7 +85,7 @@ class _Arcs:
         return out
 
 
-def slerp(q0, q1, t, shortest_path: bool = True) -> np.ndarray:
+def slerp(q0: ArrayLike, q1: ArrayLike, t: ArrayLike, shortest_path: bool = True) -> np.ndarray:
     r"""Spherical linear interpolation between two unit quaternions (paper eq. 8).
 
     .. math::

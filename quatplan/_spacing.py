@@ -12,6 +12,7 @@ arm's limits, so the key times need only shape the path.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ._algebra import HOLD_TOL, _rotation_angle
 from .validation import check_choice, check_keys, check_parameter, check_positive
@@ -24,7 +25,7 @@ MIN_SHARE = 1e-9
 SPACINGS = {"uniform": 0.0, "chord": 1.0, "centripetal": 0.5}
 
 
-def centripetal_times(keys, duration=1.0, exponent=0.5) -> np.ndarray:
+def centripetal_times(keys: ArrayLike, duration: float = 1.0, exponent: float = 0.5) -> np.ndarray:
     r"""Key times from the geometry: intervals proportional to each segment's turn to a power.
 
     ``t_0 = 0`` and :math:`t_{k+1} - t_k \propto \theta_k^{e}`, where :math:`\theta_k` is the

@@ -35,6 +35,7 @@ End rule, as the paper's: :math:`A_0 = Q_0`, :math:`B_{n-1} = Q_{n-1}`.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ._algebra import (
     _conjugate,
@@ -62,7 +63,7 @@ def _squad_controls(keys: np.ndarray) -> np.ndarray:
     return s
 
 
-def _squad_timed_controls(keys: np.ndarray, times: np.ndarray):
+def _squad_timed_controls(keys: np.ndarray, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Outgoing and incoming controls ``A``, ``B`` with the tangent
     ``T_i = (L_(i-1) + L_i) / (dt_(i-1) + dt_i)`` (module docstring). No validation."""
     a = keys.copy()
@@ -117,7 +118,9 @@ def _check_control_arcs(start: np.ndarray, end: np.ndarray, what: str):
         )
 
 
-def squad_controls(keys, shortest_path: bool = True, normalize: bool = False) -> np.ndarray:
+def squad_controls(
+    keys: ArrayLike, shortest_path: bool = True, normalize: bool = False
+) -> np.ndarray:
     r"""Auxiliary quaternions :math:`S_i` of SQUAD (paper eq. 9, second line).
 
     .. math::
@@ -154,7 +157,9 @@ def squad_controls(keys, shortest_path: bool = True, normalize: bool = False) ->
     return _squad_controls(k)
 
 
-def squad_timed_controls(keys, times, shortest_path: bool = True, normalize: bool = False):
+def squad_timed_controls(
+    keys: ArrayLike, times: ArrayLike | None, shortest_path: bool = True, normalize: bool = False
+) -> tuple[np.ndarray, np.ndarray]:
     r"""SQUAD controls for keys at non-uniform times: C1 in real time at any ratio of intervals.
 
     Each key gets an outgoing control :math:`A_i` (used by segment ``i``) and an incoming one
@@ -192,7 +197,9 @@ def squad_timed_controls(keys, times, shortest_path: bool = True, normalize: boo
     return _squad_timed_controls(k, check_times(times, len(k)))
 
 
-def squad_segment(q_i, q_next, s_i, s_next, h) -> np.ndarray:
+def squad_segment(
+    q_i: ArrayLike, q_next: ArrayLike, s_i: ArrayLike, s_next: ArrayLike, h: ArrayLike
+) -> np.ndarray:
     r"""One SQUAD segment (paper eq. 9, first line).
 
     .. math::

@@ -11,8 +11,13 @@ each other: :func:`segment_swings` finds them. Both give :class:`HoldExcursion` 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
+
+if TYPE_CHECKING:
+    from ._curve import Curve
 
 from ._algebra import HOLD_TOL, _rotation_angle
 from ._curve import as_curve
@@ -82,7 +87,13 @@ def _excursions(curve, segments, steps, samples: int) -> list:
 
 
 def hold_excursions(
-    keys, method=None, *, times=None, samples: int = HOLD_SAMPLES, hold_tol=None, **options
+    keys: ArrayLike | Curve,
+    method: str | None = None,
+    *,
+    times: ArrayLike | None = None,
+    samples: int = HOLD_SAMPLES,
+    hold_tol: float | None = None,
+    **options,
 ) -> list:
     """Where two consecutive keys are the same pose (within ``hold_tol`` rad: by default the
     curve's own, ``"c2"``'s ``hold_tol``, else :data:`quatplan.HOLD_TOL`, 0.001 deg), how far
@@ -105,7 +116,13 @@ SWING_SAMPLES = 17
 
 
 def segment_swings(
-    keys, method=None, *, times=None, samples: int = SWING_SAMPLES, hold_tol=None, **options
+    keys: ArrayLike | Curve,
+    method: str | None = None,
+    *,
+    times: ArrayLike | None = None,
+    samples: int = SWING_SAMPLES,
+    hold_tol: float | None = None,
+    **options,
 ) -> list:
     """The segments (not holds) along which the curve goes farther from both of its keys than
     they are from each other, a detour SLERP never makes (``"c2"`` swings 22.4 deg away

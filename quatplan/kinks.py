@@ -35,6 +35,7 @@ Two callers, one rule; each says what the two sides of its knots are:
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 #: A knot where the direction of travel jumps by more than this angle (rad) is a corner: a
 #: motion along the path stops there.
@@ -58,7 +59,9 @@ def direction_angle(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.where(ok, ang, 0.0)
 
 
-def knot_kinds(left, right, c1=None, floor=0.0) -> np.ndarray:
+def knot_kinds(
+    left: ArrayLike, right: ArrayLike, c1: ArrayLike | None = None, floor: float = 0.0
+) -> np.ndarray:
     """The kind of each knot (one of :data:`KINDS`; see the module docstring for the rule).
 
     Parameters

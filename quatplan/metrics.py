@@ -4,10 +4,15 @@ and the comparison of several methods on the same keys (each curve built once).
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
+from numpy.typing import ArrayLike
+
+if TYPE_CHECKING:
+    from ._curve import Curve
 
 from ._algebra import _multiply, _rotation_angle
 from ._curve import METHODS, as_curve, blocks
@@ -82,7 +87,12 @@ def _jerk(curve, i: np.ndarray, h: np.ndarray) -> np.ndarray:
 
 
 def path_metrics(
-    keys, method=None, per_segment: int = 401, *, times=None, **options
+    keys: ArrayLike | Curve,
+    method: str | None = None,
+    per_segment: int = 401,
+    *,
+    times: ArrayLike | None = None,
+    **options,
 ) -> PathMetrics:
     r"""Path length, peak angular speed, acceleration and jerk, and the rates at the ends.
 
@@ -161,7 +171,14 @@ def _curves(keys, methods, times, method_options, options):
     return {m: as_curve(keys, m, times, **options, **method_options.get(m, {})) for m in methods}
 
 
-def build_curves(keys, methods, *, times=None, method_options=None, **options):
+def build_curves(
+    keys: ArrayLike | Curve,
+    methods: Sequence[str] | None,
+    *,
+    times: ArrayLike | None = None,
+    method_options: Mapping[str, Mapping[str, Any]] | None = None,
+    **options,
+) -> tuple[dict[str, Curve], dict[str, str]]:
     """Each method's curve through ``keys``, and the methods that refuse these keys.
 
     A method may refuse valid keys for a reason of its own: scipy's spline where its solver
@@ -197,12 +214,19 @@ def build_curves(keys, methods, *, times=None, method_options=None, **options):
             refused[m] = str(exc)
             first = first or exc
     if not curves:
+        assert first is not None  # every method refused: the first refusal is re-raised
         raise first
     return curves, refused
 
 
 def compare_methods(
-    keys, methods, per_segment: int = 201, *, times=None, method_options=None, **options
+    keys: ArrayLike | Curve,
+    methods: Sequence[str] | None,
+    per_segment: int = 201,
+    *,
+    times: ArrayLike | None = None,
+    method_options: Mapping[str, Mapping[str, Any]] | None = None,
+    **options,
 ) -> dict:
     """Knot smoothness and path metrics of several methods on the same keys.
 
@@ -232,7 +256,13 @@ def compare_methods(
 
 
 def sample_rates(
-    keys, methods, per_segment: int = 201, *, times=None, method_options=None, **options
+    keys: ArrayLike | Curve,
+    methods: Sequence[str] | None,
+    per_segment: int = 201,
+    *,
+    times: ArrayLike | None = None,
+    method_options: Mapping[str, Mapping[str, Any]] | None = None,
+    **options,
 ) -> dict:
     """Angular velocity and acceleration of several methods, sampled segment by segment.
 

@@ -32,8 +32,13 @@ motions with steps below about ``ROUNDING_OMEGA / SMOOTH_RTOL`` = 1e-6 rad.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
+
+if TYPE_CHECKING:
+    from ._curve import Curve
 
 from ._algebra import HOLD_TOL as HOLD_TOL  # (defined once there; importable from here too)
 from ._algebra import _cross, _rotate
@@ -323,7 +328,13 @@ def knot_jumps(curve, rtol: float = SMOOTH_RTOL, peaks=None):
 
 
 def knot_smoothness(
-    keys, method=None, rtol: float = SMOOTH_RTOL, *, times=None, hold_tol=None, **options
+    keys: ArrayLike | Curve,
+    method: str | None = None,
+    rtol: float = SMOOTH_RTOL,
+    *,
+    times: ArrayLike | None = None,
+    hold_tol: float | None = None,
+    **options,
 ) -> SmoothnessReport:
     r"""Measure the smoothness of a planned curve at each interior knot, and its holds.
 

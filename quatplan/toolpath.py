@@ -44,6 +44,7 @@ from __future__ import annotations
 import copy
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ._c2 import _knot_rates, hermite_quintics, quintic_values
 from ._curve import Curve, blocks
@@ -184,15 +185,15 @@ class ToolPath:
 
     def __init__(
         self,
-        positions,
-        keys,
-        method="c2",
-        times=None,
+        positions: ArrayLike,
+        keys: ArrayLike,
+        method: str = "c2",
+        times: ArrayLike | None = None,
         *,
-        position=None,
-        hold_length=None,
+        position: str | None = None,
+        hold_length: float | None = None,
         **options,
-    ):
+    ) -> None:
         self.orientation = Curve(keys, method, times, **options)
         o = self.orientation
         p = as_float_array(positions, "positions", last=3)
@@ -219,7 +220,7 @@ class ToolPath:
             p,
             o.dt,
             self.position_kind,
-            ends=o.ends if o.method == "c2" else "rest",
+            ends=getattr(o, "ends", "rest") if o.method == "c2" else "rest",
             holds=getattr(o, "holds", "pass"),
             hold_length=self.hold_length,
         )
@@ -247,7 +248,7 @@ class ToolPath:
     def n_keys(self) -> int:
         return self.orientation.n_keys
 
-    def position(self, u, order: int = 0, side: str = "right") -> np.ndarray:
+    def position(self, u: ArrayLike, order: int = 0, side: str = "right") -> np.ndarray:
         """The position (``order=0``), velocity (1) or acceleration (2) at parameters ``u``,
         per unit of the parameter; one-sided at a knot by ``side`` as for
         :class:`quatplan.Curve`. Returns shape ``u.shape + (3,)``."""

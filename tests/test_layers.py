@@ -139,3 +139,42 @@ def test_the_cycle_check_can_fail():
     }
     assert "html_report" not in top_level
     assert "quatplan.app.html_report" in {t for t, _ in _imports("quatplan.app.cli.report")}
+
+
+def _untyped(function) -> list[str]:
+    import inspect
+
+    sig = inspect.signature(function)
+    missing = [
+        p.name
+        for p in sig.parameters.values()
+        if p.name != "self"
+        and p.annotation is inspect.Parameter.empty
+        and p.kind not in (p.VAR_POSITIONAL, p.VAR_KEYWORD)
+    ]
+    if sig.return_annotation is inspect.Signature.empty:
+        missing.append("return")
+    return missing
+
+
+def test_the_public_api_is_typed():
+    # every function of quatplan's top level, and the public methods of the classes users
+    # call, annotate every parameter and the return (mypy checks them against the bodies in
+    # CI; quatplan/py.typed tells type checkers of users' code to read them)
+    import inspect
+
+    import quatplan as qp
+
+    assert (PACKAGE / "py.typed").is_file()
+    untyped = {
+        name: _untyped(obj)
+        for name in qp.__all__
+        if inspect.isfunction(obj := getattr(qp, name)) and _untyped(obj)
+    }
+    for cls in (qp.Curve, qp.ChartCurve, qp.ToolPath, qp.Motion):
+        for name, f in inspect.getmembers(cls, inspect.isfunction):
+            public = not name.startswith("_") or name == "__call__"
+            constructor = name == "__init__" and cls is not qp.Motion  # time_optimal builds it
+            if (public or constructor) and _untyped(f):
+                untyped[f"{cls.__name__}.{name}"] = _untyped(f)
+    assert untyped == {}

@@ -3,6 +3,13 @@ format's documented column order), and from scipy's rotations."""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+from numpy.typing import ArrayLike
+
+if TYPE_CHECKING:
+    from scipy.spatial.transform import Rotation
+
 import math
 
 import numpy as np
@@ -122,7 +129,7 @@ def _convert_checked(name, values, normalize):
     return keys
 
 
-def keys_from_format(values, format, normalize: bool = False) -> np.ndarray:
+def keys_from_format(values: ArrayLike, format: str, normalize: bool = False) -> np.ndarray:
     """Unit quaternions from rows of a pose format's columns (the Euler helper).
 
     Parameters
@@ -179,7 +186,7 @@ def keys_from_format(values, format, normalize: bool = False) -> np.ndarray:
     return keys.reshape(arr.shape[:-1] + (4,))
 
 
-def from_scipy(rotation) -> np.ndarray:
+def from_scipy(rotation: Rotation) -> np.ndarray:
     """Quaternions ``(w, x, y, z)`` of a :class:`scipy.spatial.transform.Rotation`.
 
     Parameters

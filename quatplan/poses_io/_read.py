@@ -74,7 +74,7 @@ class Poses:
 
 
 def read_poses(
-    path,
+    path: str | os.PathLike[str],
     format: str | None = None,
     normalize: bool = False,
     max_poses: int = MAX_POSES,

@@ -3,7 +3,13 @@ own format), and scipy's rotations from them."""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+from numpy.typing import ArrayLike
+
+if TYPE_CHECKING:
+    from scipy.spatial.transform import Rotation
 
 from ..validation import check_quaternion
 from ._formats import _EULER, _check_format_name
@@ -32,7 +38,7 @@ def _tait_bryan(q, seq):
     return out[:, ::-1] if reverse else out
 
 
-def format_from_keys(q, format) -> np.ndarray:
+def format_from_keys(q: ArrayLike, format: str) -> np.ndarray:
     """Rows of a pose format's columns from unit quaternions: the inverse of
     :func:`keys_from_format`.
 
@@ -100,7 +106,7 @@ def format_from_keys(q, format) -> np.ndarray:
     return np.asarray(out, dtype=np.float64).reshape(arr.shape[:-1] + (len(spec.columns),))
 
 
-def to_scipy(q, normalize: bool = False):
+def to_scipy(q: ArrayLike, normalize: bool = False) -> Rotation:
     """A :class:`scipy.spatial.transform.Rotation` from quaternions ``(w, x, y, z)``.
 
     Parameters

@@ -24,6 +24,7 @@ with them to the accuracy of :math:`H_j`. Those laws of one interval are
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..toolpath import ToolPath
 from ..validation import check_parameter
@@ -138,7 +139,7 @@ class Motion:
 
     # ---- evaluation --------------------------------------------------------------------------
 
-    def _check_t(self, t):
+    def _check_t(self, t: ArrayLike) -> np.ndarray:
         return check_parameter(t, "t", 0.0, self.duration)
 
     def _interval(self, t):
@@ -284,7 +285,7 @@ class Motion:
             for c in channels
         ]
 
-    def path_parameter(self, t):
+    def path_parameter(self, t: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         r"""The curve's own parameter and its time derivatives at times ``t``.
 
         Returns
@@ -293,13 +294,13 @@ class Motion:
             :math:`s(t)` in ``curve.domain``, :math:`\dot s` (per second), :math:`\ddot s` (per
             second squared); at a grid point, of the interval that starts there.
         """
-        t = self._check_t(t)
-        flat = t.ravel()
+        times = self._check_t(t)
+        flat = times.ravel()
         i = self._interval(flat)
         s, sd, sdd = self._state(i, flat - self.grid_times[i])
-        return s.reshape(t.shape), sd.reshape(t.shape), sdd.reshape(t.shape)
+        return s.reshape(times.shape), sd.reshape(times.shape), sdd.reshape(times.shape)
 
-    def __call__(self, t, order=0):
+    def __call__(self, t: ArrayLike, order: int = 0) -> np.ndarray:
         r"""Evaluate the motion at times ``t``.
 
         Parameters
@@ -314,11 +315,11 @@ class Motion:
         """
         return self._evaluate(t, order, "orientation")
 
-    def orientation(self, t, order=0):
+    def orientation(self, t: ArrayLike, order: int = 0) -> np.ndarray:
         """The orientation at times ``t``: :meth:`__call__`."""
         return self(t, order)
 
-    def position(self, t, order=0):
+    def position(self, t: ArrayLike, order: int = 0) -> np.ndarray:
         """The tool's position (order 0), linear velocity (1) or acceleration (2) at times
         ``t`` (length units of the tool path's positions, per second and per second squared);
         at a grid point, the acceleration of the interval that starts there. Shape
@@ -330,7 +331,7 @@ class Motion:
             )
         return self._evaluate(t, order, "position")
 
-    def limit_ratios(self, t) -> dict:
+    def limit_ratios(self, t: ArrayLike) -> dict[str, np.ndarray]:
         """How close the motion is to each of its limits at times ``t``: per limit, named
         ``"angular velocity"``, ``"angular acceleration"`` (and, for a tool path, ``"linear
         velocity"``, ``"linear acceleration"``), the norm over the limit (per axis: the
@@ -344,10 +345,11 @@ class Motion:
             for lim in self.limits
         }
 
-    def sampled_ratios(self, per_interval: int = 4):
+    def sampled_ratios(self, per_interval: int = 4) -> tuple[np.ndarray, dict[str, np.ndarray]]:
         """:meth:`limit_ratios` on the samples of :meth:`sampled` (both one-sided values at
         every grid point, for drawing): ``(t, {name: ratio})``."""
-        out, t = {}, None
+        out: dict[str, np.ndarray] = {}
+        t = np.empty(0)
         for lim in self.limits:
             t, w, a = self.sampled(per_interval, lim.channel)
             out[lim.name] = lim.ratios(w if isinstance(lim, VelocityLimit) else a)
@@ -372,7 +374,9 @@ class Motion:
         channel = [c.name for c in self._channels].index(name)
         return self._rates(i, tau, order, channel).reshape(t.shape + (3,))
 
-    def sampled(self, per_interval: int = 4, channel: str = "orientation"):
+    def sampled(
+        self, per_interval: int = 4, channel: str = "orientation"
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The motion sampled interval by interval: times ``t`` (increasing; a grid time twice,
         with the values of the interval that ends there and of the one that starts there),
         angular velocities and accelerations (world frame; with ``channel="position"``, of a
@@ -386,7 +390,7 @@ class Motion:
         ((w, a),) = self._both_rates(i, tau, [names.index(channel)])
         return self.grid_times[i] + tau, w, a
 
-    def samples(self, per_interval: int = 4):
+    def samples(self, per_interval: int = 4) -> tuple[np.ndarray, np.ndarray]:
         """Times covering every grid interval at ``per_interval`` + 1 evenly spaced points, its
         ends included, with the interval each belongs to (so that both one-sided values at a
         grid point are there). Returns ``(i, tau)``: interval indices and times after its

@@ -30,7 +30,9 @@ segment that starts there (``right``) and of the one that ends there (``left``).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -77,9 +79,9 @@ class Channel:
     """
 
     name: str
-    rates: object
+    rates: Callable[..., Any]
     scale: float = 1.0
-    both: object = None
+    both: Callable[..., Any] | None = None
 
 
 def sided(call, knots):

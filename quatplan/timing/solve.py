@@ -25,6 +25,14 @@ The arguments are checked by :mod:`quatplan.validation`, before any of it.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+from numpy.typing import ArrayLike
+
+if TYPE_CHECKING:
+    from .._curve import Curve
+    from ..toolpath import ToolPath
+
 import numpy as np
 
 from ..toolpath import ToolPath
@@ -54,7 +62,15 @@ RTOL = 4e-4
 
 
 def time_optimal(
-    curve, omega_max, alpha_max, *, v_max=None, a_max=None, per_axis=False, grid=None, rtol=RTOL
+    curve: Curve | ToolPath,
+    omega_max: float | ArrayLike,
+    alpha_max: float | ArrayLike,
+    *,
+    v_max: float | ArrayLike | None = None,
+    a_max: float | ArrayLike | None = None,
+    per_axis: bool = False,
+    grid: int | None = None,
+    rtol: float = RTOL,
 ) -> Motion:
     r"""The fastest rest-to-rest traversal of a curve's path (or a tool path's) within angular
     velocity and acceleration limits (and linear ones, for a tool path).
@@ -251,7 +267,14 @@ def _where_to_halve(fine, coarse, starts, merged, rtol):
     return pieces
 
 
-def uniform_scaling_duration(curve, omega_max, alpha_max, *, per_axis=False, samples=None):
+def uniform_scaling_duration(
+    curve: Curve | ToolPath,
+    omega_max: float | ArrayLike,
+    alpha_max: float | ArrayLike,
+    *,
+    per_axis: bool = False,
+    samples: int | None = None,
+) -> float:
     r"""The shortest duration of a uniform time scaling ``t = k (s - s0)`` of a curve's own
     parametrisation within the limits (a baseline for :func:`time_optimal`).
 
