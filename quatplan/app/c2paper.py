@@ -51,11 +51,6 @@ from .._algebra import _log_vec, keys_from_axis_angles
 from ..so3 import rotvec_to_quaternion
 from ..validation import as_float_array, check_choice
 
-CITATION = (
-    'Y. Pu, Y. Shi, X. Lin, Y. Hu, Z. Li, "C2-Continuous Orientation Planning for Robot '
-    'End-Effector with B-Spline Curve Based on Logarithmic Quaternion", Mathematical '
-    "Problems in Engineering 2020, article 2543824"
-)
 DOI = "10.1155/2020/2543824"
 
 #: Where each table was read (the article's table pages).
