@@ -15,16 +15,14 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ._algebra import HOLD_TOL, _rotation_angle
-from .validation import check_choice, check_keys, check_parameter, check_positive
+from .validation import check_keys, check_parameter, check_positive
 
 #: No interval of :func:`centripetal_times` is shorter than this share of the whole duration
 #: (far above the 1e-12 at which :class:`quatplan.Curve` takes two times for one).
 MIN_SHARE = 1e-9
 
+
 #: The spacings of ``python -m quatplan check --spacing``, and their exponents.
-SPACINGS = {"uniform": 0.0, "chord": 1.0, "centripetal": 0.5}
-
-
 def centripetal_times(keys: ArrayLike, duration: float = 1.0, exponent: float = 0.5) -> np.ndarray:
     r"""Key times from the geometry: intervals proportional to each segment's turn to a power.
 
@@ -88,35 +86,3 @@ def centripetal_times(keys: ArrayLike, duration: float = 1.0, exponent: float = 
     times *= d / times[-1]
     times[-1] = d
     return times
-
-
-def spaced_times(keys, times, spacing: str):
-    """The key times of ``python -m quatplan check --spacing SPACING``, and a note saying so.
-
-    ``keys``: the file's own ``times`` (None: none, the parameter is u). ``uniform``: equal
-    intervals over the same span (None stays None: u is uniform). ``chord`` and
-    ``centripetal``: :func:`centripetal_times` with exponent 1 or 0.5 over the same span, from
-    the same first time; without times over ``n - 1`` seconds, one per segment on average.
-    The note is '' for ``keys`` (and for ``uniform`` without times), else a phrase for the
-    header beginning with ", ".
-    """
-    check_choice(spacing, "spacing", ("keys", *SPACINGS))
-    if spacing == "keys" or (spacing == "uniform" and times is None):
-        return times, ""
-    n = len(keys)
-    start, span = (
-        (0.0, float(n - 1)) if times is None else (float(times[0]), float(times[-1] - times[0]))
-    )
-    new = start + centripetal_times(keys, span, SPACINGS[spacing])
-    new[-1] = start + span if times is None else float(times[-1])
-    what = {
-        "uniform": "equal intervals",
-        "chord": "intervals in proportion to each segment's turn (chord length)",
-        "centripetal": "intervals in proportion to the square root of each segment's turn "
-        "(centripetal)",
-    }[spacing]
-    base = "" if times is not None else " (the file has no times: 1 s per segment on average)"
-    return new, (
-        f", key times from --spacing {spacing}: {what}, from {new[0]:.15g} to "
-        f"{new[-1]:.15g} s{base}"
-    )

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 import quatplan as qp
-from quatplan._spacing import spaced_times
 from quatplan.app import cli, examples
+from quatplan.app.spacing import spaced_times
 
 # the first five keys of the weld seam, with a 10 ms first interval (issue 15's times)
 KEYS = qp.keys_from_axis_angles(examples.WELD_SEAM_POSES)[:5]

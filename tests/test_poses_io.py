@@ -1213,3 +1213,16 @@ def test_format_from_keys_refuses_bad_input():
         qp.format_from_keys([1.0, 0, 0, 0], "euler")
     with pytest.raises(ValueError, match="q"):
         qp.format_from_keys([2.0, 0, 0, 0], "kuka")
+
+
+def test_format_columns_are_the_formats_own_and_positions_go_first():
+    for fmt in ALL_FORMATS:
+        assert poses_io.format_columns(fmt) == tuple(poses_io._FORMATS[fmt].columns)
+        with_positions = poses_io.format_columns(fmt, positions=True)
+        assert with_positions[:3] == ("x", "y", "z") and len(with_positions) == 3 + len(
+            poses_io._FORMATS[fmt].columns
+        )
+    # beside x, y, z the quaternion's own x, y, z would be ambiguous: it is spelled qw..qz
+    assert poses_io.format_columns("quaternion", True) == ("x", "y", "z", "qw", "qx", "qy", "qz")
+    with pytest.raises(ValueError, match="format to be one of quaternion, abb"):
+        poses_io.format_columns("ur")

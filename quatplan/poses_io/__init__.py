@@ -88,7 +88,7 @@ before scipy sees them.
 from ._convert import from_scipy, keys_from_format
 from ._formats import _EULER as _EULER  # the reader's internals, for tests and the check page
 from ._formats import _FORMATS as _FORMATS
-from ._formats import POSE_FORMATS, POSITION_COLUMNS, TIME_COLUMN
+from ._formats import POSE_FORMATS, POSITION_COLUMNS, TIME_COLUMN, format_columns
 from ._read import Poses, read_poses
 from ._refusals import (
     MAX_CELL_CHARS,
@@ -102,6 +102,7 @@ from ._units import DEFAULT_LENGTH_UNITS, LENGTH_UNITS
 from ._write import format_from_keys, to_scipy
 
 __all__ = [
+    "format_columns",
     "DEFAULT_LENGTH_UNITS",
     "LENGTH_UNITS",
     "MAX_CELL_CHARS",

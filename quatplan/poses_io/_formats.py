@@ -104,6 +104,18 @@ _FORMATS = {
 POSE_FORMATS = MappingProxyType({name: f.description for name, f in _FORMATS.items()})
 
 
+def format_columns(format: str, positions: bool = False) -> tuple[str, ...]:
+    """The columns a file of pose format ``format`` (:data:`POSE_FORMATS`) is written with,
+    in order: its documented columns (what :func:`keys_from_format` takes), and with
+    ``positions`` the x, y, z position columns first (for ``w,x,y,z`` the spelling ``qw,qx,
+    qy,qz``, since ``x,y,z`` would be ambiguous beside them)."""
+    spec = _FORMATS.get(format) if isinstance(format, str) else None
+    if spec is None:
+        raise ValueError(f"Expected format to be one of {', '.join(_FORMATS)}, got {format!r}")
+    cols = spec.alternatives[0] if positions and not spec.position else spec.columns
+    return (POSITION_COLUMNS if positions else ()) + tuple(cols)
+
+
 # scipy's from_euler: upper case = intrinsic (rotating axes), lower case = extrinsic (fixed).
 # "ZYX" with (A, B, C) is Rz(A) Ry(B) Rx(C); "xyz" with (W, P, R) is Rz(R) Ry(P) Rx(W);
 # "XYZ" with (rx, ry, rz) is Rx(rx) Ry(ry) Rz(rz).

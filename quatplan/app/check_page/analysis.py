@@ -56,7 +56,7 @@ def analyse_poses(
     progress : callable, optional
         Called with a line of text before each slow step (the timing).
     spacing : {"keys", "uniform", "chord", "centripetal"}
-        Where ``times`` come from (``check --spacing``; :func:`quatplan._spacing.spaced_times`
+        Where ``times`` come from (``check --spacing``; :func:`quatplan.app.spacing.spaced_times`
         made them), named in the text and on the page. Unless "centripetal", a method whose path
         is more than :data:`~.warnings.LONG_PATH_RATIO` times SLERP's is also built on
         centripetal times, and its warning says whether those give a path close to SLERP's.
@@ -141,8 +141,8 @@ def _checked_methods(methods) -> list:
 def _checked_limits(omega_max, alpha_max, v_max, a_max, has_positions, spacing, angle_unit):
     """``(limits, linear_limits)``, each a pair of floats or None, once the options that go
     together, the spacing and the angle unit are checked; ValueError otherwise."""
-    from ..._spacing import SPACINGS
     from ...validation import check_limit
+    from ..spacing import SPACINGS
 
     if (omega_max is None) != (alpha_max is None):
         raise ValueError("Expected omega_max and alpha_max together (both or neither)")
@@ -222,8 +222,8 @@ def _method_check(analysis: CheckAnalysis, m: str, keys, times, hold_tol, curve=
 
 def _centripetal_length(curve, per: int):
     """The path length of ``curve``'s method on the keys' centripetal times over the same span
-    (:func:`quatplan._spacing.spaced_times`), or None where the method refuses them."""
-    from ..._spacing import spaced_times
+    (:func:`quatplan.app.spacing.spaced_times`), or None where the method refuses them."""
+    from ..spacing import spaced_times
 
     times, _ = spaced_times(curve.keys, curve.times, "centripetal")
     try:

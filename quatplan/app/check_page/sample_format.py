@@ -61,7 +61,7 @@ def sample_columns(
     length_unit : {"mm", "m"}, optional
         The unit of the positions, named in the :data:`RATES` header.
     """
-    from ...poses_io import _FORMATS, POSITION_COLUMNS
+    from ...poses_io import POSITION_COLUMNS, format_columns
 
     if format == RATES:
         rates = tuple(c.replace("_rad_", f"_{angle_unit}_") for c in SAMPLE_COLUMNS)
@@ -76,9 +76,7 @@ def sample_columns(
                 for c in POSITION_COLUMNS
             )
         )
-    spec = _FORMATS[format]
-    cols = spec.alternatives[0] if positions and not spec.position else spec.columns
-    cols = (POSITION_COLUMNS if positions else ()) + tuple(cols)
+    cols = format_columns(format, positions)
     if format in _UPPER_CASE:
         cols = tuple(c.upper() for c in cols)
     return ("t_s",) + cols

@@ -67,7 +67,7 @@ def _check(args) -> int:
 def _key_times(args, poses, limits):
     """The key times the curves are built on (``--seconds-per-segment``, then ``--spacing``)
     and the header's words for them, the options that need key times checked against them."""
-    from ..._spacing import spaced_times
+    from ..spacing import spaced_times
 
     keys, times = poses.keys, poses.times
     spacing = ""
