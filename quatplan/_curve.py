@@ -68,6 +68,10 @@ def blocks(n: int, size: int | None = None):
 
 
 _REGISTRY: dict[str, type[Curve]] = {}
+#: The continuities a method can declare (:attr:`Curve.continuity`).
+CONTINUITIES = ("C0", "C1", "C2")
+#: Names no method can take: ``check --method all`` means every method.
+RESERVED_NAMES = ("all",)
 #: Every curve method by name, mapped to its :class:`Curve` subclass, in the order the methods
 #: were registered (the built-in ones in the order reports list them: see
 #: ``quatplan/__init__.py``). A subclass registers itself when it is defined
@@ -141,15 +145,30 @@ class Curve:
         """Register a subclass that names its own ``method`` (one that inherits its parent's
         name, or names none, as an abstract base does, is not registered)."""
         super().__init_subclass__(**kwargs)
+        for attr, allowed in (
+            ("continuity", CONTINUITIES),
+            ("continuity_without_times", (None, *CONTINUITIES)),
+        ):
+            if getattr(cls, attr) not in allowed:
+                raise TypeError(
+                    f"{cls.__qualname__}.{attr} must be one of {allowed}, "
+                    f"got {getattr(cls, attr)!r}"
+                )
         name = cls.__dict__.get("method")
         if not name:
             return
-        if not isinstance(name, str) or not name.isidentifier():
+        if not isinstance(name, str) or not name.isidentifier() or name in RESERVED_NAMES:
             raise TypeError(
-                f"{cls.__qualname__}.method must be a name like 'my_method', got {name!r}"
+                f"{cls.__qualname__}.method must be a name like 'my_method' (not one of "
+                f"{', '.join(RESERVED_NAMES)}), got {name!r}"
             )
         other = _REGISTRY.get(name)
-        if other is not None and other.__qualname__ != cls.__qualname__:
+        # the same class defined again (a module reloaded) replaces itself; any other is refused
+        same = other is not None and (other.__module__, other.__qualname__) == (
+            cls.__module__,
+            cls.__qualname__,
+        )
+        if other is not None and not same:
             raise TypeError(
                 f"method {name!r} is already registered by {other.__module__}."
                 f"{other.__qualname__}; {cls.__module__}.{cls.__qualname__} needs another name"

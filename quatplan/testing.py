@@ -189,7 +189,10 @@ def check_continuity(curve: Curve, label: str = "") -> None:
     """The continuity the curve's class declares, at every knot: ``continuity`` at any key
     times, ``continuity_without_times`` without them."""
     label = label or curve.method
-    claim = curve.continuity if curve.times is not None else curve.continuity_without_times
+    if curve.times is None:
+        claim = curve.continuity_without_times or curve.continuity
+    else:
+        claim = curve.continuity
     rep = knot_smoothness(curve)
     if claim in ("C1", "C2"):
         assert rep.c1, f"{label}: declares {claim}, {rep.verdict}"
@@ -267,12 +270,12 @@ def check_method(method: str, seeds=(0, 1), sizes=(2, 5)) -> int:
 
 @contextlib.contextmanager
 def methods_defined_here():
-    """A block in which ``Curve`` subclasses may be defined for a test: the methods they
-    register are removed from :data:`quatplan.METHODS` when the block ends, so other tests see
-    the registry as it was."""
-    before = set(_REGISTRY)
+    """A block in which ``Curve`` subclasses may be defined for a test: when it ends the
+    registry is as it was before (the methods they registered removed, in its order), so other
+    tests see :data:`quatplan.METHODS` unchanged."""
+    before = dict(_REGISTRY)
     try:
         yield
     finally:
-        for name in set(_REGISTRY) - before:
-            del _REGISTRY[name]
+        _REGISTRY.clear()
+        _REGISTRY.update(before)

@@ -51,6 +51,23 @@ def test_a_subclass_registers_itself_under_its_own_name_only():
             class Spaced(qp.Curve):
                 method = "my method"
 
+        with pytest.raises(TypeError, match=r"not one of all\), got 'all'"):
+
+            class Everything(qp.Curve):  # check --method all means every method
+                method = "all"
+
+        with pytest.raises(TypeError, match=r"continuity must be one of \('C0', 'C1', 'C2'\)"):
+
+            class Lowercase(qp.Curve):
+                method = "lowercase_for_this_test"
+                continuity = "c2"
+
+        # a class of the same name in another module does not replace the built-in
+        imposter = type("SlerpCurve", (qp.Curve,), {"__module__": "elsewhere"})
+        with pytest.raises(TypeError, match="'slerp' is already registered"):
+            type("SlerpCurve", (qp.Curve,), {"__module__": "elsewhere", "method": "slerp"})
+        assert imposter not in qp.METHODS.values() and qp.METHODS["slerp"] is qp.SlerpCurve
+
     assert "reversed_slerp_for_this_test" not in qp.METHODS
 
 

@@ -60,9 +60,10 @@ def test_a_continuity_claim_that_does_not_hold_is_caught():
         continuity = "C2"
 
     keys, times = _keys()
-    testing.check_continuity(qp.SlerpCurve(keys, times=times))
-    with pytest.raises(AssertionError, match="declares C2"):
-        testing.check_continuity(Boastful(keys, times=times))
+    for t in (times, None):  # with key times, and without (one unit of u per segment)
+        testing.check_continuity(qp.SlerpCurve(keys, times=t))
+        with pytest.raises(AssertionError, match="declares C2"):
+            testing.check_continuity(Boastful(keys, times=t))
 
 
 def test_a_refusal_must_say_what_it_refuses():
