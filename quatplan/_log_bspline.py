@@ -11,8 +11,8 @@ Two end conditions (option ``ends``); both give a C2 cubic spline through the lo
 both have zero curvature of the :math:`\mathbb{R}^3` curve at its ends:
 
 - ``ends="natural"`` (the default): :math:`\ddot p = 0` at the first and last key, the natural
-  cubic spline (the interpolant is unique). quatplan builds it with scipy's
-  ``make_interp_spline(k=3, bc_type="natural")``. This is how the paper's *text* reads ("zero
+  cubic spline (the interpolant is unique; equal to scipy's ``make_interp_spline(k=3,
+  bc_type="natural")`` to 2e-14, tested). This is how the paper's *text* reads ("zero
   curvature at endpoints") and what InterpolatePy's ``LogQuaternionInterpolation`` does.
 - ``ends="repeated"``: the end control points of the uniform cubic B-spline repeated,
   :math:`d_0 = d_1` and :math:`d_{n+1} = d_n`, which is what the paper's *worked example*
@@ -28,8 +28,9 @@ both have zero curvature of the :math:`\mathbb{R}^3` curve at its ends:
   itself (the ends' rows :math:`3m_0 + m_1 = 3s_0` and :math:`m_{n-2} + 3m_{n-1} = 3s_{n-2}`,
   :math:`s` the chords' slopes; the natural spline has :math:`2m_0 + m_1 = 3s_0`).
 
-quatplan takes each segment's cubic and evaluates each segment on its own, so a value at a knot
-is the one-sided value of the segment asked for.
+quatplan keeps each segment's cubic about both of its keys and evaluates it from the nearer one,
+each segment on its own, so a value at a knot is the one-sided value of the segment asked for,
+and both sides of a knot give its value and slope exactly.
 
 What the method is and is not (tested in ``tests/test_log_bspline.py``, shown in notebook 07):
 

@@ -21,6 +21,43 @@ def test_is_the_natural_cubic_spline_of_the_logs_exponentiated():
     assert_same_rotation(curve(t), ref, atol=1e-13)
 
 
+def test_its_own_solve_is_scipys_natural_spline_on_random_keys_and_times():
+    # quatplan solves the natural spline itself (one banded solve): the same spline as scipy's
+    # make_interp_spline, values and both derivatives, on 200 random key sets and times
+    from scipy.interpolate import make_interp_spline
+
+    rng = np.random.default_rng(1)
+    worst = 0.0
+    for _ in range(200):
+        n = int(rng.integers(3, 12))
+        keys = random_unit_quaternions(rng, n)
+        t = np.concatenate([[0.0], np.cumsum(10.0 ** rng.uniform(-1, 1, n - 1))])
+        curve = qp.Curve(keys, "log_bspline", times=t)
+        ref = make_interp_spline(curve.knots, curve.logs, k=3, bc_type="natural")
+        u = np.linspace(t[0], t[-1], 333)
+        for nu in (0, 1, 2):
+            r = ref(u, nu)
+            worst = max(
+                worst, np.abs(curve.rotation_vectors(u, nu) / 2 - r).max() / (1 + np.abs(r).max())
+            )
+    assert worst < 1e-13
+
+
+def test_a_knot_beside_a_very_short_interval_is_judged_c2():
+    # four equal keys after a 1e-6 s interval: the curve turns at 1e5-1e6 rad/s at the knots,
+    # where a value at the knot from the segment's start (Horner's rule over the whole
+    # segment) was 3e-11 off and made acceleration jumps of 1.4e-7 (these keys) to 1.1e-6 (the
+    # keys hypothesis found: judged not C2) of the acceleration; each segment is now evaluated
+    # from its nearer key, and both sides give the knot's value exactly
+    k1 = qp.from_axis_angle([-0.37, 0.25, 0.9], np.radians(60.0))
+    keys = np.array([[1.0, 0.0, 0.0, 0.0], k1, k1, k1, k1])
+    times = np.array([0.0, 1e-6, 1.000001, 2.000001, 3.000001])
+    rep = qp.knot_smoothness(keys, "log_bspline", times=times)
+    assert rep.c2, rep.verdict
+    assert max(k.alpha_jump_rel for k in rep) < 1e-12
+    assert max(np.linalg.norm(k.omega_left) for k in rep) > 1e5  # the fast turn
+
+
 def test_c2_and_exact_at_the_keys_but_not_at_rest_at_the_ends(rng):
     curve = qp.Curve(SEAM, "log_bspline")
     assert qp.knot_smoothness(curve).c2

@@ -66,11 +66,10 @@ def test_adding_a_method_is_its_module_its_test_and_one_line(tmp_path):
     summary = run.stdout.strip().splitlines()[-1] if run.stdout.strip() else run.stderr
     assert run.returncode == 0, "\n".join(run.stdout.splitlines()[-60:]) + run.stderr
     assert "failed" not in summary and "error" not in summary, summary
-    for name in (
-        "test_nlerp_has_every_property",
-        "test_nlerp_follows_slerp_s_arc",
-        "test_opposite_keys_are_refused",
-    ):
+    for name in ("test_nlerp_follows_slerp_s_arc", "test_opposite_keys_are_refused"):
         assert f"PASSED tests/test_nlerp.py::{name}" in run.stdout
+    # and the method's own tests in full, its slow property check included
+    own = _run([sys.executable, "-m", "pytest", "-q", "-n", "0", "tests/test_nlerp.py"], tree, env)
+    assert own.returncode == 0 and "3 passed" in own.stdout, own.stdout + own.stderr
     # the inner loop's properties ran on the new method too
     assert "PASSED tests/test_properties.py::test_rates_are_derivatives" in run.stdout
