@@ -109,11 +109,14 @@ def format_columns(format: str, positions: bool = False) -> tuple[str, ...]:
     in order: its documented columns (what :func:`keys_from_format` takes), and with
     ``positions`` the x, y, z position columns first (for ``w,x,y,z`` the spelling ``qw,qx,
     qy,qz``, since ``x,y,z`` would be ambiguous beside them)."""
-    spec = _FORMATS.get(format) if isinstance(format, str) else None
-    if spec is None:
-        raise ValueError(f"Expected format to be one of {', '.join(_FORMATS)}, got {format!r}")
-    cols = spec.alternatives[0] if positions and not spec.position else spec.columns
-    return (POSITION_COLUMNS if positions else ()) + tuple(cols)
+    spec = _check_format_name(format)
+    if not positions:
+        return tuple(spec.columns)
+    # the first spelling a position may sit beside (variants() lists them, the own one first)
+    cols = next((c for c, position_allowed in spec.variants() if position_allowed), None)
+    if cols is None:
+        raise ValueError(f"format {format!r} has no spelling that positions may sit beside")
+    return POSITION_COLUMNS + tuple(cols)
 
 
 # scipy's from_euler: upper case = intrinsic (rotating axes), lower case = extrinsic (fixed).
