@@ -108,7 +108,7 @@ def _static_bounds(rows, xmax_stage):
     return out
 
 
-def controllable(delta, xmax, rows):
+def controllable(delta, xmax, rows, cols=None):
     """The backward pass: the controllable upper bounds ``K`` (a list, one per grid point).
 
     Parameters
@@ -119,6 +119,8 @@ def controllable(delta, xmax, rows):
         The bound on ``x`` at each grid point (velocity limits, 0 at stops and at the ends).
     rows : list of NormRows or LinearRows
         The limits at the collocation points, one entry per stage.
+    cols : optional
+        ``_columns(rows)``, if already made (the forward pass takes the same).
 
     Each stage's bound is first taken as the least of the limits' own bounds (closed forms);
     where two limits bind at once that is too high, which a vectorised check of all stages
@@ -126,7 +128,9 @@ def controllable(delta, xmax, rows):
     """
     import numpy as np
 
-    K = _controllable(delta, xmax, rows, checked=None)
+    cols = _columns(rows) if cols is None else cols
+    static = _static_bounds(rows, xmax[:-1]).tolist() + [xmax[-1]]
+    K = _controllable(delta, static, cols, checked=None)
     moving = np.asarray(delta) > 0
     check = np.zeros(len(delta), bool)
     for _ in range(len(delta) + 1):
@@ -139,43 +143,35 @@ def controllable(delta, xmax, rows):
         # (a fix there moves the stages below, which the next check looks at again)
         check |= bad
         K = _controllable(
-            delta, xmax, rows, checked=check.tolist(), start=int(np.flatnonzero(bad).max()), K=K
+            delta, static, cols, checked=check.tolist(), start=int(np.flatnonzero(bad).max()), K=K
         )
     return K
 
 
-def _controllable(delta, xmax, rows, checked=None, start=None, K=None):
-    """The backward pass's loop (see :func:`controllable`); ``checked``: a list of flags, the
-    stages whose bound is tested against all the limits together (bisection where it fails);
-    from ``start`` down, with the ``K`` above it as given."""
-    norms, lines = _columns(rows)
-    static = _static_bounds(rows, xmax[:-1]).tolist() + [xmax[-1]]
+def _controllable(delta, static, cols, checked=None, start=None, K=None):
+    """The backward pass's loop (see :func:`controllable`) on the stages' static bounds
+    (:func:`_static_bounds`, and the last point's) and rows (:func:`_columns`); ``checked``:
+    a list of flags, the stages whose bound is tested against all the limits together
+    (bisection where it fails); from ``start`` down, with the ``K`` above it as given."""
+    norms, lines = cols
     # the norm limits' data per stage, and the linear ones that bound y from below
     nrm = [(pp, qq, pq, aa, dd) for pp, qq, pq, aa, dd, _ in norms]
     low = [(lo0, lo1) for lo0, lo1, _, _ in lines if any(v > -_INF for v in lo0)]
-    sqrt = math.sqrt
-    m = len(xmax)
+    m = len(static)
     K = [0.0] * m if K is None else list(K)
-    for j in range(m - 2 if start is None else start, -1, -1):
+    start = m - 2 if start is None else start
+    if len(nrm) == 1 and not low:  # a curve's limits on the norms
+        return _controllable_one(delta, static, cols, checked, start, K)
+    for j in range(start, -1, -1):
         kn = K[j + 1]
         best = static[j]
         if delta[j] <= 0.0:  # a stretch that does not move: no time, no change
             K[j] = kn if kn < best else best
             continue
         for pp, qq, pq, aa, dd in nrm:
-            p = pq[j]
-            a2 = pp[j]
-            # the lower root <= kn: -p x - kn q <= R(x), binding only where -p x > kn q
-            if p < 0.0 and a2 > 0.0:
-                q = qq[j]
-                x0 = kn * q / -p
-                # p^2 kn^2 - pp (kn^2 q - aa), without its cancellation
-                disc = a2 * aa - dd[j] * kn * kn
-                x = (-p * kn + sqrt(disc)) / a2 if disc > 0.0 else x0
-                if x < x0:
-                    x = x0
-                if x < best:
-                    best = x
+            x = _lower_root_bound(j, kn, pp, qq, pq, aa, dd)
+            if x < best:
+                best = x
         for lo0, lo1 in low:
             sl = lo1[j]
             if sl > 0.0 and lo0[j] > -_INF:  # lo0 + lo1 x <= kn bounds x from above
@@ -186,31 +182,86 @@ def _controllable(delta, xmax, rows, checked=None, start=None, K=None):
             K[j] = 0.0
             continue
         if best == _INF or (
-            checked is not None and checked[j] and not _feasible(j, best, kn, norms, lines)
+            checked is not None and checked[j] and not _feasible(j, best, kn, *cols)
         ):
-            hi = best if best < _INF else 1.0
-            if best == _INF:  # no bound at all: grow until one binds
-                while _feasible(j, hi, kn, norms, lines) and hi < 1e300:
-                    hi *= 4.0
-            lo = 0.0
-            for _ in range(80):
-                mid = 0.5 * (lo + hi)
-                if _feasible(j, mid, kn, norms, lines):
-                    lo = mid
-                else:
-                    hi = mid
-                if hi - lo <= 1e-13 * hi:
-                    break
-            best = lo
+            best = _bisect(j, best, kn, *cols)
         K[j] = best
     return K
 
 
-def forward(delta, K, rows):
+def _controllable_one(delta, static, cols, checked, start, K):
+    """:func:`_controllable` for one norm limit and no linear bound of ``y`` from below: the
+    same arithmetic (:func:`_lower_root_bound`, inline), the stages' values zipped."""
+    pp, qq, pq, aa, dd, _ = cols[0][0]
+    sqrt = math.sqrt
+    kn = K[start + 1]
+    s = slice(start, None, -1)
+    for j, d, best, p, a2, q, ddj in zip(
+        range(start, -1, -1), delta[s], static[s], pq[s], pp[s], qq[s], dd[s], strict=True
+    ):
+        if d <= 0.0:  # a stretch that does not move: no time, no change
+            kn = kn if kn < best else best
+            K[j] = kn
+            continue
+        if p < 0.0 and a2 > 0.0:
+            x0 = kn * q / -p
+            disc = a2 * aa - ddj * kn * kn
+            x = (-p * kn + sqrt(disc)) / a2 if disc > 0.0 else x0
+            if x < x0:
+                x = x0
+            if x < best:
+                best = x
+        if best <= 0.0:
+            best = 0.0
+        elif best == _INF or (
+            checked is not None and checked[j] and not _feasible(j, best, kn, *cols)
+        ):
+            best = _bisect(j, best, kn, *cols)
+        K[j] = best
+        kn = best
+    return K
+
+
+def _bisect(j, best, kn, norms, lines):
+    """The largest feasible ``x_j`` below ``best`` (or, if ``inf``, below where one first
+    binds), by bisection against all the limits together."""
+    hi = best if best < _INF else 1.0
+    if best == _INF:  # no bound at all: grow until one binds
+        while _feasible(j, hi, kn, norms, lines) and hi < 1e300:
+            hi *= 4.0
+    lo = 0.0
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        if _feasible(j, mid, kn, norms, lines):
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo <= 1e-13 * hi:
+            break
+    return lo
+
+
+def _lower_root_bound(j, kn, pp, qq, pq, aa, dd):
+    """A norm limit's bound on ``x_j`` from ``K_{j+1} = kn``: its lower root at most ``kn``
+    (``-p x - kn q <= R(x)``, binding only where ``-p x > kn q``; with it
+    ``p^2 kn^2 - pp (kn^2 q - aa)``, without its cancellation), else ``inf``."""
+    p = pq[j]
+    a2 = pp[j]
+    if p < 0.0 and a2 > 0.0:
+        x0 = kn * qq[j] / -p
+        disc = a2 * aa - dd[j] * kn * kn
+        x = (-p * kn + math.sqrt(disc)) / a2 if disc > 0.0 else x0
+        return x if x > x0 else x0
+    return _INF
+
+
+def forward(delta, K, rows, cols=None):
     """The forward pass: squared path speeds ``x`` (a list), from rest, at most ``K``: the
-    least of the limits' upper roots at each stage."""
-    norms, lines = _columns(rows)
+    least of the limits' upper roots at each stage (``cols``: ``_columns(rows)``, if made)."""
+    norms, lines = _columns(rows) if cols is None else cols
     up = [(hi0, hi1) for _, _, hi0, hi1 in lines]
+    if len(norms) == 1 and len(up) == 1:
+        return _forward_one(delta, K, norms[0], up[0])
     sqrt = math.sqrt
     m = len(K)
     X = [0.0] * m
@@ -234,6 +285,32 @@ def forward(delta, K, rows):
             y = x
         x = y if y > 0.0 else 0.0
         X[j + 1] = x
+    return X
+
+
+def _forward_one(delta, K, norm, line):
+    """:func:`forward` for one norm limit and one linear one (a curve's angular velocity and
+    acceleration on their norms): the same arithmetic, the stages' values zipped."""
+    _, qq, _, aa, dd, qa = norm
+    hi0, hi1 = line
+    sqrt = math.sqrt
+    X = [0.0] * len(K)
+    x = 0.0
+    rows = zip(delta, K[1:], qq, dd, qa, hi0, hi1, strict=True)
+    for j, (d, y, q, ddj, qaj, h0, h1) in enumerate(rows, start=1):
+        if d > 0.0:
+            if q > 0.0:
+                rad = q * aa - ddj * x * x
+                b = x + (-qaj * x + sqrt(rad if rad > 0.0 else 0.0)) / q
+                if b < y:
+                    y = b
+            b = h0 + h1 * x
+            if b < y:
+                y = b
+        elif x < y:
+            y = x
+        x = y if y > 0.0 else 0.0
+        X[j] = x
     return X
 
 

@@ -11,13 +11,15 @@ halve. The refinement that uses them is :mod:`~quatplan.timing.solve`'s.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from .constraints import AccelerationLimit, VelocityLimit
 from .grid import Grid
 from .laws import _GAUSS_W, _GAUSS_X
 from .motion import Motion
-from .passes import controllable, forward, stage_bounds
+from .passes import _columns, controllable, forward, stage_bounds
 from .path import PathGeometry, PointGeometry, _angle
 
 #: Where the path's curvature is at least a tenth of an acceleration limit (at the motion's
@@ -74,16 +76,24 @@ class Stages:
         xmax = xmax / np.maximum(np.append(slow, 1.0), np.insert(slow, 0, 1.0)) ** 2
         xmax[self.stops] = 0.0
         self.rows, self.acc_rows, self.vel_rows, self.xmax = rows, acc_rows, vel_rows, xmax
-        K = controllable(self.delta.tolist(), xmax.tolist(), rows)
-        self.x = np.asarray(forward(self.delta.tolist(), K, rows))
+        delta, cols = self.delta.tolist(), _columns(rows)
+        K = controllable(delta, xmax.tolist(), rows, cols)
+        self.x = np.asarray(forward(delta, K, rows, cols))
         # grid points where the motion meets an acceleration limit's speed (the largest x at
         # which some path acceleration keeps it within: a sharp turn there), not at rest
         self.touch = (self.x >= xmax_acc * (1.0 - 1e-9)) & (xmax_acc > 0)
-        #: per interval, its turn where the curvature matters (:meth:`_sharp_turns`)
-        self.turn = self._sharp_turns(limits)
-        #: per interval, how far a channel's share of the speed bends inside it, where it
-        #: nears its velocity limit (:meth:`_bends`; tool paths only)
-        self.bend = self._bends(limits)
+        self._limits = limits
+
+    @functools.cached_property
+    def turn(self) -> np.ndarray:
+        """Per interval, its turn where the curvature matters (:meth:`_sharp_turns`)."""
+        return self._sharp_turns(self._limits)
+
+    @functools.cached_property
+    def bend(self) -> np.ndarray:
+        """Per interval, how far a channel's share of the speed bends inside it, where it
+        nears its velocity limit (:meth:`_bends`; tool paths only)."""
+        return self._bends(self._limits)
 
     def _bends(self, limits) -> np.ndarray:
         """Where several channels share the path, how far each channel's rate per unit of arc
@@ -246,8 +256,11 @@ class Stages:
         # squad_timed's beside a 1 ms interval, is real); one too short to halve is slowed
         # instead (Caps)
         resolved = self.delta > 0
+        geometry: dict = {}
         for lim in limits:
-            w, a = self._geometry(lim, weights, exact)
+            if lim.channel not in geometry:
+                geometry[lim.channel] = self._geometry(lim.channel, weights, exact)
+            w, a = geometry[lim.channel]
             if isinstance(lim, VelocityLimit):
                 values = w * vel[..., None]
             else:
@@ -285,11 +298,11 @@ class Stages:
         names = [c.name for c in self.grid_.path.channels]
         return own, dict(zip(names, motion._both_rates(ii, tau, range(len(names))), strict=True))
 
-    def _geometry(self, lim, weights, exact):
-        """A limit's channel's rates per unit of arc length, ``(w, a)`` of shape (n, k, 3), at
-        the points of :meth:`excess`: interpolated with the Lagrange ``weights`` from each
+    def _geometry(self, channel, weights, exact):
+        """A channel's rates per unit of arc length, ``(w, a)`` of shape (n, k, 3), at the
+        points of :meth:`excess`: interpolated with the Lagrange ``weights`` from each
         interval's ends and collocation point, and where ``exact`` has them, its own."""
-        g, mid = self.grid[lim.channel], self.mids[lim.channel]
+        g, mid = self.grid[channel], self.mids[channel]
         l0, l1, l2 = weights
 
         def at(v0, vm, v1):
@@ -306,7 +319,7 @@ class Stages:
             # curvature does not interpolate: there the geometry at the points themselves,
             # and at the two ends the grid's own (the stages' geometry: a turn at a grid
             # point, where the motion meets its acceleration limit's speed, is checked)
-            rows, (we, ae) = exact[0], exact[2][lim.channel]
+            rows, (we, ae) = exact[0], exact[2][channel]
             w[rows], a[rows] = we, ae
             w[rows, 0], a[rows, 0] = g.w_right[rows], g.a_right[rows]
             w[rows, 1], a[rows, 1] = g.w_left[rows + 1], g.a_left[rows + 1]
