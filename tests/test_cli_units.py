@@ -28,7 +28,8 @@ def run(capsys, *argv):
 def timing_rows(text):
     """The rows of the timing table: method -> its cells."""
     block = text.split("(time_optimal):\n", 1)[1].split("\nwithin:", 1)[0].splitlines()[2:]
-    return {row.split()[0]: row.split() for row in block}
+    # (a within below what it prints, "< 0.01%", is one cell)
+    return {row.split()[0]: row.replace("< ", "<").split() for row in block}
 
 
 def test_limits_in_degrees_give_the_same_durations_and_show_degrees(tmp_path, capsys):

@@ -73,6 +73,14 @@ def test_every_method_on_the_report_s_families(method, case):
     assert abs(motion.duration / ref - 1) <= EXACT, (motion.duration, ref)
     rw, ra = ratios(motion, 1.0, 2.0)
     assert rw <= 1 + WITHIN and ra <= 1 + WITHIN
+    # its accuracy bounds its error, from the default start and from coarser ones (the
+    # duration on every other grid point, the estimate before, fell short in 5 of 90 such
+    # runs: spline on the seam with its times from 50 intervals was 0.051% above the optimum
+    # and said 0.035%, the error in intervals beside a knot that no pair of intervals held)
+    for start in (None, 50, 100):
+        m = motion if start is None else qp.time_optimal(curve, 1.0, 2.0, grid=start)
+        assert m.duration >= ref - 2 * spread - 1e-6 * ref  # never faster
+        assert m.duration / ref - 1 <= m.accuracy + 2 * spread / ref, (start, m, ref)
 
 
 def test_the_paper_s_keys_rank_as_the_converged_optima_do():

@@ -7,9 +7,11 @@ them (one-sided at knots), and the same at the middle of every interval, the int
 order, the speed being smooth inside an interval) and the fraction :math:`\lambda` of it up to
 the collocation point.
 
-:meth:`Grid.split` halves chosen intervals: the new grid point is the old collocation point,
-whose geometry is known, so only the two new collocation points are evaluated. Refining where a
-limit is exceeded, and then everywhere, costs the curve evaluations of the new points alone.
+:meth:`Grid.split` cuts chosen intervals into equal parts (halving: the new grid point is the
+old collocation point, whose geometry is known), and grades a part towards one end where the
+motion's law is singular there; only the new points are evaluated, in one call. Refining where a
+limit is exceeded, and where halving changes the duration most, costs the curve evaluations of
+the new points alone.
 """
 
 from __future__ import annotations
@@ -40,9 +42,8 @@ class Grid:
         self.names = [c.name for c in path.channels]
         self.s = np.asarray(s, float)
         self.seg = np.asarray(seg, int)
-        self.speed_r, self.speed_l, geo = path.grid_geometry(self.s, self.seg)
+        self.speed_r, self.speed_l, geo, self.speed_m, mids = path.grid_geometry(self.s, self.seg)
         self.points = dict(zip(self.names, geo, strict=True))
-        self.speed_m, mids = path.midpoints(self.s, self.seg)
         self.mids = dict(zip(self.names, mids, strict=True))
         self._lengths()
 
@@ -61,23 +62,48 @@ class Grid:
         width = self.s[1:] - self.s[:-1]
         return width > 1e-12 * np.maximum(np.abs(self.s[1:]), np.abs(self.s[:-1]))
 
-    def split(self, pieces) -> Grid:
+    def split(self, pieces, graded=None) -> Grid:
         """A new grid with interval ``j`` cut into ``pieces[j]`` equal parts (1: as it is; a
-        bool array: halved where True). Only the new points are evaluated."""
+        bool array: halved where True), and where ``graded[j]`` is ``L > 0`` (or ``-L``), the
+        part at its start (or its end) halved ``L`` more times towards that end: a grid graded
+        towards a point where the motion's law is singular. Only the new points are
+        evaluated."""
         pieces = np.asarray(pieces)
         pieces = (
             np.where(pieces.astype(bool), np.maximum(pieces.astype(int), 2), 1)
             if pieces.dtype == bool
             else np.maximum(pieces.astype(int), 1)
         )
-        pieces = np.where(self.room(), pieces, 1)
-        j = np.flatnonzero(pieces > 1)
+        room = self.room()
+        pieces = np.where(room, pieces, 1)
+        levels = np.zeros(len(pieces), int) if graded is None else np.where(room, graded, 0)
+        j = np.flatnonzero((pieces > 1) | (levels != 0))
         if not j.size:
             return self
-        k = pieces[j]
+        k, lv = pieces[j], levels[j]
+        if lv.any():
+            # no graded part shorter than what an interval needs to be cut again (room())
+            width = (self.s[j + 1] - self.s[j]) / k
+            floor = 16e-12 * np.maximum(np.abs(self.s[j]), np.abs(self.s[j + 1])) + 1e-300
+            with np.errstate(divide="ignore"):
+                deepest = np.floor(np.log2(np.maximum(width / floor, 1.0))).astype(int)
+            lv = np.sign(lv) * np.minimum(np.abs(lv), deepest)
         # the new grid points inside the split intervals, and where they go
         owner = np.repeat(j, k - 1)
-        frac = np.concatenate([np.arange(1, n) / n for n in k])
+        first = np.repeat(np.cumsum(k - 1) - (k - 1), k - 1)
+        frac = (np.arange(owner.size) - first + 1) / np.repeat(k, k - 1)
+        g = np.flatnonzero(lv)
+        if g.size:
+            # the graded part: 2^-L, ..., 1/2 of the first (or last) of the equal parts
+            depth = np.abs(lv[g])
+            at_g = np.repeat(g, depth)
+            first = np.repeat(np.cumsum(depth) - depth, depth)
+            e = 0.5 ** (np.repeat(depth, depth) - (np.arange(at_g.size) - first)) / k[at_g]
+            e = np.where(lv[at_g] > 0, e, 1.0 - e)
+            owner = np.concatenate([owner, j[at_g]])
+            frac = np.concatenate([frac, e])
+            order = np.lexsort((frac, owner))
+            owner, frac = owner[order], frac[order]
         new_s = self.s[owner] + frac * (self.s[owner + 1] - self.s[owner])
         new_seg = self.seg[owner]
         at = owner + 1
@@ -124,57 +150,6 @@ class Grid:
             new.mids[name] = PointGeometry(w=mw, a=ma)
         new._lengths()
         return new
-
-
-def coarsened(grid: Grid, keep_points) -> tuple[Grid, np.ndarray, np.ndarray]:
-    """The grid with every other point removed (except ``keep_points``, bool (m,): knots,
-    stops), evaluating nothing: a removed point becomes the collocation point of the merged
-    interval, whose length is the sum of its two halves'. For an estimate of the error of a
-    solution on ``grid``. Returns ``(coarse, starts, merged)``: the coarse grid, the fine
-    interval each coarse one starts with, and whether it also holds the next."""
-    m = len(grid.s)
-    drop = np.zeros(m, bool)
-    drop[1:-1:2] = True
-    drop &= ~np.asarray(keep_points, bool)
-    kept = ~drop
-    new = object.__new__(Grid)
-    new.path, new.names = grid.path, grid.names
-    new.s, new.seg = grid.s[kept], grid.seg[kept]
-    new.speed_r, new.speed_l = grid.speed_r[kept], grid.speed_l[kept]
-    new.points = {
-        n: GridGeometry(
-            w_right=g.w_right[kept],
-            a_right=g.a_right[kept],
-            w_left=g.w_left[kept],
-            a_left=g.a_left[kept],
-        )
-        for n, g in grid.points.items()
-    }
-    # intervals of the new grid: old interval i (start kept) alone, or merged with i + 1
-    starts = np.flatnonzero(kept[:-1])
-    merged = drop[starts + 1]
-    delta = grid.delta[starts].copy()
-    delta[merged] += grid.delta[starts[merged] + 1]
-    lam = grid.lam[starts].copy()
-    with np.errstate(divide="ignore", invalid="ignore"):
-        lam[merged] = np.where(
-            delta[merged] > 0,
-            grid.delta[starts[merged]] / np.where(delta[merged] > 0, delta[merged], 1),
-            0.5,
-        )
-    new.delta, new.lam = delta, np.clip(lam, 1e-6, 1.0 - 1e-6)
-    new.speed_m = np.where(
-        merged, grid.speed_r[np.minimum(starts + 1, m - 1)], grid.speed_m[starts]
-    )
-    new.mids = {}
-    for n, mid in grid.mids.items():
-        g = grid.points[n]
-        at = np.minimum(starts + 1, m - 1)
-        new.mids[n] = PointGeometry(
-            w=np.where(merged[:, None], g.w_right[at], mid.w[starts]),
-            a=np.where(merged[:, None], g.a_right[at], mid.a[starts]),
-        )
-    return new, starts, merged
 
 
 def _origin(new_s, old_s):

@@ -51,12 +51,14 @@ def _within(curve, grid: Grid, limits, rtol, caps: Caps, bound: int):
         if worst <= 1.0 + LIMIT_TOL and not any(mask.any() for mask in cuts):
             return st, motion, 1.0
         pieces = _pieces(st, motion, factor, allowed, turn, *cuts)
-        if len(st.s) + int(pieces.sum()) - len(pieces) > bound:
+        graded = _graded(st, factor, pieces, room)
+        pieces = np.where(graded != 0, 2 * pieces, pieces)
+        if len(st.s) + int(pieces.sum()) - len(pieces) + int(np.abs(graded).sum()) > bound:
             # the grid does not grow past the refinement's own bound: a c2 tool path through
             # 1e-7 s intervals that detours by 1e13 rad split into 850,000 intervals (23 GB)
             # before this; what is left is taken out by stretching
             break
-        grid = st.grid_.split(pieces)
+        grid = st.grid_.split(pieces, graded)
         if grid is st.grid_ and not stuck.size:  # nothing left to cut, nor to slow
             break
     return st, motion, (worst if worst > 1.0 + LIMIT_TOL else 1.0)
@@ -106,6 +108,25 @@ def _pieces(st, motion, factor, allowed, turn, switching, uneven, sharp, bent):
     need = np.where(sharp, np.maximum(need, turn / SHARP_TURN), need)
     need = np.where(bent, np.maximum(need, np.sqrt(st.bend / LIMIT_TOL)), need)
     return np.clip(np.ceil(need), 1, 16).astype(int)
+
+
+def _graded(st, factor, pieces, room):
+    """Per interval, how many more times to halve its part beside a point where the motion
+    meets an acceleration limit's speed (:attr:`Stages.touch`), towards that point, where it
+    exceeds a limit: > 0 at its start, < 0 at its end, else 0. There the path acceleration
+    the limit allows grows as the square root of the distance (a sharp turn at a knot: the
+    speed the limit allows jumps up past it), a law no cubic follows: the excess of the part
+    beside it falls as its length, not as its square (squad_timed on the seam: 4.4%, 0.37%,
+    0.063% after cuts into 16, 6 and 3), and a grid graded towards the point takes it out in
+    one round."""
+    over = (factor > 1.0 + 0.5 * LIMIT_TOL) & room
+    t0 = st.touch[:-1] & over
+    t1 = st.touch[1:] & over & ~t0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        first = (factor - 1.0) / pieces  # the excess of the part beside it, at first order
+        levels = np.ceil(np.log2(np.maximum(first / (0.5 * LIMIT_TOL), 1.0)))
+    levels = np.clip(np.where(np.isfinite(levels), levels, 0), 0, 20).astype(int)
+    return np.where(t0, levels, np.where(t1, -levels, 0))
 
 
 def _stalled(history, rounds: int = 4) -> bool:

@@ -250,7 +250,8 @@ class PathGeometry:
 
     def direction(self, s, seg, side):
         """The unit direction of travel (combined vector) at ``s`` on ``seg``: of the segment,
-        one-sided; where the speed vanishes, a little inside (:data:`NUDGE`)."""
+        one-sided; where the speed vanishes, a little inside (:data:`NUDGE`) to the ``side``
+        (``"right"``, ``"left"``, or per point a bool array: True for the left)."""
         s = np.atleast_1d(np.asarray(s, float))
         seg = np.atleast_1d(np.asarray(seg, int))
         speed, v = self._speed_and_direction(s, seg)
@@ -258,8 +259,11 @@ class PathGeometry:
         scale = np.maximum(self.segment_lengths[seg] / width, 1e-300)
         small = speed <= 1e-9 * scale
         if small.any():
+            left = np.broadcast_to(
+                np.asarray(side) == "left" if isinstance(side, str) else side, s.shape
+            )
             step = NUDGE * width[small]
-            inward = s[small] + (step if side == "right" else -step)
+            inward = s[small] + np.where(left[small], -step, step)
             _, v[small] = self._speed_and_direction(inward, seg[small])
         n = np.linalg.norm(v, axis=-1)
         return v / np.where(n > 0, n, 1.0)[:, None]
@@ -286,8 +290,13 @@ class PathGeometry:
         stops = []
         if pairs:
             ks, es = (np.array(v, dtype=int) for v in zip(*pairs, strict=True))
-            before = self.direction(knots[ks], ks - 1, "left")
-            after = self.direction(knots[es], es, "right")
+            # both sides in one evaluation
+            both = self.direction(
+                np.concatenate([knots[ks], knots[es]]),
+                np.concatenate([ks - 1, es]),
+                np.arange(2 * len(ks)) < len(ks),
+            )
+            before, after = both[: len(ks)], both[len(ks) :]
             kinds = knot_kinds(before, after)
             for k, e, kind in zip(ks, es, kinds, strict=True):
                 if kind == "corner":
@@ -345,37 +354,37 @@ class PathGeometry:
         return np.concatenate(out_s), np.concatenate(out_seg)
 
     def grid_geometry(self, s, seg):
-        """The combined speed :math:`\\sigma_s` and every channel's :class:`GridGeometry` at
-        grid points ``s`` (``seg``: the segment of the interval that starts at each).
+        """The combined speed :math:`\\sigma_s` and every channel's geometry at grid points
+        ``s`` (``seg``: the segment of the interval that starts at each), one-sided at knots,
+        and at the middle of every interval (in the curve's parameter): one evaluation.
 
         Returns
         -------
         speed_right, speed_left : ndarray, shape (m,)
             One-sided speeds (they differ at knots only).
         geometry : list of GridGeometry, one per channel
+        speed_mid : ndarray, shape (m - 1,)
+        mids : list of PointGeometry, one per channel
         """
-        speed_r, right = self._local(s, seg, "right")
-        speed_l = speed_r.copy()
-        left = [(w.copy(), a.copy()) for w, a in right]
+        m = len(s)
         at = np.flatnonzero(np.isin(s, self.knots[1:]))  # interior knots and the end
-        if at.size:
-            seg_l = np.searchsorted(self.knots, s[at], side="left") - 1
-            sp, geo = self._local(s[at], seg_l, "left")
-            speed_l[at] = sp
-            for (wl, al), (w, a) in zip(left, geo, strict=True):
-                wl[at], al[at] = w, a
+        seg_l = np.searchsorted(self.knots, s[at], side="left") - 1
+        pts = np.concatenate([s, s[at], 0.5 * (s[:-1] + s[1:])])
+        segs = np.concatenate([seg, seg_l, seg[:-1]])
+        left = np.zeros(len(pts), bool)
+        left[m : m + at.size] = True
+        speed, geo = self._local(pts, segs, left)
+        speed_r = speed[:m]
+        speed_l = speed_r.copy()
+        speed_l[at] = speed[m : m + at.size]
         speed_l[0] = speed_r[0]
-        out = [
-            GridGeometry(w_right=wr, a_right=ar, w_left=wl, a_left=al)
-            for (wr, ar), (wl, al) in zip(right, left, strict=True)
-        ]
-        return speed_r, speed_l, out
-
-    def midpoints(self, s, seg):
-        """The combined speed and every channel's :class:`PointGeometry` at the middle of
-        each grid interval (in the curve's parameter)."""
-        speed, geo = self._local(0.5 * (s[:-1] + s[1:]), seg[:-1], "right")
-        return speed, [PointGeometry(w=w, a=a) for w, a in geo]
+        out, mids = [], []
+        for w, a in geo:
+            wl, al = w[:m].copy(), a[:m].copy()
+            wl[at], al[at] = w[m : m + at.size], a[m : m + at.size]
+            out.append(GridGeometry(w_right=w[:m], a_right=a[:m], w_left=wl, a_left=al))
+            mids.append(PointGeometry(w=w[m + at.size :], a=a[m + at.size :]))
+        return speed_r, speed_l, out, speed[m + at.size :], mids
 
     def speed(self, s, seg):
         """The combined speed :math:`\\sigma_s` at ``s`` on segments ``seg``."""
@@ -403,7 +412,8 @@ class PathGeometry:
 
     def _local(self, s, seg, side):
         """The combined speed at ``s`` on ``seg``, and per channel ``(w_sigma, a_sigma)``
-        there; where the speed vanishes, the geometry a little inside (:data:`NUDGE`)."""
+        there; where the speed vanishes, the geometry a little inside (:data:`NUDGE`) to the
+        ``side`` (``"right"``, ``"left"``, or per point a bool array: True for the left)."""
         s = np.asarray(s, float)
         width = np.diff(self.knots)[seg]
         v1, v2 = channel_rates_both(self.channels, s, seg, self.knots)
@@ -414,7 +424,11 @@ class PathGeometry:
             # inside the segment: to the given side, or to the other at the segment's own end
             # (the right of a segment's last point is outside it: c2's direction there, at
             # its rest end, was rounding noise, its components 1.36 times a per-axis limit)
-            step = (1 if side == "right" else -1) * NUDGE * width[small]
+            if isinstance(side, str):
+                sign = 1.0 if side == "right" else -1.0
+            else:
+                sign = np.where(np.asarray(side)[small], -1.0, 1.0)
+            step = sign * NUDGE * width[small]
             lo, hi = self.knots[seg[small]], self.knots[seg[small] + 1]
             at = s[small] + step
             at = np.where((at > hi) | (at < lo), s[small] - step, at)

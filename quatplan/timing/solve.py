@@ -12,13 +12,15 @@ The steps, each in its own module:
 5. :class:`~quatplan.timing.stages.Stages`: the problem on one grid, solved, its
    :class:`~quatplan.timing.motion.Motion` checked at 9 points of every grid interval (both
    ends included) against every limit; in :mod:`~quatplan.timing.local`'s rounds an interval
-   that exceeds one by more than :data:`~quatplan.timing.local.LIMIT_TOL` (in time) is halved
-   (or, too short to halve, slowed inside itself), and what a few rounds leave is taken out
-   by stretching the time;
-6. refinement (here): the duration on the grid is compared with the duration on every other
-   point of it; while they differ by more than ``rtol``, the intervals where the two differ
-   most are halved; that difference is the motion's
-   :attr:`~quatplan.timing.motion.Motion.accuracy`.
+   that exceeds one by more than :data:`~quatplan.timing.local.LIMIT_TOL` (in time) is cut
+   (graded towards a point where the motion meets an acceleration limit's speed; too short to
+   cut, slowed inside itself), and what a few rounds leave is taken out by stretching the time;
+6. refinement (here): the duration on the grid is compared with the duration on the same
+   grid with every interval halved; twice their difference (the error is at most that where
+   it is of the first order in the grid step, 4/3 of it where of the second), plus the
+   difference between the motion's time law and the stages', bounds the error; while it is
+   above ``rtol``, the intervals whose time changes most when halved are halved; the bound is
+   the motion's :attr:`~quatplan.timing.motion.Motion.accuracy`.
 
 The arguments are checked by :mod:`quatplan.validation`, before any of it.
 """
@@ -40,7 +42,7 @@ from ..validation import LIMIT_RANGE as LIMIT_RANGE  # (its home is quatplan.val
 from ..validation import check_bool, check_curve, check_limit, check_positive
 from .channels import orientation_channel, position_channel
 from .constraints import AccelerationLimit, VelocityLimit
-from .grid import Grid, coarsened
+from .grid import Grid
 from .local import _within
 from .motion import Motion
 from .path import PathGeometry
@@ -59,6 +61,9 @@ LOCAL_GRID_FACTOR = 2
 #: Default relative tolerance of the duration: the refinement stops when doubling the grid
 #: changes it by less than this (the timing issue asks for 0.05% of the converged optimum).
 RTOL = 4e-4
+#: The error of the duration on a grid, over its change when every interval is halved: 4/3
+#: where the error is of the second order in the grid step, 2 where it is of the first.
+REFINED_FACTOR = 2.0
 
 
 def time_optimal(
@@ -204,8 +209,9 @@ def _problem(curve, omega_max, alpha_max, v_max, a_max, per_axis, grid, rtol):
 
 def solve_path(curve, channels, knots, limits, start: int, rtol: float) -> Motion:
     """:func:`time_optimal` for any channels and limits, after validation: the stages on a grid
-    refined where a limit is exceeded (:func:`_within`), then halved throughout until the
-    duration settles to ``rtol``."""
+    refined where a limit is exceeded (:func:`_within`), then halved where halving changes
+    the duration most, until the bound on its error (module docstring, step 6) is within
+    ``rtol``."""
     path = PathGeometry(channels, knots)
     if path.length < STILL_ANGLE:
         what = "tool path does not move" if len(channels) > 1 else "curve does not turn"
@@ -218,24 +224,22 @@ def solve_path(curve, channels, knots, limits, start: int, rtol: float) -> Motio
     most = max(MAX_INTERVALS, 100 * (len(knots) - 1))
     while True:
         st, motion, stretch = _within(curve, grid, limits, rtol, caps, LOCAL_GRID_FACTOR * most)
-        duration = motion.duration * stretch
-        # the same problem with every other grid point left out (no new evaluation): the
-        # change of the duration bounds its error from above (the error is of the second
-        # order in the grid step where the path is smooth, of the first at a switch)
-        protect = np.zeros(len(st.s), bool)
-        protect[st.stops] = True
-        protect[np.isin(st.s, path.knots)] = True
-        protect[1:-1] |= protect[:-2] & protect[2:]  # a point between two stops stays
-        cgrid, starts, merged = coarsened(st.grid_, protect)
-        coarse = Stages(cgrid, limits, caps)
-        # plus what the intervals into a stop may still hold (up to their own duration)
+        # the same problem with every interval halved: the change of the duration, doubled,
+        # bounds its error from above (the error is of the second order in the grid step
+        # where the path is smooth (the change is then 3/4 of it), of the first at a switch
+        # (1/2 of it)); plus how far the motion's time law is from the stages' on this grid,
+        # and what the intervals into a stop may still hold (up to their own duration). (The
+        # duration with every other point left out instead, as before, missed an interval
+        # beside a knot that no pair held, and over-estimated 3-14 times elsewhere.)
+        local = _local_change(st, limits, caps)
         change = (
-            abs(duration - coarse.duration()) / duration
+            REFINED_FACTOR * abs(float(local.sum())) / st.duration()
+            + abs(motion._t[-1] - st.duration()) / motion._t[-1]
             + float(motion._dt[st.transition].sum()) / motion._t[-1]
         )
         if change <= rtol or len(st.s) > most or st.grid_.room().mean() < 0.5:
             break
-        grid = st.grid_.split(_where_to_halve(st, coarse, starts, merged, rtol))
+        grid = st.grid_.split(_where_to_halve(st, local, rtol))
         if grid is st.grid_:  # too short to cut anywhere it would
             break
     if stretch > 1.0:
@@ -246,24 +250,29 @@ def solve_path(curve, channels, knots, limits, start: int, rtol: float) -> Motio
     return motion
 
 
-def _where_to_halve(fine, coarse, starts, merged, rtol):
-    """Which intervals of the fine stages to halve: those of the coarse intervals whose time
-    differs most between the two grids (the local part of the error estimate), until what is
-    left unhalved is at most a quarter of ``rtol`` of the duration. (Halving everywhere would
-    spend the evaluations where the path is already resolved: on 50 random keys SQUAD's
-    error sat in a few sharp turns.) Returns the pieces per fine interval (1 or 2)."""
-    n = len(fine.delta)
-    pieces = np.ones(n, int)
-    if len(coarse.delta) != len(starts):  # the coarse grid was split: no pairing
-        return np.full(n, 2)
-    dt_f, dt_c = fine.interval_times(), coarse.interval_times()
-    pair = dt_f[starts] + np.where(merged, dt_f[np.minimum(starts + 1, n - 1)], 0.0)
-    local = np.abs(dt_c - pair)
+def _local_change(st, limits, caps) -> np.ndarray:
+    """Per interval of the stages, how much shorter its time is on the grid with every
+    interval halved (only the new collocation points are evaluated): the local part of the
+    error estimate."""
+    halved = st.grid_.split(np.full(len(st.delta), 2))
+    fine = Stages(halved, limits, caps)
+    owner = np.clip(np.searchsorted(st.s, fine.s[:-1], side="right") - 1, 0, len(st.delta) - 1)
+    return st.interval_times() - np.bincount(
+        owner, weights=fine.interval_times(), minlength=len(st.delta)
+    )
+
+
+def _where_to_halve(st, local, rtol):
+    """Which intervals of the stages to halve: those whose time changes most when halved
+    (``local``, :func:`_local_change`), until what is left unhalved is at most a quarter of
+    ``rtol`` of the duration (with :data:`REFINED_FACTOR`). (Halving everywhere would spend
+    the evaluations where the path is already resolved: on 50 random keys SQUAD's error sat
+    in a few sharp turns.) Returns the pieces per interval (1 or 2)."""
+    local = np.abs(local) * REFINED_FACTOR
     order = np.argsort(local)  # the smallest first: left as they are
-    left = np.cumsum(local[order]) <= 0.25 * rtol * dt_f.sum()
-    chosen = order[~left]
-    pieces[starts[chosen]] = 2
-    pieces[(starts[chosen] + 1)[merged[chosen]]] = 2
+    left = np.cumsum(local[order]) <= 0.25 * rtol * st.interval_times().sum()
+    pieces = np.ones(len(local), int)
+    pieces[order[~left]] = 2
     return pieces
 
 

@@ -221,6 +221,7 @@ def timing_grid_note(analysis: CheckAnalysis) -> str:
     )
     return (
         "Each duration is within the time-optimal motion's accuracy of the converged "
-        f"optimum (at most {100 * worst:.3g}% here: the change of the duration when its "
-        "grid is halved), and the motion is within the limits wherever it is sampled."
+        f"optimum (at most {100 * worst:.3g}% here: twice the change of the duration when "
+        "every interval of its grid is halved), and the motion is within the limits "
+        "wherever it is sampled."
     )
