@@ -343,7 +343,7 @@ def format_timings(timings: dict, angle_unit: str = "rad") -> str:
     lines.append(
         "within: how far the duration may be above the converged optimum (twice its "
         "change when\nevery interval of the timing's grid is halved); stops: the knots "
-        "where the motion comes to rest"
+        "where the motion rests"
     )
     lines.append(textwrap.fill("* " + UNIFORM_NOTE, 90, break_on_hyphens=False))
     return "\n".join(lines)
