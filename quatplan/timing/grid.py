@@ -152,6 +152,51 @@ class Grid:
         return new
 
 
+def merged(grid: Grid, keep) -> Grid:
+    """The grid without the points where ``keep`` (bool, one per point) is False, evaluating
+    nothing: each such point, whose neighbours are kept, becomes the collocation point of the
+    interval the two around it merge into (as it was before :meth:`Grid.split` halved it, but
+    for the last bit a point evaluated in another batch may round to). The halved grid of the
+    error estimate, with the halving kept only where the refinement wants it."""
+    keep = np.asarray(keep, bool)
+    if keep.all():
+        return grid
+    dropped = np.flatnonzero(~keep)
+    kept = np.flatnonzero(keep)
+    # each kept interval: the one starting at a kept point, merged with the next where that
+    # next point is dropped
+    starts = kept[:-1]
+    joined = ~keep[np.minimum(starts + 1, len(keep) - 1)]
+    new = object.__new__(Grid)
+    new.path, new.names = grid.path, grid.names
+    new.s, new.seg = grid.s[kept], grid.seg[kept]
+    new.speed_r, new.speed_l = grid.speed_r[kept], grid.speed_l[kept]
+    new.points = {
+        n: GridGeometry(
+            w_right=g.w_right[kept],
+            a_right=g.a_right[kept],
+            w_left=g.w_left[kept],
+            a_left=g.a_left[kept],
+        )
+        for n, g in grid.points.items()
+    }
+    at = starts + 1  # (where joined: the dropped point)
+    new.speed_m = np.where(
+        joined, grid.speed_r[np.minimum(at, len(keep) - 1)], grid.speed_m[starts]
+    )
+    new.mids = {}
+    for n, mid in grid.mids.items():
+        g = grid.points[n]
+        i = np.minimum(at, len(keep) - 1)
+        new.mids[n] = PointGeometry(
+            w=np.where(joined[:, None], g.w_right[i], mid.w[starts]),
+            a=np.where(joined[:, None], g.a_right[i], mid.a[starts]),
+        )
+    assert dropped.size == int(joined.sum())  # every dropped point between two kept ones
+    new._lengths()
+    return new
+
+
 def _origin(new_s, old_s):
     """For each interval of the new grid, the interval of the old grid it lies in."""
     return np.clip(np.searchsorted(old_s, new_s[:-1], side="right") - 1, 0, len(old_s) - 2)

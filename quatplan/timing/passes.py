@@ -24,15 +24,26 @@ before, so they run as loops over Python floats (about a microsecond a stage and
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 from .constraints import LinearRows, NormRows
 
 _INF = math.inf
 
 
-def _columns(rows):
-    """The rows' arrays as lists of Python floats, for the loops."""
-    norms, lines = [], []
+class Columns(NamedTuple):
+    """The rows' arrays as lists of Python floats, for the loops: per norm limit ``(pp, qq,
+    pq, aa, dd, qa)``, per linear row ``(lo0, lo1, hi0, hi1)``, and ``low``, the ``(lo0,
+    lo1)`` of the linear rows that bound ``y`` from below somewhere."""
+
+    norms: list
+    lines: list
+    low: list
+
+
+def _columns(rows) -> Columns:
+    """The rows' arrays as :class:`Columns`."""
+    norms, lines, low = [], [], []
     for r in rows:
         if isinstance(r, NormRows):
             norms.append(
@@ -43,9 +54,11 @@ def _columns(rows):
                 lines.append(
                     (r.lo0[k].tolist(), r.lo1[k].tolist(), r.hi0[k].tolist(), r.hi1[k].tolist())
                 )
+                if (r.lo0[k] > -_INF).any():
+                    low.append(lines[-1][:2])
         else:  # pragma: no cover - the limits build only these
             raise TypeError(f"unknown rows {type(r).__name__}")
-    return norms, lines
+    return Columns(norms, lines, low)
 
 
 def _interval(j, x, norms, lines):
@@ -153,10 +166,9 @@ def _controllable(delta, static, cols, checked=None, start=None, K=None):
     (:func:`_static_bounds`, and the last point's) and rows (:func:`_columns`); ``checked``:
     a list of flags, the stages whose bound is tested against all the limits together
     (bisection where it fails); from ``start`` down, with the ``K`` above it as given."""
-    norms, lines = cols
-    # the norm limits' data per stage, and the linear ones that bound y from below
+    norms, lines, low = cols
+    # the norm limits' data per stage (and cols.low: the linear ones that bound y from below)
     nrm = [(pp, qq, pq, aa, dd) for pp, qq, pq, aa, dd, _ in norms]
-    low = [(lo0, lo1) for lo0, lo1, _, _ in lines if any(v > -_INF for v in lo0)]
     m = len(static)
     K = [0.0] * m if K is None else list(K)
     start = m - 2 if start is None else start
@@ -182,9 +194,9 @@ def _controllable(delta, static, cols, checked=None, start=None, K=None):
             K[j] = 0.0
             continue
         if best == _INF or (
-            checked is not None and checked[j] and not _feasible(j, best, kn, *cols)
+            checked is not None and checked[j] and not _feasible(j, best, kn, *cols[:2])
         ):
-            best = _bisect(j, best, kn, *cols)
+            best = _bisect(j, best, kn, *cols[:2])
         K[j] = best
     return K
 
@@ -214,9 +226,9 @@ def _controllable_one(delta, static, cols, checked, start, K):
         if best <= 0.0:
             best = 0.0
         elif best == _INF or (
-            checked is not None and checked[j] and not _feasible(j, best, kn, *cols)
+            checked is not None and checked[j] and not _feasible(j, best, kn, *cols[:2])
         ):
-            best = _bisect(j, best, kn, *cols)
+            best = _bisect(j, best, kn, *cols[:2])
         K[j] = best
         kn = best
     return K
@@ -258,7 +270,7 @@ def _lower_root_bound(j, kn, pp, qq, pq, aa, dd):
 def forward(delta, K, rows, cols=None):
     """The forward pass: squared path speeds ``x`` (a list), from rest, at most ``K``: the
     least of the limits' upper roots at each stage (``cols``: ``_columns(rows)``, if made)."""
-    norms, lines = _columns(rows) if cols is None else cols
+    norms, lines, _ = _columns(rows) if cols is None else cols
     up = [(hi0, hi1) for _, _, hi0, hi1 in lines]
     if len(norms) == 1 and len(up) == 1:
         return _forward_one(delta, K, norms[0], up[0])

@@ -42,7 +42,7 @@ from ..validation import LIMIT_RANGE as LIMIT_RANGE  # (its home is quatplan.val
 from ..validation import check_bool, check_curve, check_limit, check_positive
 from .channels import orientation_channel, position_channel
 from .constraints import AccelerationLimit, VelocityLimit
-from .grid import Grid
+from .grid import Grid, merged
 from .local import _within
 from .motion import Motion
 from .path import PathGeometry
@@ -231,7 +231,7 @@ def solve_path(curve, channels, knots, limits, start: int, rtol: float) -> Motio
         # and what the intervals into a stop may still hold (up to their own duration). (The
         # duration with every other point left out instead, as before, missed an interval
         # beside a knot that no pair held, and over-estimated 3-14 times elsewhere.)
-        local = _local_change(st, limits, caps)
+        local, halved, owner = _local_change(st, limits, caps)
         change = (
             REFINED_FACTOR * abs(float(local.sum())) / st.duration()
             + abs(motion._t[-1] - st.duration()) / motion._t[-1]
@@ -239,8 +239,11 @@ def solve_path(curve, channels, knots, limits, start: int, rtol: float) -> Motio
         )
         if change <= rtol or len(st.s) > most or st.grid_.room().mean() < 0.5:
             break
-        grid = st.grid_.split(_where_to_halve(st, local, rtol))
-        if grid is st.grid_:  # too short to cut anywhere it would
+        # the halved grid where the halving is wanted (its points already evaluated)
+        chosen = _where_to_halve(st, local, rtol) > 1
+        inserted = ~np.isin(halved.s, st.grid_.s)
+        grid = merged(halved, ~inserted | chosen[owner])
+        if len(grid.s) == len(st.grid_.s):  # too short to cut anywhere it would
             break
     if stretch > 1.0:
         motion = motion.scaled(stretch)
@@ -250,16 +253,20 @@ def solve_path(curve, channels, knots, limits, start: int, rtol: float) -> Motio
     return motion
 
 
-def _local_change(st, limits, caps) -> np.ndarray:
+def _local_change(st, limits, caps) -> tuple[np.ndarray, Grid, np.ndarray]:
     """Per interval of the stages, how much shorter its time is on the grid with every
     interval halved (only the new collocation points are evaluated): the local part of the
-    error estimate."""
+    error estimate; with the halved grid, and for each of its points the interval of the
+    stages' it lies in."""
     halved = st.grid_.split(np.full(len(st.delta), 2))
     fine = Stages(halved, limits, caps)
     owner = np.clip(np.searchsorted(st.s, fine.s[:-1], side="right") - 1, 0, len(st.delta) - 1)
-    return st.interval_times() - np.bincount(
+    local = st.interval_times() - np.bincount(
         owner, weights=fine.interval_times(), minlength=len(st.delta)
     )
+    # (and for each point of the halved grid, the interval of the stages' it lies in)
+    where = np.clip(np.searchsorted(st.s, halved.s, side="right") - 1, 0, len(st.delta) - 1)
+    return local, halved, where
 
 
 def _where_to_halve(st, local, rtol):
