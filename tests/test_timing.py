@@ -415,25 +415,12 @@ SIX_TIMES = [0.0, 1e-6, 1e-3, 1.0, 1000.0, 1000.001]
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(
-    "method",
-    [
-        pytest.param(
-            m,
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason="c2 detours by 3e11 rad through these keys; beside a cusp 600 s "
-                "along its parameter, halving the intervals moves the excess outwards "
-                "(1.0009, 1.30, 1.17, 1.14, 1.004) instead of removing it, "
-                "and the motion is stretched by 0.085%: "
-                "within the limits, 0.085% above the grid's optimum (motion.accuracy says so)",
-            ),
-        )
-        if m == "c2"
-        else m
-        for m in METHODS
-    ],
-)
+@pytest.mark.parametrize("method", METHODS)
+# (c2 detours by 3e11 rad through these keys: beside its cusps 0.6 and 600 s along its parameter, x
+# grows as a power of the arc length (above 1.3), so the interval next to it changed
+# speed by the same factor however often it was halved; the rounds stalled, and the motion
+# was stretched by 0.085%, a strict xfail, until such intervals that hold a negligible time
+# were left as they are)
 def test_a_grid_that_cannot_be_cut_further_ends_the_refinement(method):
     if method == "spline":
         with pytest.raises(ValueError, match="scipy's RotationSpline cannot be built"):

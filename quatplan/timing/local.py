@@ -80,6 +80,13 @@ def _cuts(st, motion, rtol, room, length):
     # not start or end at rest
     lo_x, hi_x = np.minimum(st.x[:-1], st.x[1:]), np.maximum(st.x[:-1], st.x[1:])
     uneven = (lo_x > 0) & (hi_x > X_RATIO * lo_x) & (st.delta > TINY_ARC * length) & room
+    # (beside a rest where x grows as a power of the arc length above 1.3, x changes
+    # by the same factor across the interval next to it however short: halving it again
+    # and again, c2's cusp on six poses from 1 us to 1000 s stalled the rounds and was
+    # stretched; where those intervals hold a negligible time, a quarter of rtol, they stay)
+    if uneven.any():
+        budget = 0.25 * rtol * motion._t[-1] / int(uneven.sum())
+        uneven &= motion._dt > budget
     # an interval across which the path turns sharply where its curvature is a good part
     # of an acceleration limit: the geometry inside it, interpolated from its ends and
     # its middle, is not what the check needs (SQUAD on 200 random keys: an interval that
