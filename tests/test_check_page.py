@@ -3,6 +3,7 @@ sampled trajectory."""
 
 import html
 import re
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -11,6 +12,7 @@ import quatplan as qp
 from quatplan.app import check_page as cp
 from quatplan.app import counterexamples, examples, html_page
 from quatplan.app.check_page import bounds, figures, sample_format
+from quatplan.app.check_page.tool import _alone
 from quatplan.app.tables import accuracy_text
 from quatplan.metrics import compare_timings
 
@@ -490,3 +492,12 @@ def test_the_verdict_with_limits_gives_the_duration_and_its_accuracy():
     ) in line
     page = cp.build_check_page(a, "seam")
     assert f'<p class="qp-verdict">{html.escape(line, quote=True)}</p>' in page
+
+
+def test_positions_that_add_nothing_print_no_negative_zero():
+    check = SimpleNamespace(timing=SimpleNamespace(duration=3.0))
+    # 1e-5 shorter with positions (within the two accuracies): nothing added, not "-0.0%"
+    assert _alone(check, SimpleNamespace(duration=3.0 * (1 - 1e-5))) == ("3.0000", "0.0%")
+    assert _alone(check, SimpleNamespace(duration=3.0 * 1.25)) == ("3.0000", "25.0%")
+    assert _alone(check, SimpleNamespace(duration=3.0 * 0.99)) == ("3.0000", "-1.0%")
+    assert _alone(SimpleNamespace(timing=None), check) == ("-", "-")

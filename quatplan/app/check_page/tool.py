@@ -174,7 +174,9 @@ def _alone(check, tool, decimals=4):
     if check.timing is None:
         return "-", "-"
     alone = check.timing.duration
-    return f"{alone:.{decimals}f}", f"{100 * (tool.duration / alone - 1):.1f}%"
+    more = f"{100 * (tool.duration / alone - 1):.1f}%"
+    # (positions that add less than the two accuracies print as nothing added, not "-0.0%")
+    return f"{alone:.{decimals}f}", "0.0%" if more == "-0.0%" else more
 
 
 def tool_section(analysis, figures) -> str:
