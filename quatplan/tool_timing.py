@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .timing import Motion, time_optimal
+from .timing.motion import accuracy_text
 from .toolpath import ToolPath
 
 #: A limit binds where the motion is within this fraction of it.
@@ -149,11 +150,12 @@ def compare_tool_timings(
 
 
 def format_tool_timings(timings: dict, length_unit: str = "mm") -> str:
-    """A text table: per method the three durations (s), what the positions and the
-    orientation cost, and the share of the time each limit binds."""
+    """A text table: per method the three durations (s), how far the first may be above the
+    converged optimum, what the positions and the orientation cost, and the share of the time
+    each limit binds."""
     head = (
-        f"{'method':12s} {'both':>8s} {'orient.':>8s} {'position':>8s} {'+pos.':>7s} "
-        f"{'+orient.':>8s}  binds (share of the time): w  alpha  v  a"
+        f"{'method':12s} {'both':>8s} {'within':>8s} {'orient.':>8s} {'position':>8s} "
+        f"{'+pos.':>7s} {'+orient.':>8s}  binds (share of the time): w  alpha  v  a"
     )
     lines = [head, "-" * len(head)]
 
@@ -166,14 +168,16 @@ def format_tool_timings(timings: dict, length_unit: str = "mm") -> str:
     for m, x in timings.items():
         s = x.shares
         lines.append(
-            f"{m:12s} {x.both.duration:8.3f} {seconds(x.orientation)} "
+            f"{m:12s} {x.both.duration:8.3f} {accuracy_text(x.both.accuracy):>8s} "
+            f"{seconds(x.orientation)} "
             f"{seconds(x.position)} {percent(x.cost_of_positions, 6)} "
             f"{percent(x.cost_of_orientation, 7)}  {s['angular velocity']:5.0%} "
             f"{s['angular acceleration']:5.0%} {s['linear velocity']:5.0%} "
             f"{s['linear acceleration']:5.0%}"
         )
     lines.append(
-        f"durations in s; limits on |omega|, |alpha| (rad/s, rad/s^2) and on |v|, |a| "
-        f"({length_unit}/s, {length_unit}/s^2); -: that part does not move"
+        f"durations in s; within: how far both may be above the converged optimum; limits "
+        f"on |omega|, |alpha| (rad/s, rad/s^2) and on |v|, |a| ({length_unit}/s, "
+        f"{length_unit}/s^2); -: that part does not move"
     )
     return "\n".join(lines)

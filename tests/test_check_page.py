@@ -13,8 +13,8 @@ from quatplan.app import check_page as cp
 from quatplan.app import counterexamples, examples, html_page
 from quatplan.app.check_page import bounds, figures, sample_format
 from quatplan.app.check_page.tool import _alone
-from quatplan.app.tables import accuracy_text
 from quatplan.metrics import compare_timings
+from quatplan.timing.motion import accuracy_text
 
 SEAM = qp.keys_from_axis_angles(examples.WELD_SEAM_POSES)
 SEAM_TIMES = np.array([0.0, 1.0, 1.6, 3.6, 5.6, 6.2, 7.2])

@@ -208,8 +208,9 @@ def test_build_curves_refuses_what_no_method_could_take():
 def test_timing_table_shows_every_magnitude_in_its_column():
     from dataclasses import replace
 
-    from quatplan.app.tables import accuracy_text, cell
+    from quatplan.app.tables import cell
     from quatplan.metrics import compare_timings
+    from quatplan.timing.motion import accuracy_text
 
     assert cell(3.1372, 9, 3) == "    3.137" and cell(0.0, 7, 3) == "  0.000"
     assert cell(1.9e-5, 9, 3).strip() == "1.9e-05"  # not 0.000

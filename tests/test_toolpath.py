@@ -520,3 +520,24 @@ def test_the_position_alone_keeps_the_tool_path_s_own_position_curve():
     assert shares == pytest.approx(
         {k: sum(b - a for a, b in v) / x.both.duration for k, v in spans.items()}
     )
+
+
+def test_the_tool_timing_table_says_how_accurate_each_duration_is():
+    from quatplan import tool_timing
+    from quatplan.timing.motion import accuracy_text
+
+    rng = np.random.default_rng(3)
+    keys, positions = random_keys(rng, 3), seam_positions(3, rng)
+    timings = {
+        m: tool_timing.time_tool(qp.ToolPath(positions, keys, m), 1.0, 2.0, 100.0, 500.0)
+        for m in ("slerp", "c2")
+    }
+    lines = tool_timing.format_tool_timings(timings, "mm").splitlines()
+    assert lines[0].split()[:4] == ["method", "both", "within", "orient."]
+    for line, (m, x) in zip(lines[2:4], timings.items(), strict=True):
+        cells = line.replace("< ", "<").split()
+        assert cells[0] == m and float(cells[1]) == round(x.both.duration, 3)
+        assert cells[2] == accuracy_text(x.both.accuracy).replace("< ", "<")
+    assert "within: how far both may be above the converged optimum" in lines[-1]
+    assert accuracy_text(2e-4) == "0.02%" and accuracy_text(3e-7) == "< 0.01%"
+    assert accuracy_text(float("nan")) == "unknown"

@@ -9,6 +9,7 @@ import textwrap
 
 import numpy as np
 
+from ..timing.motion import accuracy_text
 from .paper import PRINT_HALF_ULP
 
 #: Flagged as beyond the print's rounding: |d| above half a unit of its last decimal.
@@ -282,15 +283,6 @@ def cell(x: float, width: int, decimals: int) -> str:
     if len(text) > width or (x != 0 and abs(x) < 0.5 * 10.0**-decimals):
         text = f"{x:{width}.3g}"
     return text
-
-
-def accuracy_text(accuracy: float) -> str:
-    """How far a time-optimal duration may be above the converged optimum, as the tables show
-    it: ``< 0.01%``, ``0.013%``; ``unknown`` when it could not be estimated."""
-    if not np.isfinite(accuracy):
-        return "unknown"
-    pct = 100.0 * accuracy
-    return "< 0.01%" if pct < 0.01 else f"{pct:.2g}%"
 
 
 #: What the uniform-scaling column of a timing table is, and is not (the text table and the

@@ -400,3 +400,13 @@ class Motion:
         i = np.repeat(moving, len(lam))
         tau = (np.tile(lam, len(moving)) * self._dt[i]) * self.scale
         return i, tau
+
+
+def accuracy_text(accuracy: float) -> str:
+    """How far a time-optimal duration may be above the converged optimum
+    (:attr:`Motion.accuracy`), as the tables show it: ``< 0.01%``, ``0.013%``; ``unknown``
+    when it could not be estimated."""
+    if not np.isfinite(accuracy):
+        return "unknown"
+    pct = 100.0 * accuracy
+    return "< 0.01%" if pct < 0.01 else f"{pct:.2g}%"

@@ -9,8 +9,9 @@ import html
 import numpy as np
 
 from ...smoothness import jump_text
+from ...timing.motion import accuracy_text
 from ...validation import ANGLE_UNITS
-from ..tables import accuracy_text, cell
+from ..tables import cell
 from . import bounds
 from .results import CheckAnalysis, time_unit
 from .text import knot_summary, knot_table_text, short_verdict, worst_knots

@@ -9,8 +9,8 @@ from dataclasses import replace
 import numpy as np
 
 from ... import METHODS
+from ...timing.motion import accuracy_text
 from ...validation import ANGLE_UNITS
-from ..tables import accuracy_text
 from . import bounds
 from .results import CheckAnalysis, time_unit
 from .tool import tool_text, untimed_positions_line

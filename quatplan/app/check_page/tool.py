@@ -16,9 +16,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ...timing.motion import accuracy_text
 from ...tool_timing import binding_shares
 from ...validation import ANGLE_UNITS
-from ..tables import accuracy_text
 
 #: The names of the four limits, in the order the text and the page give them.
 LIMIT_NAMES = ("angular velocity", "angular acceleration", "linear velocity", "linear acceleration")
