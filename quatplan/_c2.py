@@ -40,7 +40,7 @@ import numpy as np
 from ._algebra import HOLD_TOL, _conjugate, _multiply, _rotate, _rotation_angle
 from ._chart import ChartCurve
 from ._spline import slope_system, tridiagonal_solve
-from .so3 import jr_dot, jr_inv, quaternion_to_rotvec
+from .so3 import FixedJacobian, quaternion_to_rotvec
 from .validation import check_choice, check_positive
 
 ENDS = ("rest", "natural")
@@ -59,16 +59,38 @@ _BASIS = np.array(
 )
 
 
+#: The backward form's data are the forward ones reordered and signed, ``(-d1, dd1, -d, -d0,
+#: dd0)``: rows of ``(d0, dd0, d, d1, dd1)`` and the signs folded into the basis (a product
+#: with ``-b`` is exactly the negated product with ``b``).
+_ORDER = np.array([0, 1, 2, 3, 4, 3, 4, 2, 0, 1])
+_SIGNED = np.array([1.0, 1.0, 1.0, 1.0, 1.0, -1.0, 1.0, -1.0, -1.0, 1.0])[:, None] * np.tile(
+    _BASIS, (2, 1)
+)
+_HIGH = np.ascontiguousarray(_SIGNED[:, 3:, None])  # (10, 3, 1): the powers h^3 .. h^5
+_LOW = _SIGNED.reshape(2, 5, 6)[:, [0, 1], [1, 2], None]  # (2, 2, 1): h^1 from d0, h^2 from dd0
+
+
 def hermite_quintics(d0, dd0, d, d1, dd1):
     """The quintic Hermite segments from their first and second derivatives at both ends
     (``d0, dd0`` at ``h = 0``, ``d1, dd1`` at ``h = 1``, each (m, k)) and their change ``d``
     over the segment: ``(forward, backward)``, each (m, 6, k), the powers ``h^0 .. h^5`` of
     the change from the segment's start and the powers of ``g = 1 - h`` of the change from
     its end. The backward form is built from the end's own data (the mirror image: slope
-    ``-d1``, curvature ``dd1``), so a zero end slope is exactly zero in it."""
-    forward = np.einsum("kjc,jp->kpc", np.stack((d0, dd0, d, d1, dd1), axis=1), _BASIS)
-    backward = np.einsum("kjc,jp->kpc", np.stack((-d1, dd1, -d, -d0, dd0), axis=1), _BASIS)
-    return np.ascontiguousarray(forward), np.ascontiguousarray(backward)
+    ``-d1``, curvature ``dd1``), so a zero end slope is exactly zero in it.
+
+    Each power is the sum over the five data of data times :data:`_BASIS`, added in the
+    data's order from 0 (as ``einsum`` adds them), both forms at once: the sum of the basis'
+    non-zero terms (a zero term adds nothing, and a sum from 0 is never -0: ``+ 0.0``)."""
+    m, k = d.shape
+    n = m * k
+    data = np.concatenate((d0, dd0, d, d1, dd1)).reshape(5, 1, n)[_ORDER]  # (10, 1, n)
+    out = np.empty((2, 6, n))
+    out[:, 0] = 0.0
+    np.multiply(data.reshape(2, 5, n)[:, :2], _LOW, out=out[:, 1:3])
+    np.add.reduce((data * _HIGH).reshape(2, 5, 3, n), axis=1, out=out[:, 3:])
+    out[:, 1:] += 0.0
+    both = out.reshape(2, 6, m, k).transpose(0, 2, 1, 3)
+    return np.ascontiguousarray(both[0]), np.ascontiguousarray(both[1])
 
 
 def _horner(c, x, derivatives):
@@ -206,8 +228,9 @@ class C2Curve(ChartCurve):
         dts = dt[:, None]
         d0 = dts * wb[:-1]
         dd0 = dts**2 * ab[:-1]
-        d1 = jr_inv(r, dts * wb[1:])
-        dd1 = jr_inv(r, dts**2 * ab[1:] - jr_dot(r, d1))
+        jacobian = FixedJacobian(r)  # its coefficients once for the three products
+        d1 = jacobian.inv(dts * wb[1:])
+        dd1 = jacobian.inv(dts**2 * ab[1:] - jacobian.dot(d1))
         # powers h^0..h^5 of each segment's quintic, and its end value r_i kept exactly
         self._poly, self._poly_end = hermite_quintics(d0, dd0, r, d1, dd1)
         self._end = np.ascontiguousarray(r)

@@ -95,6 +95,8 @@ _CINV = np.array(
 
 _C12 = np.stack((_C1, _C2))
 _C1234 = np.stack((_C1, _C2, _D1, _D2))
+#: The series of the inverse's ``c`` and of ``c1, c2, d1, d2``, for :class:`FixedJacobian`.
+_CINV1234 = np.stack((_CINV, _C1, _C2, _D1, _D2))
 
 
 def _series(coef: np.ndarray, a2: np.ndarray) -> np.ndarray:
@@ -110,16 +112,24 @@ def _series(coef: np.ndarray, a2: np.ndarray) -> np.ndarray:
     return out
 
 
-def _coefficients(phi: np.ndarray, derivatives: bool = False):
-    """``c1, c2`` (and ``d1 = c1'(a)/a``, ``d2 = c2'(a)/a``) of the right Jacobian."""
+def _angles(phi: np.ndarray):
+    """``(a2, small, s)``: the squared angle ``|phi|^2``, where the series hold (the angle below
+    :data:`SERIES_ANGLE`) and the angle with 1 in their place (the closed forms' argument)."""
     a2 = np.einsum("...i,...i->...", phi, phi)
     a = np.sqrt(a2)
     small = a < SERIES_ANGLE
-    s = np.where(small, 1.0, a)
+    return a2, small, np.where(small, 1.0, a)
+
+
+def _coefficients(phi: np.ndarray, derivatives: bool = False, angles=None, series=None):
+    """``c1, c2`` (and ``d1 = c1'(a)/a``, ``d2 = c2'(a)/a``) of the right Jacobian; ``angles``
+    (:func:`_angles`) and ``series`` (their series, rows ``c1, c2, ...``) if already known."""
+    a2, small, s = _angles(phi) if angles is None else angles
     s2 = s * s
     one_minus_cos = 2.0 * np.sin(0.5 * s) ** 2
     sin = np.sin(s)
-    series = _series(_C1234 if derivatives else _C12, a2) if small.any() else np.zeros(4)
+    if series is None:
+        series = _series(_C1234 if derivatives else _C12, a2) if small.any() else np.zeros(4)
     c1 = np.where(small, series[0], one_minus_cos / s2)
     c2 = np.where(small, series[1], (s - sin) / (s2 * s))
     if not derivatives:
@@ -127,6 +137,20 @@ def _coefficients(phi: np.ndarray, derivatives: bool = False):
     d1 = np.where(small, series[2], sin / (s2 * s) - 2.0 * one_minus_cos / (s2 * s2))
     d2 = np.where(small, series[3], one_minus_cos / (s2 * s2) - 3.0 * (s - sin) / (s2 * s2 * s))
     return c1, c2, d1, d2
+
+
+def _inverse_coefficient(angles, series=None) -> np.ndarray:
+    """``c`` of :math:`J_r^{-1}` from :func:`_angles`; ``series`` its series if known."""
+    a2, small, s = angles
+    if series is None:
+        series = _series(_CINV, a2) if small.any() else 0.0
+    return np.where(small, series, 1.0 / (s * s) - 1.0 / (2.0 * s * np.tan(0.5 * s)))
+
+
+def _inverse_times(phi: np.ndarray, c: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """``J_r(phi)^-1 @ x`` from its coefficient ``c``."""
+    px = _cross(phi, x)
+    return x + 0.5 * px + c[..., None] * _cross(phi, px)
 
 
 def jr(phi: np.ndarray, x: np.ndarray) -> np.ndarray:
@@ -138,14 +162,18 @@ def jr(phi: np.ndarray, x: np.ndarray) -> np.ndarray:
 
 def jr_inv(phi: np.ndarray, x: np.ndarray) -> np.ndarray:
     """``J_r(phi)^-1 @ x`` (valid for ``|phi| < 2 pi``)."""
-    a2 = np.einsum("...i,...i->...", phi, phi)
-    a = np.sqrt(a2)
-    small = a < SERIES_ANGLE
-    s = np.where(small, 1.0, a)
-    series = _series(_CINV, a2) if small.any() else 0.0
-    c = np.where(small, series, 1.0 / (s * s) - 1.0 / (2.0 * s * np.tan(0.5 * s)))
-    px = _cross(phi, x)
-    return x + 0.5 * px + c[..., None] * _cross(phi, px)
+    return _inverse_times(phi, _inverse_coefficient(_angles(phi)), x)
+
+
+def _dot_times(phi, dphi, coefficients):
+    """:func:`jr_dot` without ``x`` from the coefficients ``(c1, c2, d1, d2)``."""
+    _, c2, d1, d2 = coefficients
+    pd = np.einsum("...i,...i->...", phi, dphi)[..., None]
+    px = _cross(phi, dphi)
+    ppx = _cross(phi, px)
+    return (
+        -(d1[..., None] * pd) * px + (d2[..., None] * pd) * ppx + c2[..., None] * _cross(dphi, px)
+    )
 
 
 def jr_dot(phi: np.ndarray, dphi: np.ndarray, x: np.ndarray | None = None) -> np.ndarray:
@@ -153,21 +181,43 @@ def jr_dot(phi: np.ndarray, dphi: np.ndarray, x: np.ndarray | None = None) -> np
     ``dphi`` (the term of an acceleration), where the two terms in ``dphi x x`` are exactly 0
     and are left out (the same result to the last bit)."""
     c1, c2, d1, d2 = _coefficients(phi, derivatives=True)
-    pd = np.einsum("...i,...i->...", phi, dphi)[..., None]
-    px = _cross(phi, dphi if x is None else x)
-    ppx = _cross(phi, px)
     if x is None:
-        return (
-            -(d1[..., None] * pd) * px
-            + (d2[..., None] * pd) * ppx
-            + c2[..., None] * _cross(dphi, px)
-        )
+        return _dot_times(phi, dphi, (c1, c2, d1, d2))
+    pd = np.einsum("...i,...i->...", phi, dphi)[..., None]
+    px = _cross(phi, x)
+    ppx = _cross(phi, px)
     return (
         -(d1[..., None] * pd) * px
         - c1[..., None] * _cross(dphi, x)
         + (d2[..., None] * pd) * ppx
         + c2[..., None] * (_cross(dphi, px) + _cross(phi, _cross(dphi, x)))
     )
+
+
+class FixedJacobian:
+    """The right Jacobian at fixed rotation vectors ``phi`` (m, 3), its coefficients computed
+    once for several products there (a construction's two :func:`jr_inv` and one
+    :func:`jr_dot`): :meth:`inv` is ``jr_inv(phi, x)`` and :meth:`dot` ``jr_dot(phi, dphi)``,
+    the same operations on the same values (so the same results to the last bit), with the
+    angle and the series (one Horner pass for all five) shared. No validation."""
+
+    __slots__ = ("_coefficients", "_inverse", "phi")
+
+    def __init__(self, phi: np.ndarray):
+        angles = _angles(phi)
+        small = angles[1]
+        series = _series(_CINV1234, angles[0]) if small.any() else np.zeros(5)
+        self.phi = phi
+        self._inverse = _inverse_coefficient(angles, series[0])
+        self._coefficients = _coefficients(phi, True, angles, series[1:])
+
+    def inv(self, x: np.ndarray) -> np.ndarray:
+        """``J_r(phi)^-1 @ x``."""
+        return _inverse_times(self.phi, self._inverse, x)
+
+    def dot(self, dphi: np.ndarray) -> np.ndarray:
+        """``(d/dt J_r(phi(t))) @ dphi`` (:func:`jr_dot` without ``x``)."""
+        return _dot_times(self.phi, dphi, self._coefficients)
 
 
 def body_rates(phi: np.ndarray, dphi: np.ndarray, ddphi: np.ndarray | None = None):
