@@ -18,6 +18,7 @@ from .validation import (
     check_keys,
     check_quaternion,
     first_bad_index,
+    row_norm,
     safe_norm,
     unit_rows,
 )
@@ -97,7 +98,7 @@ def _log_vec(q: np.ndarray) -> np.ndarray:
     No validation.
     """
     v = q[..., 1:]
-    s = np.linalg.norm(v, axis=-1)
+    s = row_norm(v)
     theta = np.arctan2(s, q[..., 0])
     # The series of theta/|v| holds near the identity (w > 0). Near q = -1 (w < 0, |v| -> 0)
     # theta/|v| is large but exact; at |v| = 0 there the axis is undefined: callers keep
@@ -170,11 +171,14 @@ def _flips(keys: np.ndarray) -> np.ndarray:
     w = t[:, 0] + t[:, 1]
     w += t[:, 2]
     w += t[:, 3]
-    if np.any(w == 0):
+    if (w == 0).any():
         sign = _canonical_sign(_multiply(_conjugate(keys[:-1]), keys[1:]))
     else:
         sign = np.where(w < 0, -1.0, 1.0)
-    return np.concatenate(([1.0], np.cumprod(sign)))
+    flips = np.empty(len(keys))
+    flips[0] = 1.0
+    np.cumprod(sign, out=flips[1:])
+    return flips
 
 
 def _hemisphere_consistent(keys: np.ndarray) -> np.ndarray:

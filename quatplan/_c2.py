@@ -152,6 +152,8 @@ def _knot_rates(v: np.ndarray, dt: np.ndarray, ends: str, stops=None):
     else:
         ab[1, 0], ab[0, 1], rhs[0] = 2.0, 1.0, 3.0 * v[0]
         ab[1, -1], ab[2, -2], rhs[-1] = 2.0, 1.0, 3.0 * v[-1]
+    if stops is not None and not stops.any():
+        stops = None  # no key stops: nothing to set
     if stops is not None:
         for j in np.flatnonzero(stops).tolist():  # row j becomes m_j = 0 (banded storage)
             ab[1, j] = 1.0
@@ -171,8 +173,7 @@ def _knot_rates(v: np.ndarray, dt: np.ndarray, ends: str, stops=None):
         m[stops] = 0.0
     alpha = np.zeros((n, 3))
     if n > 2:
-        inner = np.arange(1, n - 1)
-        alpha[inner] = (6.0 * v[inner] - 4.0 * m[inner] - 2.0 * m[inner + 1]) / dt[inner, None]
+        alpha[1:-1] = (6.0 * v[1:] - 4.0 * m[1:-1] - 2.0 * m[2:]) / dt[1:, None]
     if stops is not None:
         alpha[stops] = 0.0
     return m, alpha
@@ -222,9 +223,7 @@ class C2Curve(ChartCurve):
             stops[1:] |= held
         m, alpha = _knot_rates(v, dt, self.ends, stops)
         self.knot_velocity, self.knot_acceleration = m, alpha  # world frame
-        kc = _conjugate(k)
-        wb = _rotate(kc, m)  # body at each key
-        ab = _rotate(kc, alpha)
+        wb, ab = _rotate(_conjugate(k), np.stack((m, alpha)))  # body at each key, both at once
         dts = dt[:, None]
         d0 = dts * wb[:-1]
         dd0 = dts**2 * ab[:-1]

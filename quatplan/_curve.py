@@ -217,7 +217,7 @@ class Curve:
         else:
             self.knots = self.times.copy()
             self.param = "t"
-        self.dt = np.diff(self.knots)
+        self.dt = self.knots[1:] - self.knots[:-1]  # np.diff's subtraction
         self._inv_dt = 1.0 / self.dt
         self.domain = (float(self.knots[0]), float(self.knots[-1]))
         self._setup(**options)

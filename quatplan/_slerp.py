@@ -176,7 +176,10 @@ class SlerpCurve(Curve):
 
     def _setup(self):
         k = self.keys
-        if np.any(_antipodal(k[:-1], k[1:])):
+        # hemisphere-consistent keys (shortest_path, the keys Curve prepares) have k_i . k_i+1
+        # >= 0, so |k_i + k_i+1| >= sqrt(2): none is opposite its neighbour
+        consistent = self.shortest_path and type(self)._prepare_keys is Curve._prepare_keys
+        if not consistent and _antipodal(k[:-1], k[1:]).any():
             j = int(np.argmax(_antipodal(k[:-1], k[1:])))
             raise ValueError(
                 f"keys[{j}] and keys[{j + 1}] are opposite quaternions with shortest_path="

@@ -56,11 +56,15 @@ def slope_system(s: np.ndarray, dt: np.ndarray):
     n = len(dt) + 1
     ab = np.zeros((3, n))
     rhs = np.zeros((n, 3))
-    j = np.arange(1, n - 1)
-    ab[1, j] = 2.0 * (dt[j - 1] + dt[j])
-    ab[0, j + 1] = dt[j - 1]  # coefficient of m_(j+1) in row j
-    ab[2, j - 1] = dt[j]  # coefficient of m_(j-1) in row j
-    rhs[j] = 3.0 * (dt[j, None] * s[j - 1] + dt[j - 1, None] * s[j])
+    before, after = dt[:-1], dt[1:]  # dt_(j-1) and dt_j of the interior rows j = 1 .. n - 2
+    np.add(before, after, out=ab[1, 1:-1])
+    ab[1, 1:-1] *= 2.0
+    ab[0, 2:] = before  # coefficient of m_(j+1) in row j
+    ab[2, :-2] = after  # coefficient of m_(j-1) in row j
+    inner = rhs[1:-1]
+    np.multiply(after[:, None], s[:-1], out=inner)
+    inner += before[:, None] * s[1:]
+    inner *= 3.0
     return ab, rhs
 
 

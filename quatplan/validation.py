@@ -130,6 +130,14 @@ def _checked_shape(arr: np.ndarray, name: str, last, min_ndim: int) -> np.ndarra
     return arr
 
 
+def row_norm(arr: np.ndarray) -> np.ndarray:
+    """``np.linalg.norm(arr, axis=-1)`` of a real float array without its dispatch: numpy's
+    own operations for a vector norm (the square root of the add-reduce of ``arr * arr``), so
+    the same values to the last bit, in a third of the time on a 50-row array. No
+    validation."""
+    return np.sqrt(np.add.reduce(arr * arr, axis=-1))
+
+
 def scaled_rows(arr: np.ndarray):
     """``(scaled, m, s)`` of the rows (last axis) of ``arr``: ``m`` the largest absolute
     component of each, ``scaled`` the row divided by it (a zero row by 1) and ``s`` the norm
@@ -143,9 +151,9 @@ def scaled_rows(arr: np.ndarray):
     >>> scaled.tolist(), m.tolist(), s.tolist()
     ([[0.75, 1.0], [0.0, 0.0]], [4e+200, 0.0], [1.25, 0.0])
     """
-    m = np.max(np.abs(arr), axis=-1)
+    m = np.abs(arr).max(axis=-1)
     scaled = arr / np.where(m > 0, m, 1.0)[..., None]
-    return scaled, m, np.linalg.norm(scaled, axis=-1)
+    return scaled, m, row_norm(scaled)
 
 
 def zero_norm(n) -> np.ndarray:
@@ -351,7 +359,9 @@ def check_positive(
 ) -> float: ...
 def check_positive(value, name: str, integer: bool = False, minimum=None) -> float | int:
     """Validate a finite real number > 0 (or >= ``minimum``); ``integer=True`` requires an int."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+    if type(value) not in (float, int) and (
+        isinstance(value, bool) or not isinstance(value, numbers.Real)
+    ):
         kind = "an integer" if integer else "a number"
         raise ValueError(f"Expected {name} to be {kind}, got {_describe(value)}")
     number = cast(float, value)  # a numbers.Real: int() and float() take it
