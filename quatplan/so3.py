@@ -93,10 +93,10 @@ _CINV = np.array(
 )
 
 
-_C12 = np.stack((_C1, _C2))
-_C1234 = np.stack((_C1, _C2, _D1, _D2))
-#: The series of the inverse's ``c`` and of ``c1, c2, d1, d2``, for :class:`FixedJacobian`.
-_CINV1234 = np.stack((_CINV, _C1, _C2, _D1, _D2))
+#: The series of each coefficient by name: ``inv`` the inverse's ``c``; ``c1, c2`` and their
+#: derivatives ``d1, d2``.
+_SERIES = {"inv": _CINV, "c1": _C1, "c2": _C2, "d1": _D1, "d2": _D2}
+_STACKED: dict[tuple[str, ...], np.ndarray] = {}
 
 
 def _series(coef: np.ndarray, a2: np.ndarray) -> np.ndarray:
@@ -112,39 +112,38 @@ def _series(coef: np.ndarray, a2: np.ndarray) -> np.ndarray:
     return out
 
 
-def _angles(phi: np.ndarray):
-    """``(a2, small, s)``: the squared angle ``|phi|^2``, where the series hold (the angle below
-    :data:`SERIES_ANGLE`) and the angle with 1 in their place (the closed forms' argument)."""
+def _coefficients(phi: np.ndarray, names: tuple[str, ...]) -> np.ndarray:
+    """The coefficients ``names`` (of ``inv, c1, c2, d1, d2``, in that order; ``d1`` with
+    ``d2``) at ``phi`` as rows (len(names), ...): ``c`` of :math:`J_r^{-1}`, ``c1, c2`` of
+    :math:`J_r` and ``d1 = c1'(a)/a``, ``d2 = c2'(a)/a``; each closed form written once, the
+    angle, its sines and powers shared, the series (one Horner pass) where the angle is below
+    :data:`SERIES_ANGLE`."""
     a2 = np.einsum("...i,...i->...", phi, phi)
     a = np.sqrt(a2)
     small = a < SERIES_ANGLE
-    return a2, small, np.where(small, 1.0, a)
-
-
-def _coefficients(phi: np.ndarray, derivatives: bool = False, angles=None, series=None):
-    """``c1, c2`` (and ``d1 = c1'(a)/a``, ``d2 = c2'(a)/a``) of the right Jacobian; ``angles``
-    (:func:`_angles`) and ``series`` (their series, rows ``c1, c2, ...``) if already known."""
-    a2, small, s = _angles(phi) if angles is None else angles
+    s = np.where(small, 1.0, a)
+    out = np.empty((len(names),) + s.shape)
     s2 = s * s
-    one_minus_cos = 2.0 * np.sin(0.5 * s) ** 2
-    sin = np.sin(s)
-    if series is None:
-        series = _series(_C1234 if derivatives else _C12, a2) if small.any() else np.zeros(4)
-    c1 = np.where(small, series[0], one_minus_cos / s2)
-    c2 = np.where(small, series[1], (s - sin) / (s2 * s))
-    if not derivatives:
-        return c1, c2
-    d1 = np.where(small, series[2], sin / (s2 * s) - 2.0 * one_minus_cos / (s2 * s2))
-    d2 = np.where(small, series[3], one_minus_cos / (s2 * s2) - 3.0 * (s - sin) / (s2 * s2 * s))
-    return c1, c2, d1, d2
-
-
-def _inverse_coefficient(angles, series=None) -> np.ndarray:
-    """``c`` of :math:`J_r^{-1}` from :func:`_angles`; ``series`` its series if known."""
-    a2, small, s = angles
-    if series is None:
-        series = _series(_CINV, a2) if small.any() else 0.0
-    return np.where(small, series, 1.0 / (s * s) - 1.0 / (2.0 * s * np.tan(0.5 * s)))
+    half = 0.5 * s
+    row = iter([out[j, ...] for j in range(len(names))])  # views, also of 0-d rows
+    if names[0] == "inv":
+        np.subtract(1.0 / s2, 1.0 / (2.0 * s * np.tan(half)), out=next(row))
+    if "c1" in names:
+        one_minus_cos = 2.0 * np.sin(half) ** 2
+        sin = np.sin(s)
+        s3 = s2 * s
+        s_minus_sin = s - sin
+        np.divide(one_minus_cos, s2, out=next(row))
+        np.divide(s_minus_sin, s3, out=next(row))
+    if "d1" in names:
+        s4 = s2 * s2
+        np.subtract(sin / s3, 2.0 * one_minus_cos / s4, out=next(row))
+        np.subtract(one_minus_cos / s4, 3.0 * s_minus_sin / (s4 * s), out=next(row))
+    if small.any():
+        if names not in _STACKED:
+            _STACKED[names] = np.stack([_SERIES[name] for name in names])
+        np.copyto(out, _series(_STACKED[names], a2), where=small)
+    return out
 
 
 def _inverse_times(phi: np.ndarray, c: np.ndarray, x: np.ndarray) -> np.ndarray:
@@ -155,14 +154,14 @@ def _inverse_times(phi: np.ndarray, c: np.ndarray, x: np.ndarray) -> np.ndarray:
 
 def jr(phi: np.ndarray, x: np.ndarray) -> np.ndarray:
     """``J_r(phi) @ x`` for batches of 3-vectors."""
-    c1, c2 = _coefficients(phi)
+    c1, c2 = _coefficients(phi, ("c1", "c2"))
     px = _cross(phi, x)
     return x - c1[..., None] * px + c2[..., None] * _cross(phi, px)
 
 
 def jr_inv(phi: np.ndarray, x: np.ndarray) -> np.ndarray:
     """``J_r(phi)^-1 @ x`` (valid for ``|phi| < 2 pi``)."""
-    return _inverse_times(phi, _inverse_coefficient(_angles(phi)), x)
+    return _inverse_times(phi, _coefficients(phi, ("inv",))[0], x)
 
 
 def _dot_times(phi, dphi, coefficients):
@@ -180,7 +179,7 @@ def jr_dot(phi: np.ndarray, dphi: np.ndarray, x: np.ndarray | None = None) -> np
     r"""``(d/dt J_r(phi(t))) @ x`` given ``phi`` and its derivative ``dphi``; ``x`` defaults to
     ``dphi`` (the term of an acceleration), where the two terms in ``dphi x x`` are exactly 0
     and are left out (the same result to the last bit)."""
-    c1, c2, d1, d2 = _coefficients(phi, derivatives=True)
+    c1, c2, d1, d2 = _coefficients(phi, ("c1", "c2", "d1", "d2"))
     if x is None:
         return _dot_times(phi, dphi, (c1, c2, d1, d2))
     pd = np.einsum("...i,...i->...", phi, dphi)[..., None]
@@ -201,15 +200,11 @@ class FixedJacobian:
     the same operations on the same values (so the same results to the last bit), with the
     angle and the series (one Horner pass for all five) shared. No validation."""
 
-    __slots__ = ("_coefficients", "_inverse", "phi")
+    __slots__ = ("_inverse", "_rows", "phi")
 
     def __init__(self, phi: np.ndarray):
-        angles = _angles(phi)
-        small = angles[1]
-        series = _series(_CINV1234, angles[0]) if small.any() else np.zeros(5)
         self.phi = phi
-        self._inverse = _inverse_coefficient(angles, series[0])
-        self._coefficients = _coefficients(phi, True, angles, series[1:])
+        self._inverse, *self._rows = _coefficients(phi, ("inv", "c1", "c2", "d1", "d2"))
 
     def inv(self, x: np.ndarray) -> np.ndarray:
         """``J_r(phi)^-1 @ x``."""
@@ -217,7 +212,7 @@ class FixedJacobian:
 
     def dot(self, dphi: np.ndarray) -> np.ndarray:
         """``(d/dt J_r(phi(t))) @ dphi`` (:func:`jr_dot` without ``x``)."""
-        return _dot_times(self.phi, dphi, self._coefficients)
+        return _dot_times(self.phi, dphi, self._rows)
 
 
 def body_rates(phi: np.ndarray, dphi: np.ndarray, ddphi: np.ndarray | None = None):
@@ -227,7 +222,7 @@ def body_rates(phi: np.ndarray, dphi: np.ndarray, ddphi: np.ndarray | None = Non
         return jr(phi, dphi), None
     # jr(phi, dphi), jr(phi, ddphi) + jr_dot(phi, dphi) with the coefficients and the cross
     # products they share computed once (the same operations on the same values)
-    c1, c2, d1, d2 = (c[..., None] for c in _coefficients(phi, derivatives=True))
+    c1, c2, d1, d2 = _coefficients(phi, ("c1", "c2", "d1", "d2"))[..., None]
     px = _cross(phi, dphi)
     ppx = _cross(phi, px)
     w = dphi - c1 * px + c2 * ppx
