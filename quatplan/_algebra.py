@@ -103,7 +103,10 @@ def _log_vec(q: np.ndarray) -> np.ndarray:
     # The series of theta/|v| holds near the identity (w > 0). Near q = -1 (w < 0, |v| -> 0)
     # theta/|v| is large but exact; at |v| = 0 there the axis is undefined: callers keep
     # w >= 0 (hemisphere-consistent keys) and the public log() refuses that case.
-    small = (s < 1e-8) & (q[..., 0] > 0)
+    near = s < 1e-8
+    if not near.any():  # neither case below: the same factor, theta / |v|
+        return (theta / s)[..., None] * v
+    small = near & (q[..., 0] > 0)
     tiny = s < 1e-300
     factor = np.where(small, 1.0 + s * s / 6.0, theta / np.where(small | tiny, 1.0, s))
     return factor[..., None] * v
