@@ -142,7 +142,7 @@ def _coefficients(phi: np.ndarray, names: tuple[str, ...]) -> np.ndarray:
     if small.any():
         if names not in _STACKED:
             _STACKED[names] = np.stack([_SERIES[name] for name in names])
-        np.copyto(out, _series(_STACKED[names], a2), where=small)
+        return np.where(small, _series(_STACKED[names], a2), out)  # (not copyto: 2x slower)
     return out
 
 
