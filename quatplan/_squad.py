@@ -48,7 +48,7 @@ from ._algebra import (
 )
 from ._curve import Curve
 from ._slerp import _antipodal, _Arcs, _slerp
-from .so3 import body_rates, jr, jr_dot, jr_inv
+from .so3 import FixedJacobian, body_rates, jr, jr_inv
 from .validation import check_keys, check_parameter, check_quaternion, check_times
 
 
@@ -288,8 +288,9 @@ def _body_acceleration(qa, qb, wa, wb, h):
     psi = 2.0 * _log_vec(p)
     wa_p = _rotate(_conjugate(p), wa)
     w_p = wb - wa_p
-    dpsi = jr_inv(psi, w_p)
-    ddpsi = jr_inv(psi, _cross(w_p, wa_p) - jr_dot(psi, dpsi))
+    at_psi = FixedJacobian(psi)  # (its coefficients once for the three products)
+    dpsi = at_psi.inv(w_p)
+    ddpsi = at_psi.inv(_cross(w_p, wa_p) - at_psi.dot(dpsi))
     g = (2.0 * h * (1.0 - h))[:, None]
     dg = (2.0 - 4.0 * h)[:, None]
     phi = g * psi
