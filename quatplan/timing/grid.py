@@ -108,8 +108,9 @@ class Grid:
         new_seg = self.seg[owner]
         at = owner + 1
         # the new points, and the collocation points of the new intervals: one evaluation
-        s_all = np.insert(self.s, at, new_s)
-        seg_all = np.insert(self.seg, at, new_seg)
+        keep_at, new_at = _insertion(len(self.s), at)
+        s_all = _inserted(self.s, new_s, keep_at, new_at)
+        seg_all = _inserted(self.seg, new_seg, keep_at, new_at)
         split = np.zeros(len(self.s) - 1, bool)
         split[j] = True
         inside = np.flatnonzero(split[_origin(s_all, self.s)])
@@ -124,16 +125,19 @@ class Grid:
         new = object.__new__(Grid)
         new.path, new.names = self.path, self.names
         new.s, new.seg = s_all, seg_all
-        new.speed_r = np.insert(self.speed_r, at, speed_p)
-        new.speed_l = np.insert(self.speed_l, at, speed_p)
+
+        def put(old, new_values):
+            return _inserted(old, new_values, keep_at, new_at)
+
+        new.speed_r, new.speed_l = put(self.speed_r, speed_p), put(self.speed_l, speed_p)
         new.points = {}
         for name, (w, a) in zip(self.names, geo_p, strict=True):
             g = self.points[name]
             new.points[name] = GridGeometry(
-                w_right=np.insert(g.w_right, at, w, axis=0),
-                a_right=np.insert(g.a_right, at, a, axis=0),
-                w_left=np.insert(g.w_left, at, w, axis=0),
-                a_left=np.insert(g.a_left, at, a, axis=0),
+                w_right=put(g.w_right, w),
+                a_right=put(g.a_right, a),
+                w_left=put(g.w_left, w),
+                a_left=put(g.a_left, a),
             )
         # collocation points: the new intervals' were evaluated, the others kept
         old = np.flatnonzero(~split)
@@ -195,6 +199,22 @@ def merged(grid: Grid, keep) -> Grid:
     assert dropped.size == int(joined.sum())  # every dropped point between two kept ones
     new._lengths()
     return new
+
+
+def _insertion(n: int, at: np.ndarray):
+    """Where the ``n`` old and the new elements go when the new ones are inserted before the
+    old indices ``at`` (ascending), as :func:`numpy.insert` places them."""
+    new_at = at + np.arange(len(at))
+    keep_at = np.arange(n) + np.searchsorted(at, np.arange(n), side="right")
+    return keep_at, new_at
+
+
+def _inserted(old, new, keep_at, new_at):
+    """``np.insert(old, at, new, axis=0)`` by the places :func:`_insertion` gives."""
+    out = np.empty((len(keep_at) + len(new_at),) + old.shape[1:], old.dtype)
+    out[keep_at] = old
+    out[new_at] = new
+    return out
 
 
 def _origin(new_s, old_s):

@@ -178,8 +178,10 @@ def _end_slopes(x0, x1, d, ends):
 
     c0 = np.clip(x1 - x0, per_r(lo0, -np.inf), per_r(hi0, np.inf))
     c1 = np.clip(x1 - x0, per_r(lo1, -np.inf), per_r(hi1, np.inf))
-    xr, _ = _cubic(r[None, :], x0[:, None], x1[:, None], c0[:, None], c1[:, None])
-    dips = (xr <= floor).any(axis=1) & (d > 0)
-    m0 = np.where(bad, np.where(dips, x1 - x0, c0), m0)
-    m1 = np.where(bad, np.where(dips, x1 - x0, c1), m1)
+    # (only where the path accelerations are not ridden: the same values, fewer rows)
+    b = np.flatnonzero(bad)
+    xr, _ = _cubic(r[None, :], x0[b, None], x1[b, None], c0[b, None], c1[b, None])
+    dips = (xr <= floor[b]).any(axis=1) & (d[b] > 0)
+    m0[b] = np.where(dips, (x1 - x0)[b], c0[b])
+    m1[b] = np.where(dips, (x1 - x0)[b], c1[b])
     return m0, m1

@@ -10,7 +10,7 @@ The steps, each in its own module:
    on that grid;
 4. :mod:`~quatplan.timing.passes`: the backward and forward passes, in closed form;
 5. :class:`~quatplan.timing.stages.Stages`: the problem on one grid, solved, its
-   :class:`~quatplan.timing.motion.Motion` checked at 9 points of every grid interval (both
+   :class:`~quatplan.timing.motion.Motion` checked at 11 points of every grid interval (both
    ends included) against every limit; in :mod:`~quatplan.timing.local`'s rounds an interval
    that exceeds one by more than :data:`~quatplan.timing.local.LIMIT_TOL` (in time) is cut
    (graded towards a point where the motion meets an acceleration limit's speed; too short to
@@ -53,8 +53,9 @@ from .stages import Caps, Stages
 #: nothing to time.
 STILL_ANGLE = 1e-6
 #: The first grid of the refinement (intervals), and the finest it goes to (or 100 intervals a
-#: segment, if more).
-START_INTERVALS, MAX_INTERVALS = 250, 64000
+#: segment, if more). From 350 the first bound on the error is more often within rtol: 48
+#: motions on 3-11 random keys took 5-10% less time in all than from 250, and 300-450 alike.
+START_INTERVALS, MAX_INTERVALS = 350, 64000
 #: The local rounds stop growing the grid past this many times the refinement's own bound
 #: (:data:`MAX_INTERVALS`, or 100 a segment); what is left is taken out by stretching.
 LOCAL_GRID_FACTOR = 2
@@ -136,7 +137,7 @@ def time_optimal(
       jump of the curve's speed alone (SQUAD at uneven key times) is not a stop.
     - A held pose (a stretch that does not turn) takes no time.
     - The motion is within every limit wherever it is sampled, to 0.1% (tested; 0.05% in
-      practice): it was checked at 9 points of every grid interval, intervals beyond
+      practice): it was checked at 11 points of every grid interval, intervals beyond
       :data:`~quatplan.timing.local.LIMIT_TOL` were halved, an interval too short to halve in
       its parameter's floating point (a turn within 1e-13 of the path's arc: ``squad_timed``
       with a 1 ms interval beside a 998 s one) was slowed inside itself by the factor it

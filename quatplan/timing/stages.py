@@ -4,7 +4,7 @@ r"""The timing problem on one grid: its stages, their solution, and the check of
 (:mod:`~quatplan.timing.constraints`), solves them by the two passes
 (:mod:`~quatplan.timing.passes`), gives the :class:`~quatplan.timing.motion.Motion` of the
 solution (with the path acceleration at both ends of every interval) and measures how far that
-motion is from the limits at 9 points of every interval (:meth:`Stages.excess`), on the motion
+motion is from the limits at 11 points of every interval (:meth:`Stages.excess`), on the motion
 itself where the geometry does not interpolate. :class:`Caps` slows the intervals too short to
 halve. The refinement that uses them is :mod:`~quatplan.timing.solve`'s.
 """
@@ -234,14 +234,19 @@ class Stages:
 
     def excess(self, motion: Motion, limits) -> np.ndarray:
         """The time factor each interval of ``motion`` needs to be within every limit (1:
-        within): at its two ends (one-sided) and at 7 points inside, with the geometry
-        interpolated (quadratically in arc length) from its ends and its collocation point;
+        within): at its two ends (one-sided) and at 9 points inside (the eighths, 1/16 and
+        15/16), with the geometry interpolated (quadratically in arc length) from its ends and
+        its collocation point;
         beside a point where the path's speed vanishes, and in an interval too short to
-        halve, at 7 points even in the curve's own parameter with the geometry there
+        halve, at those 9 points even in the curve's own parameter with the geometry there
         (:func:`_exact_geometry`); and in up to :data:`OWN_CHECKS` intervals too short to
         halve where the geometry changes fast, on the motion itself at 33 times."""
         n = len(self.delta)
-        r = np.concatenate([[0.0, 1.0], np.arange(1, 8) / 8.0])[None, :] * np.ones((n, 1))
+        # (and at 1/16 and 15/16: where the motion rides one limit, a second one's share can
+        # peak in the last eighth, where the cubic law bends to the path acceleration its end
+        # allows: a log_bspline tool path's linear acceleration, 0.21% over at 15/16)
+        nodes = np.concatenate([[0.0, 1.0], np.arange(1, 8) / 8.0, [1 / 16, 15 / 16]])
+        r = nodes[None, :] * np.ones((n, 1))
         i = np.repeat(np.arange(n), r.shape[1]).reshape(n, -1)
         exact = _exact_geometry(self, motion, r)
         if exact is not None:
