@@ -68,42 +68,10 @@ class Grid:
         part at its start (or its end) halved ``L`` more times towards that end: a grid graded
         towards a point where the motion's law is singular. Only the new points are
         evaluated."""
-        pieces = np.asarray(pieces)
-        pieces = (
-            np.where(pieces.astype(bool), np.maximum(pieces.astype(int), 2), 1)
-            if pieces.dtype == bool
-            else np.maximum(pieces.astype(int), 1)
-        )
-        room = self.room()
-        pieces = np.where(room, pieces, 1)
-        levels = np.zeros(len(pieces), int) if graded is None else np.where(room, graded, 0)
-        j = np.flatnonzero((pieces > 1) | (levels != 0))
-        if not j.size:
+        cut = _new_points(self.s, self.room(), pieces, graded)
+        if cut is None:
             return self
-        k, lv = pieces[j], levels[j]
-        if lv.any():
-            # no graded part shorter than what an interval needs to be cut again (room())
-            width = (self.s[j + 1] - self.s[j]) / k
-            floor = 16e-12 * np.maximum(np.abs(self.s[j]), np.abs(self.s[j + 1])) + 1e-300
-            with np.errstate(divide="ignore"):
-                deepest = np.floor(np.log2(np.maximum(width / floor, 1.0))).astype(int)
-            lv = np.sign(lv) * np.minimum(np.abs(lv), deepest)
-        # the new grid points inside the split intervals, and where they go
-        owner = np.repeat(j, k - 1)
-        first = np.repeat(np.cumsum(k - 1) - (k - 1), k - 1)
-        frac = (np.arange(owner.size) - first + 1) / np.repeat(k, k - 1)
-        g = np.flatnonzero(lv)
-        if g.size:
-            # the graded part: 2^-L, ..., 1/2 of the first (or last) of the equal parts
-            depth = np.abs(lv[g])
-            at_g = np.repeat(g, depth)
-            first = np.repeat(np.cumsum(depth) - depth, depth)
-            e = 0.5 ** (np.repeat(depth, depth) - (np.arange(at_g.size) - first)) / k[at_g]
-            e = np.where(lv[at_g] > 0, e, 1.0 - e)
-            owner = np.concatenate([owner, j[at_g]])
-            frac = np.concatenate([frac, e])
-            order = np.lexsort((frac, owner))
-            owner, frac = owner[order], frac[order]
+        j, owner, frac = cut
         new_s = self.s[owner] + frac * (self.s[owner + 1] - self.s[owner])
         new_seg = self.seg[owner]
         at = owner + 1
@@ -199,6 +167,47 @@ def merged(grid: Grid, keep) -> Grid:
     assert dropped.size == int(joined.sum())  # every dropped point between two kept ones
     new._lengths()
     return new
+
+
+def _new_points(s, room, pieces, graded):
+    """``(j, owner, frac)`` of :meth:`Grid.split`: the intervals cut, and each new point's
+    interval and fraction of it, in order (None: nothing to cut)."""
+    pieces = np.asarray(pieces)
+    pieces = (
+        np.where(pieces.astype(bool), np.maximum(pieces.astype(int), 2), 1)
+        if pieces.dtype == bool
+        else np.maximum(pieces.astype(int), 1)
+    )
+    pieces = np.where(room, pieces, 1)
+    levels = np.zeros(len(pieces), int) if graded is None else np.where(room, graded, 0)
+    j = np.flatnonzero((pieces > 1) | (levels != 0))
+    if not j.size:
+        return None
+    k, lv = pieces[j], levels[j]
+    if lv.any():
+        # no graded part shorter than what an interval needs to be cut again (room())
+        width = (s[j + 1] - s[j]) / k
+        floor = 16e-12 * np.maximum(np.abs(s[j]), np.abs(s[j + 1])) + 1e-300
+        with np.errstate(divide="ignore"):
+            deepest = np.floor(np.log2(np.maximum(width / floor, 1.0))).astype(int)
+        lv = np.sign(lv) * np.minimum(np.abs(lv), deepest)
+    # the new grid points inside the split intervals, and where they go
+    owner = np.repeat(j, k - 1)
+    first = np.repeat(np.cumsum(k - 1) - (k - 1), k - 1)
+    frac = (np.arange(owner.size) - first + 1) / np.repeat(k, k - 1)
+    g = np.flatnonzero(lv)
+    if g.size:
+        # the graded part: 2^-L, ..., 1/2 of the first (or last) of the equal parts
+        depth = np.abs(lv[g])
+        at_g = np.repeat(g, depth)
+        first = np.repeat(np.cumsum(depth) - depth, depth)
+        e = 0.5 ** (np.repeat(depth, depth) - (np.arange(at_g.size) - first)) / k[at_g]
+        e = np.where(lv[at_g] > 0, e, 1.0 - e)
+        owner = np.concatenate([owner, j[at_g]])
+        frac = np.concatenate([frac, e])
+        order = np.lexsort((frac, owner))
+        owner, frac = owner[order], frac[order]
+    return j, owner, frac
 
 
 def _insertion(n: int, at: np.ndarray):
