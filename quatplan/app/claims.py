@@ -263,8 +263,8 @@ CLAIMS: tuple[Claim, ...] = (
         "On its example, yes: SLERP's angular velocity jumps by up to 3.1572 rad/u at a key, "
         "SQUAD's angular acceleration by up to 61.1%, the log spline is C2; its peak angular "
         "acceleration is 0.856 and its peak jerk 0.738 times SQUAD's. Timed rest to rest within "
-        "1 rad/s and 2 rad/s², its path is the fastest, 5.8222 s: SQUAD's takes 0.57% longer, "
-        "SLERP's 7.07% (with natural ends the log spline's takes 1.24% longer).",
+        "1 rad/s and 2 rad/s², its path is the fastest, 5.8224 s: SQUAD's takes 0.58% longer, "
+        "SLERP's 7.06% (with natural ends the log spline's takes 1.24% longer).",
         "reproduced",
         "10-c2-paper-example",
         "Higher smoothness than SLERP and SQUAD?",

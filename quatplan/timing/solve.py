@@ -53,9 +53,11 @@ from .stages import Caps, Stages
 #: nothing to time.
 STILL_ANGLE = 1e-6
 #: The first grid of the refinement (intervals), and the finest it goes to (or 100 intervals a
-#: segment, if more). From 350 the first bound on the error is more often within rtol: 48
-#: motions on 3-11 random keys took 5-10% less time in all than from 250, and 300-450 alike.
-START_INTERVALS, MAX_INTERVALS = 350, 64000
+#: segment, if more). (From 350, 48 motions on 3-11 random keys took 5-10% less time in all
+#: and the seam's squad_timed a third less; but c2 through keys 1.7 us to 0.5 s apart, whose
+#: excess beside a cusp grows as its intervals shrink, stalled there 12% over its limits and
+#: was stretched, 0.44% over after it: kept at 250 until that is solved.)
+START_INTERVALS, MAX_INTERVALS = 250, 64000
 #: The local rounds stop growing the grid past this many times the refinement's own bound
 #: (:data:`MAX_INTERVALS`, or 100 a segment); what is left is taken out by stretching.
 LOCAL_GRID_FACTOR = 2
