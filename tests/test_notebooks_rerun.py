@@ -558,7 +558,10 @@ class TestToolPath(Battery):
         built = [m for m in methods if m not in refused]
         # the durations table: every method built is timed (the TCP always moves here), and
         # where the orientation does not turn its columns say so
-        rows = re.findall(rf"^({'|'.join(methods)})\s+\d+\.\d{{3}}\s+(\S+)", text, re.M)
+        # (both, within: "< 0.01%" or "0.013%", then the orientation alone)
+        rows = re.findall(
+            rf"^({'|'.join(methods)})\s+\d+\.\d{{3}}\s+(?:< )?\S+%\s+(\S+)", text, re.M
+        )
         assert [m for m, _ in rows][: len(built)] == built, rows
         if case in STILL:
             assert all(alone == "-" for _, alone in rows[: len(built)])
