@@ -52,6 +52,8 @@ def _within(curve, grid: Grid, limits, rtol, caps: Caps, bound: int):
             return st, motion, 1.0
         pieces = _pieces(st, motion, factor, allowed, turn, *cuts)
         graded = _graded(st, factor, pieces, room)
+        # (and the equal parts of a graded interval twice as many: the part next to the
+        # graded one held the next round's excess, squad_timed on the seam 0.035%)
         pieces = np.where(graded != 0, 2 * pieces, pieces)
         if len(st.s) + int(pieces.sum()) - len(pieces) + int(np.abs(graded).sum()) > bound:
             # the grid does not grow past the refinement's own bound: a c2 tool path through

@@ -61,8 +61,9 @@ START_INTERVALS, MAX_INTERVALS = 250, 64000
 #: The local rounds stop growing the grid past this many times the refinement's own bound
 #: (:data:`MAX_INTERVALS`, or 100 a segment); what is left is taken out by stretching.
 LOCAL_GRID_FACTOR = 2
-#: Default relative tolerance of the duration: the refinement stops when doubling the grid
-#: changes it by less than this (the timing issue asks for 0.05% of the converged optimum).
+#: Default relative tolerance of the duration: the refinement stops when the bound on its
+#: error (module docstring, step 6) is below this (the timing issue asks for 0.05% of the
+#: converged optimum).
 RTOL = 4e-4
 #: The error of the duration on a grid, over its change when every interval is halved: 4/3
 #: where the error is of the second order in the grid step, 2 where it is of the first.
